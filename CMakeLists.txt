@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(cyclops VERSION 0.1.0 DESCRIPTION "Scale-truck platooning research platform" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(CYCLOPS_WERROR "Treat warnings as errors (CI)" OFF)
+set(CYCLOPS_SANITIZE "" CACHE STRING "Sanitizers for host builds, e.g. address,undefined")
+option(CYCLOPS_FUZZ "Build libFuzzer harnesses (clang only)" OFF)
+option(CYCLOPS_BENCHMARKS "Build the bench_* programs" OFF)
+
+include(CyclopsWarnings)
+include(CyclopsSanitizers)
+include(CyclopsBuildInfo)
+include(CyclopsNanopb)
+
+if(CMAKE_CROSSCOMPILING)
+  # The opencr preset: the firmware and what it links, nothing of the Jetson tier.
+  add_subdirectory(proto)
+  add_subdirectory(firmware-opencr)
+  return()
+endif()
+
+include(CTest)
+include(CyclopsTesting)
+add_subdirectory(proto)
+add_subdirectory(firmware-opencr)
+add_subdirectory(jetson)
+add_subdirectory(tests)

@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstdint>
+
+#include "link.pb.h"
+
+namespace cyclops::fw {
+
+enum class CommandVerdict : std::uint8_t {
+  kAccepted,
+  kNotFinite,    // NaN or infinite speed or steering
+  kStale,        // sequence not newer than the last accepted command
+  kNotArmed,     // disarmed and the command does not ask to arm
+  kEstopLatched  // e-stopped and the command does not clear it
+};
+
+const char* ToString(CommandVerdict verdict);
+
+// Why the mode last changed, for the firmware's log.
+enum class ModeCause : std::uint8_t {
+  kBoot,
+  kArmCommand,
+  kResumed,
+  kCommandTimeout,
+  kDisarmTimeout,
+  kEstopCommand,
+  kEstopCleared,
+  kNewSession,
+};
+
+const char* ToString(ModeCause cause);
+
+// Decides what the drive outputs may do, from the DriveCommands that arrive and the time between
+// them. The firmware's only path from the link to the throttle; it never acts on a stale command:
+//  - DISARMED: neutral. A finite command with `arm` and a fresh sequence arms.
+//  - ARMED: the command's speed (clamped to [0, V^max]) and steering are the targets.
+//  - FAILSAFE: no valid command for the command timeout. The speed target ramps to zero at the
+//    fail-safe deceleration and steering to centre; a fresh command before the disarm timeout
+//    resumes, after it the gate disarms.
+//  - ESTOP: latched by `estop` until a command with `clear_estop` (then DISARMED).
+class CommandGate {
+ public:
+  struct Config {
+    std::uint64_t command_timeout_us;
+    std::uint64_t disarm_timeout_us;
+    float failsafe_decel_mps2;
+    float max_speed_mps;
+  };
+
+  explicit CommandGate(const Config& config) : config_(config) {}
+
+  CommandVerdict OnCommand(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
+  // Advances the timeouts and the fail-safe ramp by one control period.
+  void Update(std::uint64_t now_us, float dt_s);
+  // The host started a new session (its Hello): disarm unless e-stopped, forget the sequence.
+  void StartSession();
+  void set_config(const Config& config) { config_ = config; }
+
+  cyclops_link_Mode mode() const { return mode_; }
+  ModeCause mode_cause() const { return mode_cause_; }
+  // Bumped on every mode change, so callers can notice one.
+  std::uint32_t mode_changes() const { return mode_changes_; }
+  float speed_target_mps() const { return speed_target_mps_; }
+  float steering_target_rad() const { return steering_target_rad_; }
+  // True while the throttle may be above neutral.
+  bool outputs_live() const {
+    return mode_ == cyclops_link_Mode_MODE_ARMED || mode_ == cyclops_link_Mode_MODE_FAILSAFE;
+  }
+  std::uint32_t last_sequence() const { return last_sequence_; }
+  std::uint64_t last_accepted_us() const { return last_accepted_us_; }
+  bool timed_out_since_arm() const { return timed_out_since_arm_; }
+
+ private:
+  void SetMode(cyclops_link_Mode mode, ModeCause cause);
+  void Apply(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
+
+  Config config_;
+  cyclops_link_Mode mode_ = cyclops_link_Mode_MODE_DISARMED;
+  ModeCause mode_cause_ = ModeCause::kBoot;
+  std::uint32_t mode_changes_ = 0;
+  bool have_sequence_ = false;
+  std::uint32_t last_sequence_ = 0;
+  std::uint64_t last_accepted_us_ = 0;
+  bool timed_out_since_arm_ = false;
+  float speed_target_mps_ = 0.0f;
+  float steering_target_rad_ = 0.0f;
+};
+
+}  // namespace cyclops::fw

@@ -1,0 +1,134 @@
+#include "cyclops/fw/command_gate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cyclops::fw {
+
+const char* ToString(CommandVerdict verdict) {
+  switch (verdict) {
+    case CommandVerdict::kAccepted:
+      return "accepted";
+    case CommandVerdict::kNotFinite:
+      return "not finite";
+    case CommandVerdict::kStale:
+      return "stale sequence";
+    case CommandVerdict::kNotArmed:
+      return "not armed";
+    case CommandVerdict::kEstopLatched:
+      return "e-stop latched";
+  }
+  return "unknown";
+}
+
+const char* ToString(ModeCause cause) {
+  switch (cause) {
+    case ModeCause::kBoot:
+      return "boot";
+    case ModeCause::kArmCommand:
+      return "arm command";
+    case ModeCause::kResumed:
+      return "fresh command";
+    case ModeCause::kCommandTimeout:
+      return "command timeout";
+    case ModeCause::kDisarmTimeout:
+      return "disarm timeout";
+    case ModeCause::kEstopCommand:
+      return "e-stop command";
+    case ModeCause::kEstopCleared:
+      return "e-stop cleared";
+    case ModeCause::kNewSession:
+      return "new host session";
+  }
+  return "unknown";
+}
+
+CommandVerdict CommandGate::OnCommand(const cyclops_link_DriveCommand& command,
+                                      std::uint64_t now_us) {
+  if (!std::isfinite(command.speed_ref_mps) || !std::isfinite(command.steering_rad)) {
+    return CommandVerdict::kNotFinite;
+  }
+  // Serial-number comparison, so a session may run through the 32-bit wrap.
+  if (have_sequence_ && static_cast<std::int32_t>(command.sequence - last_sequence_) <= 0) {
+    return CommandVerdict::kStale;
+  }
+  have_sequence_ = true;
+  last_sequence_ = command.sequence;
+
+  if (command.estop) {
+    if (mode_ != cyclops_link_Mode_MODE_ESTOP) {
+      SetMode(cyclops_link_Mode_MODE_ESTOP, ModeCause::kEstopCommand);
+    }
+    speed_target_mps_ = 0.0f;
+    steering_target_rad_ = 0.0f;
+    return CommandVerdict::kAccepted;
+  }
+  switch (mode_) {
+    case cyclops_link_Mode_MODE_ESTOP:
+      if (!command.clear_estop) {
+        return CommandVerdict::kEstopLatched;
+      }
+      SetMode(cyclops_link_Mode_MODE_DISARMED, ModeCause::kEstopCleared);
+      return CommandVerdict::kAccepted;
+    case cyclops_link_Mode_MODE_BOOT:
+    case cyclops_link_Mode_MODE_DISARMED:
+      if (!command.arm) {
+        return CommandVerdict::kNotArmed;
+      }
+      SetMode(cyclops_link_Mode_MODE_ARMED, ModeCause::kArmCommand);
+      timed_out_since_arm_ = false;
+      break;
+    case cyclops_link_Mode_MODE_FAILSAFE:
+      SetMode(cyclops_link_Mode_MODE_ARMED, ModeCause::kResumed);
+      break;
+    case cyclops_link_Mode_MODE_ARMED:
+      break;
+  }
+  Apply(command, now_us);
+  return CommandVerdict::kAccepted;
+}
+
+void CommandGate::Apply(const cyclops_link_DriveCommand& command, std::uint64_t now_us) {
+  last_accepted_us_ = now_us;
+  speed_target_mps_ = std::clamp(command.speed_ref_mps, 0.0f, config_.max_speed_mps);
+  steering_target_rad_ = command.steering_rad;
+}
+
+void CommandGate::Update(std::uint64_t now_us, float dt_s) {
+  const std::uint64_t silent_us = now_us > last_accepted_us_ ? now_us - last_accepted_us_ : 0;
+  if (mode_ == cyclops_link_Mode_MODE_ARMED && silent_us >= config_.command_timeout_us) {
+    SetMode(cyclops_link_Mode_MODE_FAILSAFE, ModeCause::kCommandTimeout);
+    timed_out_since_arm_ = true;
+  }
+  if (mode_ == cyclops_link_Mode_MODE_FAILSAFE) {
+    if (silent_us >= config_.disarm_timeout_us) {
+      SetMode(cyclops_link_Mode_MODE_DISARMED, ModeCause::kDisarmTimeout);
+    } else {
+      speed_target_mps_ = std::max(0.0f, speed_target_mps_ - config_.failsafe_decel_mps2 * dt_s);
+      steering_target_rad_ = 0.0f;
+    }
+  }
+  if (!outputs_live()) {
+    speed_target_mps_ = 0.0f;
+    steering_target_rad_ = 0.0f;
+  }
+}
+
+void CommandGate::StartSession() {
+  have_sequence_ = false;
+  if (mode_ != cyclops_link_Mode_MODE_ESTOP && mode_ != cyclops_link_Mode_MODE_DISARMED) {
+    SetMode(cyclops_link_Mode_MODE_DISARMED, ModeCause::kNewSession);
+  }
+  if (mode_ != cyclops_link_Mode_MODE_ESTOP) {
+    speed_target_mps_ = 0.0f;
+    steering_target_rad_ = 0.0f;
+  }
+}
+
+void CommandGate::SetMode(cyclops_link_Mode mode, ModeCause cause) {
+  mode_ = mode;
+  mode_cause_ = cause;
+  ++mode_changes_;
+}
+
+}  // namespace cyclops::fw

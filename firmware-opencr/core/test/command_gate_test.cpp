@@ -1,0 +1,139 @@
+#include "cyclops/fw/command_gate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace cyclops::fw {
+namespace {
+
+constexpr CommandGate::Config kConfig{100'000, 500'000, 2.0f, 2.0f};
+
+cyclops_link_DriveCommand Command(std::uint32_t sequence, float speed, bool arm = false) {
+  cyclops_link_DriveCommand c = cyclops_link_DriveCommand_init_zero;
+  c.sequence = sequence;
+  c.speed_ref_mps = speed;
+  c.steering_rad = 0.1f;
+  c.arm = arm;
+  return c;
+}
+
+TEST(CommandGate, StartsDisarmedAndIgnoresCommandsWithoutArm) {
+  CommandGate gate(kConfig);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_EQ(gate.OnCommand(Command(1, 1.0f), 0), CommandVerdict::kNotArmed);
+  EXPECT_FALSE(gate.outputs_live());
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+}
+
+TEST(CommandGate, ArmsAndFollowsFreshCommands) {
+  CommandGate gate(kConfig);
+  EXPECT_EQ(gate.OnCommand(Command(1, 0.8f, true), 0), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ARMED);
+  EXPECT_FLOAT_EQ(gate.speed_target_mps(), 0.8f);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  EXPECT_EQ(gate.OnCommand(Command(2, 1.1f), 20'000), CommandVerdict::kAccepted);
+  EXPECT_FLOAT_EQ(gate.speed_target_mps(), 1.1f);
+}
+
+TEST(CommandGate, DropsStaleDuplicateAndNonFiniteCommands) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(10, 0.5f, true), 0);
+  EXPECT_EQ(gate.OnCommand(Command(10, 1.5f), 1000), CommandVerdict::kStale);
+  EXPECT_EQ(gate.OnCommand(Command(9, 1.5f), 1000), CommandVerdict::kStale);
+  EXPECT_EQ(gate.OnCommand(Command(11, std::nanf("")), 1000), CommandVerdict::kNotFinite);
+  auto inf = Command(12, 0.5f);
+  inf.steering_rad = INFINITY;
+  EXPECT_EQ(gate.OnCommand(inf, 1000), CommandVerdict::kNotFinite);
+  EXPECT_FLOAT_EQ(gate.speed_target_mps(), 0.5f);
+  EXPECT_EQ(gate.last_accepted_us(), 0u);
+}
+
+TEST(CommandGate, AcceptsSequencesAcrossThe32BitWrap) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(0xFFFFFFFFu, 0.5f, true), 0);
+  EXPECT_EQ(gate.OnCommand(Command(0, 0.6f), 1000), CommandVerdict::kAccepted);
+}
+
+TEST(CommandGate, ClampsSpeedToTheForwardRange) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 9.0f, true), 0);
+  EXPECT_FLOAT_EQ(gate.speed_target_mps(), 2.0f);
+  gate.OnCommand(Command(2, -1.0f), 0);
+  EXPECT_FLOAT_EQ(gate.speed_target_mps(), 0.0f);
+}
+
+TEST(CommandGate, FailsSafeAfterTheCommandTimeoutAndRampsDown) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(90'000, 0.01f);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ARMED);
+  gate.Update(100'000, 0.01f);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_EQ(gate.mode_cause(), ModeCause::kCommandTimeout);
+  EXPECT_FLOAT_EQ(gate.speed_target_mps(), 1.0f - 2.0f * 0.01f);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.0f);
+  for (std::uint64_t t = 110'000; t < 500'000; t += 10'000) {
+    gate.Update(t, 0.01f);
+  }
+  EXPECT_NEAR(gate.speed_target_mps(), 1.0f - 2.0f * 0.40f, 1e-5f);  // 40 ramp steps so far
+  gate.Update(500'000, 0.01f);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+  EXPECT_TRUE(gate.timed_out_since_arm());
+}
+
+TEST(CommandGate, AFreshCommandBeforeTheDisarmTimeoutResumes) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(150'000, 0.01f);
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_EQ(gate.OnCommand(Command(1, 1.0f), 160'000), CommandVerdict::kStale);  // never stale
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_EQ(gate.OnCommand(Command(2, 0.7f), 170'000), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ARMED);
+  EXPECT_EQ(gate.mode_cause(), ModeCause::kResumed);
+}
+
+TEST(CommandGate, AfterDisarmOnlyAnExplicitArmRaisesTheThrottle) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(100'000, 0.01f);
+  gate.Update(500'000, 0.01f);
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_EQ(gate.OnCommand(Command(2, 1.0f), 510'000), CommandVerdict::kNotArmed);
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+  EXPECT_EQ(gate.OnCommand(Command(3, 1.0f, true), 520'000), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ARMED);
+}
+
+TEST(CommandGate, EstopLatchesUntilCleared) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  auto stop = Command(2, 1.0f);
+  stop.estop = true;
+  EXPECT_EQ(gate.OnCommand(stop, 10'000), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_FALSE(gate.outputs_live());
+  EXPECT_EQ(gate.OnCommand(Command(3, 1.0f, true), 20'000), CommandVerdict::kEstopLatched);
+  gate.StartSession();  // not even a new host session clears it
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ESTOP);
+  auto clear = Command(4, 1.0f, true);
+  clear.clear_estop = true;
+  EXPECT_EQ(gate.OnCommand(clear, 30'000), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);  // cleared, and still needs an arm
+  EXPECT_EQ(gate.OnCommand(Command(5, 1.0f, true), 40'000), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ARMED);
+}
+
+TEST(CommandGate, ANewSessionDisarmsAndForgetsTheSequence) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1000, 1.0f, true), 0);
+  gate.StartSession();
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_EQ(gate.mode_cause(), ModeCause::kNewSession);
+  EXPECT_EQ(gate.OnCommand(Command(1, 0.5f, true), 10'000), CommandVerdict::kAccepted);
+}
+
+}  // namespace
+}  // namespace cyclops::fw

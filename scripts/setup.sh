@@ -1,0 +1,134 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package Cyclops needs and fetches the nanopb runtime sources.
+#
+# Idempotent: packages already installed are not touched, and the nanopb sources are fetched only
+# when the matching version is not already unpacked under build/deps/. Nothing is downloaded from
+# anywhere but the machine's own Debian mirror, and the system's apt configuration is not modified.
+set -euo pipefail
+
+repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+deps_dir="${CYCLOPS_DEPS_DIR:-$repo_root/build/deps}"
+
+packages=(
+  # host toolchain and build
+  g++ cmake ninja-build pkg-config git
+  # fuzzing (libFuzzer, sanitizers) and formatting / static analysis
+  clang libclang-rt-14-dev clang-format clang-tidy
+  # OpenCR cross toolchain (Cortex-M7, newlib-nano)
+  gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  # firmware link: nanopb generator and headers, protoc for the schema hash
+  nanopb libnanopb-dev protobuf-compiler python3-protobuf
+  # Jetson side: serial ports, command line
+  libserialport-dev libcli11-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev valgrind
+)
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+log() { printf 'setup: %s\n' "$*"; }
+
+install_packages() {
+  local missing=() p
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "all ${#packages[@]} Debian packages present"
+    return
+  fi
+  log "installing: ${missing[*]}"
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+# Prints "URI|keyring" of the machine's main Debian archive (the entry serving the release's own
+# suite), from deb822 .sources files or one-line sources.list entries.
+debian_archive_entry() {
+  local codename=$1 f
+  for f in /etc/apt/sources.list.d/*.sources; do
+    [ -f "$f" ] || continue
+    awk -v want="$codename" '
+      function flush() {
+        if (types ~ /(^| )deb( |$)/ && (" " suites " ") ~ (" " want " ") && uri != "") {
+          print uri "|" key; found = 1; exit
+        }
+        types = ""; suites = ""; uri = ""; key = ""
+      }
+      /^[[:space:]]*$/ { flush(); next }
+      /^Types:/      { sub(/^Types:[[:space:]]*/, ""); types = $0 }
+      /^URIs:/       { uri = $2 }
+      /^Suites:/     { sub(/^Suites:[[:space:]]*/, ""); suites = $0 }
+      /^Signed-By:/  { key = $2 }
+      END { if (!found) flush() }
+    ' "$f" | head -n 1
+  done
+  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
+    [ -f "$f" ] || continue
+    awk -v want="$codename" '
+      $1 == "deb" {
+        i = 2; key = ""
+        if ($2 ~ /^\[/) { while ($i !~ /\]$/) { if ($i ~ /signed-by=/) { key = $i }; i++ }
+                         if ($i ~ /signed-by=/) { key = $i }; i++ }
+        sub(/.*signed-by=/, "", key); sub(/\]$/, "", key)
+        if ($(i + 1) == want) { print $i "|" key; exit }
+      }' "$f"
+  done
+}
+
+fetch_nanopb_sources() {
+  local version upstream dest
+  version=$(dpkg-query -W -f='${Version}' nanopb)
+  upstream=${version%-*}
+  upstream=${upstream#*:}
+  dest="$deps_dir/nanopb-$upstream"
+  if [ -f "$dest/pb_decode.c" ] && [ -f "$dest/pb_encode.c" ] && [ -f "$dest/pb_common.c" ]; then
+    log "nanopb $upstream runtime sources present in $dest"
+    return
+  fi
+
+  local codename entry uri key work
+  codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
+  entry=$(debian_archive_entry "$codename" | head -n 1)
+  if [ -z "$entry" ]; then
+    echo "setup: no apt source for Debian '$codename' found in /etc/apt; cannot derive a deb-src entry for nanopb" >&2
+    exit 1
+  fi
+  uri=${entry%%|*}
+  key=${entry#*|}
+  log "fetching the nanopb $version source package from $uri (private deb-src list)"
+
+  work="$deps_dir/apt"
+  mkdir -p "$work/lists/partial" "$work/archives"
+  if [ -n "$key" ]; then
+    printf 'deb-src [signed-by=%s] %s %s main\n' "$key" "$uri" "$codename" >"$work/sources.list"
+  else
+    printf 'deb-src %s %s main\n' "$uri" "$codename" >"$work/sources.list"
+  fi
+  local apt_opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=/dev/null"
+    -o "Dir::State::Lists=$work/lists" -o "Dir::Cache::Archives=$work/archives" -q)
+  apt-get "${apt_opts[@]}" update
+  (cd "$work" && apt-get "${apt_opts[@]}" source --download-only "nanopb=$version")
+
+  local tarball
+  tarball=$(ls "$work"/nanopb_"$upstream".orig.tar.* | head -n 1)
+  rm -rf "$dest.tmp"
+  mkdir -p "$dest.tmp"
+  tar -xf "$tarball" -C "$dest.tmp" --strip-components=1
+  # The generator installed from the binary package must match the runtime we compile.
+  local h
+  for h in pb.h pb_common.h pb_decode.h pb_encode.h; do
+    if ! cmp -s "$dest.tmp/$h" "/usr/include/$h"; then
+      echo "setup: $h from the nanopb source package differs from /usr/include/$h" >&2
+      exit 1
+    fi
+  done
+  rm -rf "$dest"
+  mv "$dest.tmp" "$dest"
+  log "nanopb $upstream runtime sources unpacked in $dest"
+}
+
+install_packages
+fetch_nanopb_sources
