@@ -1,3 +1,8 @@
+# The interfaces the core needs from a board; bsps implement them and depend on nothing else.
+add_library(cyclops_fw_hal INTERFACE)
+target_include_directories(cyclops_fw_hal INTERFACE hal/include)
+target_link_libraries(cyclops_fw_hal INTERFACE cyclops_link_proto)
+
 add_library(cyclops_fw_core STATIC
   src/command_gate.cpp
   src/encoder_speed.cpp
@@ -7,7 +12,7 @@ add_library(cyclops_fw_core STATIC
   src/speed_controller.cpp
   src/steering_map.cpp)
 target_include_directories(cyclops_fw_core PUBLIC include)
-target_link_libraries(cyclops_fw_core PUBLIC cyclops_link)
+target_link_libraries(cyclops_fw_core PUBLIC cyclops_fw_hal cyclops_link)
 cyclops_set_warnings(cyclops_fw_core)
 if(CMAKE_CROSSCOMPILING)
   # The F746 FPU is single precision: a double in the control path would be emulated.

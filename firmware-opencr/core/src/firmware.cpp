@@ -88,7 +88,7 @@ void Firmware::Poll() {
 
   const std::uint64_t now = board_.clock.NowUs();
   if (hello_pending_) {
-    SendHello(now);
+    SendHello(now, 0);
   }
   if (now >= next_tick_us_) {
     // A whole period late means a tick was missed: count it and re-phase rather than burst.
@@ -151,7 +151,7 @@ void Firmware::OnHostHello(const cyclops_link_Hello& hello, std::uint64_t now_us
   session_open_ = hello.role == cyclops_link_Role_ROLE_HOST &&
                   hello.protocol_version == link::kProtocolVersion &&
                   hello.schema_hash == link::kSchemaHash;
-  SendHello(now_us);
+  SendHello(now_us, session_open_ ? hello.session_id : 0);
   if (!session_open_) {
     static constexpr const char* kParts[] = {"host Hello refused: protocol or schema mismatch"};
     SendLog(cyclops_link_LogLevel_LOG_LEVEL_ERROR, now_us, kParts, 1);
@@ -286,7 +286,7 @@ void Firmware::SendTelemetry(std::uint64_t now_us) {
   Send(t);
 }
 
-void Firmware::SendHello(std::uint64_t now_us) {
+void Firmware::SendHello(std::uint64_t now_us, std::uint32_t session_id) {
   cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
   hello.protocol_version = link::kProtocolVersion;
   hello.schema_hash = link::kSchemaHash;
@@ -295,7 +295,11 @@ void Firmware::SendHello(std::uint64_t now_us) {
   hello.role = cyclops_link_Role_ROLE_FIRMWARE;
   hello.reset_cause = board_.reset_cause;
   hello.uptime_ms = UptimeMs(now_us);
-  hello_pending_ = !Transmit(endpoint_.EncodeAfterDelimiter(hello));
+  hello.session_id = session_id;
+  const bool sent = Transmit(endpoint_.EncodeAfterDelimiter(hello));
+  // The boot announcement is retried until the ring takes it; an answer is not: the host
+  // repeats its Hello if ours was lost.
+  hello_pending_ = session_id == 0 && !sent && hello_pending_;
 }
 
 void Firmware::LogModeChange(cyclops_link_Mode from, std::uint64_t now_us) {

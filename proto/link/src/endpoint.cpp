@@ -9,6 +9,10 @@ void Endpoint::RestartSession() {
 
 bool Endpoint::DecodeFrame() {
   const framing::Frame& frame = decoder_.frame();
+  // A Hello opens a session, and the sender may have restarted its numbering with it.
+  if (frame.header.type == static_cast<std::uint8_t>(MessageType::kHello)) {
+    rx_sequence_.Reset();
+  }
   rx_sequence_.Observe(frame.header.sequence);
   if (!IsKnownMessageType(frame.header.type)) {
     ++unknown_types_;

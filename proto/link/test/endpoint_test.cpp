@@ -70,6 +70,21 @@ TEST(Endpoint, CountsLostFramesFromTheSequence) {
   EXPECT_EQ(rx.counters().sequence_lost, 2u);
 }
 
+TEST(Endpoint, AHelloRestartsTheSendersNumbering) {
+  Endpoint tx;
+  Endpoint rx;
+  const cyclops_link_Heartbeat beat = cyclops_link_Heartbeat_init_zero;
+  for (int i = 0; i < 5; ++i) {
+    ReceiveAll(rx, Bytes(tx.Encode(beat)));
+  }
+  Endpoint restarted_tx;
+  const cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
+  ReceiveAll(rx, Bytes(restarted_tx.Encode(hello)));
+  ReceiveAll(rx, Bytes(restarted_tx.Encode(beat)));
+  EXPECT_EQ(rx.counters().sequence_stale, 0u);
+  EXPECT_EQ(rx.counters().sequence_lost, 0u);
+}
+
 TEST(Endpoint, RestartSessionForgetsThePeersSequence) {
   Endpoint tx;
   Endpoint rx;

@@ -47,7 +47,7 @@ class Firmware {
   void OnParamGet(const cyclops_link_ParamGet& request);
   void ControlTick(std::uint64_t now_us);
   void SendTelemetry(std::uint64_t now_us);
-  void SendHello(std::uint64_t now_us);
+  void SendHello(std::uint64_t now_us, std::uint32_t session_id);
   void SendParamValue(std::uint32_t request_id, cyclops_link_ParamId id,
                       cyclops_link_ParamStatus status);
   void ContinueParamDump();

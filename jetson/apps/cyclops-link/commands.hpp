@@ -1,0 +1,57 @@
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "cyclops/comms/opencr_link.hpp"
+#include "cyclops/drivers/serial_port.hpp"
+
+namespace cyclops::tools {
+
+// Exit codes: 0 done, 1 the port cannot be opened, 2 no compatible firmware, 3 a request failed.
+inline constexpr int kExitPort = 1;
+inline constexpr int kExitFirmware = 2;
+inline constexpr int kExitRequest = 3;
+
+struct ConnectOptions {
+  std::string port;
+  int baud_rate = 921600;
+  std::chrono::milliseconds connect_timeout{3000};
+  std::optional<std::uint32_t> truck_id;
+};
+
+// An open port with a handshaken link, for one command of the tool.
+class Session {
+ public:
+  // Opens the port and waits for a compatible firmware. On failure prints one line naming the
+  // port (or the firmware) and the cause, and returns the exit code in `exit_code`.
+  static std::unique_ptr<Session> Connect(const ConnectOptions& options, int& exit_code);
+
+  comms::OpencrLink& link() { return link_; }
+  // Polls the link for `duration`, printing firmware log lines as they arrive.
+  void Run(std::chrono::milliseconds duration);
+  void PrintLogs();
+
+ private:
+  Session(std::unique_ptr<drivers::SerialPort> port, const ConnectOptions& options);
+
+  SteadyClock clock_;
+  std::unique_ptr<drivers::SerialPort> port_;
+  comms::OpencrLink link_;
+};
+
+int ShowInfo(Session& session);
+int Monitor(Session& session, double duration_s, double rate_hz);
+int Drive(Session& session, float speed_mps, float steering_rad, double duration_s,
+          double rate_hz);
+int EmergencyStop(Session& session, bool clear);
+int ListParams(Session& session);
+int GetParam(Session& session, const std::string& name);
+int SetParam(Session& session, const std::string& name, float value);
+
+// Set by SIGINT; long-running commands end gracefully when it is.
+bool StopRequested();
+void InstallStopHandler();
+
+}  // namespace cyclops::tools

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <chrono>
+
+namespace cyclops {
+
+using Duration = std::chrono::nanoseconds;
+using TimePoint = std::chrono::time_point<std::chrono::steady_clock, Duration>;
+
+// Monotonic time. The truck program uses the steady clock; the simulator and tests step their
+// own, so that runs are deterministic.
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual TimePoint Now() const = 0;
+};
+
+class SteadyClock final : public Clock {
+ public:
+  TimePoint Now() const override {
+    return std::chrono::time_point_cast<Duration>(std::chrono::steady_clock::now());
+  }
+};
+
+// A clock that moves only when told to.
+class ManualClock final : public Clock {
+ public:
+  TimePoint Now() const override { return now_; }
+  void Advance(Duration d) { now_ += d; }
+  void Set(TimePoint t) { now_ = t; }
+
+ private:
+  TimePoint now_{std::chrono::seconds(1)};
+};
+
+}  // namespace cyclops

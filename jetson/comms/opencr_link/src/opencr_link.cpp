@@ -1,0 +1,346 @@
+#include "cyclops/comms/opencr_link.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+namespace cyclops::comms {
+namespace {
+
+std::string Hex32(std::uint32_t v) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08x", v);
+  return text;
+}
+
+}  // namespace
+
+const char* ToString(LinkState state) {
+  switch (state) {
+    case LinkState::kConnecting:
+      return "connecting";
+    case LinkState::kConnected:
+      return "connected";
+    case LinkState::kRejected:
+      return "rejected";
+    case LinkState::kLost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+void RoundTrip::Add(Duration d) {
+  ++samples;
+  last = d;
+  min = std::min(min, d);
+  max = std::max(max, d);
+  total += d;
+}
+
+OpencrLink::OpencrLink(ByteStream& stream, const Clock& clock, OpencrLinkConfig config)
+    : stream_(stream), clock_(clock), config_(config) {}
+
+void OpencrLink::Poll(std::chrono::milliseconds wait) {
+  Receive(wait, clock_.Now());
+  const TimePoint now = clock_.Now();
+  if (state_ == LinkState::kConnected) {
+    const TimePoint last = telemetry_ ? telemetry_->received : connected_at_;
+    if (now - last > config_.telemetry_timeout) {
+      ++statistics_.link_losses;
+      EnterState(LinkState::kLost, "no telemetry from the firmware for " +
+                                       std::to_string(config_.telemetry_timeout.count()) + " ms");
+    }
+  }
+  SendDue(now);
+}
+
+LinkStatistics OpencrLink::statistics() const {
+  LinkStatistics s = statistics_;
+  s.local = endpoint_.counters();
+  return s;
+}
+
+void OpencrLink::Receive(std::chrono::milliseconds wait, TimePoint now) {
+  std::array<std::uint8_t, 512> buffer{};
+  for (;;) {
+    const Result<std::size_t> n = stream_.Read(buffer, wait);
+    if (!n.ok()) {
+      ++statistics_.stream_errors;
+      if (state_ == LinkState::kConnecting || state_ == LinkState::kLost) {
+        status_message_ = n.status().message();
+      }
+      return;
+    }
+    if (*n == 0) {
+      return;
+    }
+    wait = std::chrono::milliseconds{0};  // drain what is there without waiting again
+    now = clock_.Now();
+    endpoint_.Receive(std::span(buffer.data(), *n),
+                      [&](const link::AnyMessage& message) { OnMessage(message, now); });
+  }
+}
+
+void OpencrLink::OnMessage(const link::AnyMessage& message, TimePoint now) {
+  switch (message.type) {
+    case link::MessageType::kHello:
+      OnFirmwareHello(message.hello, now);
+      return;
+    case link::MessageType::kTelemetry:
+      OnTelemetry(message.telemetry, now);
+      return;
+    case link::MessageType::kParamValue:
+      if (param_values_.size() == kMaxQueued) {
+        param_values_.pop_front();
+      }
+      param_values_.push_back(message.param_value);
+      return;
+    case link::MessageType::kLog:
+      if (logs_.size() == kMaxQueued) {
+        logs_.pop_front();
+        ++statistics_.logs_dropped;
+      }
+      logs_.push_back(message.log);
+      return;
+    case link::MessageType::kHeartbeat:
+      return;
+    case link::MessageType::kDriveCommand:
+    case link::MessageType::kParamSet:
+    case link::MessageType::kParamGet:
+      break;
+  }
+  endpoint_.CountUnexpectedType();
+}
+
+void OpencrLink::OnFirmwareHello(const cyclops_link_Hello& hello, TimePoint now) {
+  if (hello.role != cyclops_link_Role_ROLE_FIRMWARE) {
+    endpoint_.CountUnexpectedType();
+    return;
+  }
+  FirmwareInfo info;
+  info.protocol_version = hello.protocol_version;
+  info.schema_hash = hello.schema_hash;
+  info.build_id = hello.build_id;
+  info.truck_id = hello.truck_id;
+  info.reset_cause = hello.reset_cause;
+  info.uptime_ms = hello.uptime_ms;
+  firmware_ = info;
+
+  if (hello.protocol_version != link::kProtocolVersion || hello.schema_hash != link::kSchemaHash) {
+    EnterState(LinkState::kRejected,
+               "firmware " + info.build_id + " speaks protocol " +
+                   std::to_string(hello.protocol_version) + " schema " +
+                   Hex32(hello.schema_hash) + ", this build protocol " +
+                   std::to_string(link::kProtocolVersion) + " schema " +
+                   Hex32(link::kSchemaHash) + ": flash the OpenCR with a matching build");
+    return;
+  }
+  if (config_.expected_truck_id && hello.truck_id != *config_.expected_truck_id) {
+    EnterState(LinkState::kRejected, "firmware reports truck " + std::to_string(hello.truck_id) +
+                                         ", this Jetson is truck " +
+                                         std::to_string(*config_.expected_truck_id));
+    return;
+  }
+  if (hello.session_id == 0) {
+    // The firmware (re)booted and knows nothing of our session. Open a new one; the caller
+    // must arm again.
+    if (state_ == LinkState::kConnected) {
+      ++statistics_.firmware_restarts;
+    }
+    EnterState(LinkState::kConnecting,
+               std::string("firmware restarted (") +
+                   cyclops_link_ResetCause_name(hello.reset_cause) + ")");
+    MaybeSendHello(now);
+    return;
+  }
+  if (hello.session_id != session_id_ || state_ == LinkState::kConnected) {
+    return;  // the answer to an earlier Hello, or a repeat
+  }
+  connected_at_ = now;
+  telemetry_.reset();
+  EnterState(LinkState::kConnected, "");
+}
+
+void OpencrLink::OnTelemetry(const cyclops_link_Telemetry& telemetry, TimePoint now) {
+  if (state_ != LinkState::kConnected) {
+    return;  // not ours until the handshake completes
+  }
+  telemetry_ = TelemetrySample{telemetry, now};
+  if (arm_pending_ && telemetry.mode == cyclops_link_Mode_MODE_ARMED) {
+    arm_pending_ = false;
+  }
+  if (clear_estop_pending_ && telemetry.mode != cyclops_link_Mode_MODE_ESTOP) {
+    clear_estop_pending_ = false;
+  }
+  const std::uint32_t acked = telemetry.last_command_sequence;
+  if (acked != 0 && static_cast<std::int32_t>(acked - last_acknowledged_) > 0) {
+    last_acknowledged_ = acked;
+    ++statistics_.commands_acknowledged;
+    const Sent& sent = sent_[acked % kSentRing];
+    if (sent.sequence == acked && telemetry.last_command_age_us != 0xFFFFFFFFu) {
+      const Duration dwell = std::chrono::microseconds(telemetry.last_command_age_us);
+      const Duration total = now - sent.at;
+      statistics_.round_trip.Add(total > dwell ? total - dwell : Duration{});
+    }
+  }
+  if (on_telemetry_) {
+    on_telemetry_(*telemetry_);
+  }
+}
+
+void OpencrLink::SendDue(TimePoint now) {
+  if (state_ == LinkState::kConnecting || state_ == LinkState::kLost) {
+    MaybeSendHello(now);
+  }
+  if (state_ == LinkState::kConnected && now - last_command_sent_ >= config_.command_period) {
+    const bool must_send = estop_latched_ || clear_estop_pending_;
+    if (must_send || !setpoint_stale()) {
+      SendDriveCommand(now);
+    }
+  }
+  if (now - last_heartbeat_sent_ >= config_.heartbeat_period) {
+    last_heartbeat_sent_ = now;
+    cyclops_link_Heartbeat beat = cyclops_link_Heartbeat_init_zero;
+    beat.uptime_ms = static_cast<std::uint32_t>(
+        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count());
+    Transmit(endpoint_.Encode(beat));
+  }
+}
+
+void OpencrLink::MaybeSendHello(TimePoint now) {
+  // At most one per retry interval, however often the firmware announces itself.
+  if (!last_hello_sent_ || now - *last_hello_sent_ >= config_.hello_retry) {
+    SendHello(now);
+  }
+}
+
+void OpencrLink::SendHello(TimePoint now) {
+  cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
+  hello.protocol_version = link::kProtocolVersion;
+  hello.schema_hash = link::kSchemaHash;
+  hello.role = cyclops_link_Role_ROLE_HOST;
+  hello.truck_id = config_.expected_truck_id.value_or(0);
+  hello.uptime_ms = static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count());
+  // Unique within this link's life, and unlikely to repeat one of a previous process; never 0.
+  session_id_ = static_cast<std::uint32_t>(now.time_since_epoch().count()) ^
+                (++sessions_opened_ * 0x9E3779B9u);
+  session_id_ = session_id_ == 0 ? 1 : session_id_;
+  hello.session_id = session_id_;
+  // A new session at the firmware: numbering restarts on both sides.
+  endpoint_.RestartSession();
+  last_hello_sent_ = now;
+  Transmit(endpoint_.EncodeAfterDelimiter(hello));
+}
+
+void OpencrLink::SendDriveCommand(TimePoint now) {
+  cyclops_link_DriveCommand command = cyclops_link_DriveCommand_init_zero;
+  command.sequence = ++command_sequence_;
+  command.estop = estop_latched_;
+  command.clear_estop = clear_estop_pending_ && !estop_latched_;
+  if (!estop_latched_ && !setpoint_stale()) {
+    command.speed_ref_mps = setpoint_speed_mps_;
+    command.steering_rad = setpoint_steering_rad_;
+    command.arm = arm_pending_;
+  }
+  last_command_sent_ = now;
+  sent_[command.sequence % kSentRing] = Sent{command.sequence, now};
+  ++statistics_.commands_sent;
+  Transmit(endpoint_.Encode(command));
+}
+
+void OpencrLink::Transmit(std::span<const std::uint8_t> frame) {
+  const Status status = stream_.Write(frame);
+  if (!status.ok()) {
+    ++statistics_.stream_errors;
+    if (state_ != LinkState::kConnected) {
+      status_message_ = status.message();
+    }
+  }
+}
+
+void OpencrLink::EnterState(LinkState state, std::string message) {
+  state_ = state;
+  status_message_ = std::move(message);
+  if (state != LinkState::kConnected) {
+    arm_pending_ = false;
+  }
+}
+
+std::optional<cyclops_link_LinkCounters> OpencrLink::remote_counters() const {
+  if (!telemetry_ || !telemetry_->message.has_link) {
+    return std::nullopt;
+  }
+  return telemetry_->message.link;
+}
+
+void OpencrLink::SetDriveSetpoint(float speed_mps, float steering_rad) {
+  setpoint_speed_mps_ = speed_mps;
+  setpoint_steering_rad_ = steering_rad;
+  setpoint_time_ = clock_.Now();
+}
+
+void OpencrLink::ReleaseDrive() { setpoint_time_.reset(); }
+
+bool OpencrLink::setpoint_stale() const {
+  return !setpoint_time_ || clock_.Now() - *setpoint_time_ > config_.setpoint_timeout;
+}
+
+bool OpencrLink::Arm() {
+  if (state_ != LinkState::kConnected) {
+    return false;
+  }
+  arm_pending_ = true;
+  return true;
+}
+
+void OpencrLink::EmergencyStop() {
+  estop_latched_ = true;
+  clear_estop_pending_ = false;
+  if (state_ == LinkState::kConnected) {
+    SendDriveCommand(clock_.Now());
+  }
+}
+
+void OpencrLink::ClearEmergencyStop() {
+  estop_latched_ = false;
+  clear_estop_pending_ = true;
+}
+
+std::uint32_t OpencrLink::RequestParam(cyclops_link_ParamId id) {
+  cyclops_link_ParamGet get = cyclops_link_ParamGet_init_zero;
+  get.request_id = next_request_id_++;
+  get.id = id;
+  Transmit(endpoint_.Encode(get));
+  return get.request_id;
+}
+
+std::uint32_t OpencrLink::RequestAllParams() {
+  cyclops_link_ParamGet get = cyclops_link_ParamGet_init_zero;
+  get.request_id = next_request_id_++;
+  get.all = true;
+  Transmit(endpoint_.Encode(get));
+  return get.request_id;
+}
+
+std::uint32_t OpencrLink::SetParam(cyclops_link_ParamId id, float value) {
+  cyclops_link_ParamSet set = cyclops_link_ParamSet_init_zero;
+  set.request_id = next_request_id_++;
+  set.id = id;
+  set.value = value;
+  Transmit(endpoint_.Encode(set));
+  return set.request_id;
+}
+
+std::vector<cyclops_link_ParamValue> OpencrLink::TakeParamValues() {
+  std::vector<cyclops_link_ParamValue> out(param_values_.begin(), param_values_.end());
+  param_values_.clear();
+  return out;
+}
+
+std::vector<cyclops_link_Log> OpencrLink::TakeLogs() {
+  std::vector<cyclops_link_Log> out(logs_.begin(), logs_.end());
+  logs_.clear();
+  return out;
+}
+
+}  // namespace cyclops::comms
