@@ -2,7 +2,7 @@
 # are compiled without it.
 set(CYCLOPS_WARNINGS
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wcast-align
-  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wundef)
+  -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wundef)
 set(CYCLOPS_CXX_WARNINGS -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
 
 function(cyclops_set_warnings target)

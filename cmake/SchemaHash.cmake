@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # cmake -P script: writes OUTPUT, a header with the schema hash of a compiled descriptor set
 # (DESCRIPTOR) and its nanopb options (OPTIONS, comments and spacing ignored). Rewrites the header
 # only when the hash changes, so unchanged schemas trigger no rebuild.

@@ -21,3 +21,78 @@ cyclops_add_gtest(pty_link_test
 target_compile_definitions(pty_link_test PRIVATE
   CYCLOPS_OPENCR_HOST="$<TARGET_FILE:cyclops-opencr-host>")
 add_dependencies(pty_link_test cyclops-opencr-host)
+
+# Fuzz harnesses. With CYCLOPS_FUZZ (the fuzz preset, clang) they are libFuzzer binaries; in
+# other host builds a small main replays their inputs, so every test run replays the corpora
+# under that build's sanitizers.
+set(CYCLOPS_FUZZ_HARNESSES
+  frame_decoder differential nanopb_decode firmware_session jetson_session roundtrip)
+set(CYCLOPS_FUZZ_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+
+if(NOT CYCLOPS_FUZZ)
+  # FuzzedDataProvider.h ships with clang (libclang-common-14-dev); gcc gets a copy in the
+  # build tree, not the whole clang include directory, which would shadow gcc's own headers.
+  file(GLOB _fdp "/usr/lib/llvm-*/lib/clang/*/include/fuzzer/FuzzedDataProvider.h")
+  list(POP_BACK _fdp CYCLOPS_FUZZED_DATA_PROVIDER)
+  if(NOT CYCLOPS_FUZZED_DATA_PROVIDER)
+    message(FATAL_ERROR "fuzzer/FuzzedDataProvider.h not found: install clang (scripts/setup.sh)")
+  endif()
+  file(COPY "${CYCLOPS_FUZZED_DATA_PROVIDER}" DESTINATION "${CMAKE_CURRENT_BINARY_DIR}/fdp/fuzzer")
+endif()
+
+foreach(harness IN LISTS CYCLOPS_FUZZ_HARNESSES)
+  add_executable(fuzz_${harness} fuzz/fuzz_${harness}.cpp)
+  target_link_libraries(fuzz_${harness} PRIVATE cyclops_opencr_link cyclops_fw_core
+    cyclops_fw_fakes)
+  target_include_directories(fuzz_${harness} PRIVATE fuzz)
+  cyclops_set_warnings(fuzz_${harness})
+  if(CYCLOPS_FUZZ)
+    target_link_options(fuzz_${harness} PRIVATE -fsanitize=fuzzer)
+    set(replay_args -runs=0)
+  else()
+    target_sources(fuzz_${harness} PRIVATE fuzz/replay_main.cpp)
+    target_include_directories(fuzz_${harness} SYSTEM PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/fdp")
+    set(replay_args "")
+  endif()
+  add_test(NAME fuzz_replay_${harness}
+    COMMAND fuzz_${harness} ${replay_args} "${CYCLOPS_FUZZ_CORPUS}/${harness}")
+  set_tests_properties(fuzz_replay_${harness} PROPERTIES LABELS "fuzz;protocol")
+endforeach()
+
+add_executable(make_fuzz_seeds fuzz/make_seeds.cpp)
+target_link_libraries(make_fuzz_seeds PRIVATE cyclops_link)
+cyclops_set_warnings(make_fuzz_seeds)
+
+if(CYCLOPS_FUZZ)
+  # cmake --build --preset fuzz --target fuzz-smoke   (FUZZ_SECONDS=60 by default)
+  add_custom_target(fuzz-smoke
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh" "${CMAKE_CURRENT_BINARY_DIR}"
+            "${CYCLOPS_FUZZ_CORPUS}" ${CYCLOPS_FUZZ_HARNESSES}
+    USES_TERMINAL)
+  foreach(harness IN LISTS CYCLOPS_FUZZ_HARNESSES)
+    add_dependencies(fuzz-smoke fuzz_${harness})
+  endforeach()
+endif()
+
+if(CYCLOPS_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_link bench/bench_link.cpp)
+  target_link_libraries(bench_link PRIVATE cyclops_fw_core benchmark::benchmark)
+  target_include_directories(bench_link PRIVATE bench)
+  cyclops_set_warnings(bench_link)
+
+  add_executable(bench_fw_frame_cost bench/fw_frame_cost.cpp)
+  target_link_libraries(bench_fw_frame_cost PRIVATE cyclops_fw_core)
+  target_include_directories(bench_fw_frame_cost PRIVATE bench)
+  cyclops_set_warnings(bench_fw_frame_cost)
+  # An instruction count is deterministic, so the budget is a test, not a timing.
+  add_test(NAME fw_drive_command_frame_budget
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/fw_frame_cost.sh"
+            "$<TARGET_FILE:bench_fw_frame_cost>" 5000)
+  set_tests_properties(fw_drive_command_frame_budget PROPERTIES LABELS "bench;protocol")
+endif()
+
+add_test(NAME fuzz_seeds_current
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_seeds.sh" "$<TARGET_FILE:make_fuzz_seeds>"
+          "${CYCLOPS_FUZZ_CORPUS}")
+set_tests_properties(fuzz_seeds_current PROPERTIES LABELS "fuzz;protocol")

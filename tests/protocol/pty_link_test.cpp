@@ -109,7 +109,7 @@ TEST(PtyLink, HandshakesDrivesAndFailsSafeOverARealSerialStack) {
     return link.telemetry()->message.mode == cyclops_link_Mode_MODE_DISARMED;
   }));
   EXPECT_EQ(link.telemetry()->message.esc_pulse_us, 1500u);
-  EXPECT_TRUE(link.telemetry()->message.faults & cyclops_link_Fault_FAULT_DISARMED_BY_TIMEOUT);
+  EXPECT_TRUE(link.telemetry()->message.faults & cyclops_link_Fault_FAULT_WATCHDOG_TRIPPED);
 
   // The firmware dies: the Jetson declares the link lost.
   opencr.Kill();

@@ -23,11 +23,15 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 
-void OnSignal(int) { g_stop = 1; }
+void OnSignal(int) {
+  g_stop = 1;
+}
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{"The OpenCR firmware core as a Linux process, serving the link on a pty.",
                "cyclops-opencr-host"};
   std::string link_path;
@@ -54,20 +58,24 @@ int main(int argc, char** argv) {
   try {
     host::PtyChannel channel = host::PtyChannel::Open(link_path);
     const Params params = Params::ForTruck(truck_id);
-    const Params plant_map = Params::ForTruck(plant_truck < 0 ? truck_id : static_cast<unsigned>(plant_truck));
+    const Params plant_map =
+        Params::ForTruck(plant_truck < 0 ? truck_id : static_cast<unsigned>(plant_truck));
     host::Plant plant({plant_map.motor_a_mps_per_us2, plant_map.motor_b_mps_per_us,
                        plant_map.motor_c_mps, params.esc_neutral_us, plant_lag_s,
                        params.encoder_counts_per_rev, params.wheel_diameter_m});
     host::HostClock clock;
     host::ItimerWatchdog watchdog(500);
-    const hal::Board board{clock,   channel,  plant.esc(),
-                           plant.servo(), plant, watchdog,
+    const hal::Board board{clock,
+                           channel,
+                           plant.esc(),
+                           plant.servo(),
+                           plant,
+                           watchdog,
                            cyclops_link_ResetCause_RESET_CAUSE_POWER_ON};
     Firmware firmware(board, params, cyclops::kBuildId);
 
     std::printf("cyclops-opencr-host: truck %u serving the link on %s%s%s\n", truck_id,
-                channel.slave_path().c_str(), link_path.empty() ? "" : " as ",
-                link_path.c_str());
+                channel.slave_path().c_str(), link_path.empty() ? "" : " as ", link_path.c_str());
     std::fflush(stdout);
 
     const auto end_us = static_cast<std::uint64_t>(duration_s * 1e6);
@@ -78,7 +86,8 @@ int main(int argc, char** argv) {
       const std::uint64_t now = clock.NowUs();
       const std::uint64_t next = firmware.next_deadline_us();
       // Sleep until the next tick or the next byte, at most 1 ms so the plant stays fine-grained.
-      const int wait_ms = next > now ? static_cast<int>(std::min<std::uint64_t>((next - now) / 1000, 1)) : 0;
+      const int wait_ms =
+          next > now ? static_cast<int>(std::min<std::uint64_t>((next - now) / 1000, 1)) : 0;
       pollfd fd{channel.master_fd(), POLLIN, 0};
       poll(&fd, 1, wait_ms);
     }
@@ -87,4 +96,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cyclops-opencr-host: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cyclops-opencr-host: unexpected error\n");
+  }
+  return 1;
 }

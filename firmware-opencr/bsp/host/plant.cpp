@@ -11,8 +11,7 @@ Plant::Plant(const Config& config)
                         config.counts_per_rev) {}
 
 float Plant::SteadySpeedMps(float pulse_us) const {
-  const float v = (config_.motor_a_mps_per_us2 * pulse_us + config_.motor_b_mps_per_us) *
-                      pulse_us +
+  const float v = (config_.motor_a_mps_per_us2 * pulse_us + config_.motor_b_mps_per_us) * pulse_us +
                   config_.motor_c_mps;
   return pulse_us <= config_.esc_neutral_us || v < 0.0f ? 0.0f : v;
 }
@@ -22,13 +21,13 @@ void Plant::Advance(std::uint64_t now_us) {
     return;
   }
   const double dt_s = static_cast<double>(now_us - now_us_) * 1e-6;
-  const double target = SteadySpeedMps(static_cast<float>(esc_.pulse_us));
-  const double start_speed = speed_mps_;
+  const auto target = static_cast<double>(SteadySpeedMps(static_cast<float>(esc_.pulse_us)));
+  const auto start_speed = static_cast<double>(speed_mps_);
   const double decay = std::exp(-dt_s / static_cast<double>(config_.lag_s));
   const double end_speed = target + (start_speed - target) * decay;
   // Distance is the exact integral of the lag response over the step.
-  const double distance = target * dt_s + (start_speed - target) *
-                                              static_cast<double>(config_.lag_s) * (1.0 - decay);
+  const double distance =
+      target * dt_s + (start_speed - target) * static_cast<double>(config_.lag_s) * (1.0 - decay);
   const double step_per_count = static_cast<double>(metres_per_count_);
   const auto before = static_cast<std::int64_t>(std::floor(distance_m_ / step_per_count));
   distance_m_ += distance;

@@ -242,8 +242,8 @@ std::uint32_t Firmware::Faults() const {
   if (mode == cyclops_link_Mode_MODE_FAILSAFE) {
     faults |= cyclops_link_Fault_FAULT_COMMAND_TIMEOUT;
   }
-  if (mode == cyclops_link_Mode_MODE_DISARMED && gate_.timed_out_since_arm()) {
-    faults |= cyclops_link_Fault_FAULT_DISARMED_BY_TIMEOUT;
+  if (gate_.timed_out_since_arm()) {
+    faults |= cyclops_link_Fault_FAULT_WATCHDOG_TRIPPED;
   }
   if (mode == cyclops_link_Mode_MODE_ESTOP) {
     faults |= cyclops_link_Fault_FAULT_ESTOP;

@@ -10,8 +10,8 @@ MotorMap::MotorMap(float a_mps_per_us2, float b_mps_per_us, float c_mps, float n
     : a_(a_mps_per_us2), b_(b_mps_per_us), c_(c_mps), neutral_us_(neutral_us), max_us_(max_us) {
   if (a_ < 0.0f) {
     // Worked in double once, at construction; b^2/4a cancels badly in single precision.
-    const double a = a_;
-    const double b = b_;
+    const double a = static_cast<double>(a_);
+    const double b = static_cast<double>(b_);
     vertex_us_ = static_cast<float>(-b / (2.0 * a));
     top_speed_mps_ = static_cast<float>(static_cast<double>(c_) - b * b / (4.0 * a));
   } else {

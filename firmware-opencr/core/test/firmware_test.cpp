@@ -139,7 +139,7 @@ TEST_F(FirmwareTest, GoesNeutralWithinTheTimeoutPlusOnePeriodWhenTheHostFallsSil
   EXPECT_EQ(fake_.esc.pulse_us, 1500);
   const auto telemetry = ReceivedOf(link::MessageType::kTelemetry);
   ASSERT_FALSE(telemetry.empty());
-  EXPECT_TRUE(telemetry.back().telemetry.faults & cyclops_link_Fault_FAULT_DISARMED_BY_TIMEOUT);
+  EXPECT_TRUE(telemetry.back().telemetry.faults & cyclops_link_Fault_FAULT_WATCHDOG_TRIPPED);
 }
 
 TEST_F(FirmwareTest, EstopGoesNeutralAtOnceAndLatches) {

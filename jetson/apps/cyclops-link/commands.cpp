@@ -13,10 +13,16 @@ using std::chrono::milliseconds;
 
 volatile std::sig_atomic_t g_stop = 0;
 
-void OnSigint(int) { g_stop = 1; }
+void OnSigint(int) {
+  g_stop = 1;
+}
 
-double Seconds(Duration d) { return std::chrono::duration<double>(d).count(); }
-double Millis(Duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+double Seconds(Duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+double Millis(Duration d) {
+  return std::chrono::duration<double, std::milli>(d).count();
+}
 
 std::string FaultText(std::uint32_t faults) {
   if (faults == 0) {
@@ -51,8 +57,7 @@ void PrintTelemetry(const comms::TelemetrySample& sample, TimePoint start) {
 
 void PrintParam(const cyclops_link_ParamValue& v) {
   std::printf("%-26s %12.6g   [%g .. %g]%s%s\n", comms::ParamName(v.id).c_str(),
-              static_cast<double>(v.value), static_cast<double>(v.min),
-              static_cast<double>(v.max),
+              static_cast<double>(v.value), static_cast<double>(v.min), static_cast<double>(v.max),
               v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? "" : "   ",
               v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK
                   ? ""
@@ -61,7 +66,8 @@ void PrintParam(const cyclops_link_ParamValue& v) {
 
 void PrintStatistics(const comms::LinkStatistics& s,
                      const std::optional<cyclops_link_LinkCounters>& remote) {
-  std::printf("link: %llu commands sent, %llu acknowledged", static_cast<unsigned long long>(s.commands_sent),
+  std::printf("link: %llu commands sent, %llu acknowledged",
+              static_cast<unsigned long long>(s.commands_sent),
               static_cast<unsigned long long>(s.commands_acknowledged));
   if (s.round_trip.samples > 0) {
     std::printf("; round trip min %.2f / mean %.2f / max %.2f ms", Millis(s.round_trip.min),
@@ -85,8 +91,12 @@ void PrintStatistics(const comms::LinkStatistics& s,
 
 }  // namespace
 
-bool StopRequested() { return g_stop != 0; }
-void InstallStopHandler() { std::signal(SIGINT, OnSigint); }
+bool StopRequested() {
+  return g_stop != 0;
+}
+void InstallStopHandler() {
+  std::signal(SIGINT, OnSigint);
+}
 
 Session::Session(std::unique_ptr<drivers::SerialPort> port, const ConnectOptions& options)
     : port_(std::move(port)),
@@ -138,7 +148,8 @@ void Session::Run(milliseconds duration) {
 void Session::PrintLogs() {
   for (const cyclops_link_Log& log : link_.TakeLogs()) {
     const char* level = cyclops_link_LogLevel_name(log.level);
-    std::printf("firmware [%s] %s\n", level != nullptr ? level + 10 : "?", log.text);  // "LOG_LEVEL_"
+    std::printf("firmware [%s] %s\n", level != nullptr ? level + 10 : "?",
+                log.text);  // "LOG_LEVEL_"
   }
 }
 
@@ -162,7 +173,8 @@ int Monitor(Session& session, double duration_s, double rate_hz) {
   comms::OpencrLink& link = session.link();
   SteadyClock clock;
   const TimePoint start = clock.Now();
-  const auto period = std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
   TimePoint next_print = start;
   link.set_telemetry_handler([&](const comms::TelemetrySample& sample) {
     if (sample.received >= next_print) {
@@ -183,12 +195,13 @@ int Monitor(Session& session, double duration_s, double rate_hz) {
   return 0;
 }
 
-int Drive(Session& session, float speed_mps, float steering_rad, double duration_s,
-          double rate_hz) {
+int Drive(Session& session, float speed_mps, float steering_rad, double duration_s, double rate_hz,
+          double silent_after_s) {
   comms::OpencrLink& link = session.link();
   SteadyClock clock;
   const TimePoint start = clock.Now();
-  const auto period = std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
   TimePoint next_print = start;
   link.set_telemetry_handler([&](const comms::TelemetrySample& sample) {
     if (sample.received >= next_print) {
@@ -197,18 +210,29 @@ int Drive(Session& session, float speed_mps, float steering_rad, double duration
     }
   });
   link.Arm();
-  std::printf("driving at %.2f m/s, steering %+.3f rad for %.1f s\n", static_cast<double>(speed_mps),
-              static_cast<double>(steering_rad), duration_s);
+  std::printf("driving at %.2f m/s, steering %+.3f rad for %.1f s\n",
+              static_cast<double>(speed_mps), static_cast<double>(steering_rad), duration_s);
+  bool silent = false;
   while (!StopRequested() && Seconds(clock.Now() - start) < duration_s &&
          link.state() == comms::LinkState::kConnected) {
-    link.SetDriveSetpoint(speed_mps, steering_rad);
+    if (!silent && silent_after_s > 0.0 && Seconds(clock.Now() - start) >= silent_after_s) {
+      silent = true;
+      link.ReleaseDrive();
+      std::printf("the Jetson stops sending commands (the firmware is on its own)\n");
+    }
+    if (!silent) {
+      link.SetDriveSetpoint(speed_mps, steering_rad);
+    }
     link.Poll(milliseconds(2));
     session.PrintLogs();
   }
   // A controlled stop: command zero until the wheel stops (at most 3 s), then let go.
   const TimePoint stop_start = clock.Now();
-  std::printf("stopping\n");
-  while (link.state() == comms::LinkState::kConnected && Seconds(clock.Now() - stop_start) < 3.0) {
+  if (!silent) {
+    std::printf("stopping\n");
+  }
+  while (!silent && link.state() == comms::LinkState::kConnected &&
+         Seconds(clock.Now() - stop_start) < 3.0) {
     link.SetDriveSetpoint(0.0f, 0.0f);
     link.Poll(milliseconds(2));
     session.PrintLogs();

@@ -43,8 +43,11 @@ class Session {
 
 int ShowInfo(Session& session);
 int Monitor(Session& session, double duration_s, double rate_hz);
-int Drive(Session& session, float speed_mps, float steering_rad, double duration_s,
-          double rate_hz);
+// Arms and drives for `duration_s`, then stops under control. With `silent_after_s` > 0 the
+// Jetson instead stops sending commands after that many seconds and keeps listening, so the
+// firmware's command watchdog can be watched taking over.
+int Drive(Session& session, float speed_mps, float steering_rad, double duration_s, double rate_hz,
+          double silent_after_s);
 int EmergencyStop(Session& session, bool clear);
 int ListParams(Session& session);
 int GetParam(Session& session, const std::string& name);

@@ -2,10 +2,14 @@
 // port, shows its Hello and live telemetry, drives it, e-stops it, and gets and sets parameters.
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
 
 #include "commands.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using cyclops::tools::ConnectOptions;
   CLI::App app{"Console for the Jetson <-> OpenCR firmware link.", "cyclops-link"};
   app.require_subcommand(1);
@@ -41,9 +45,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-0.6f, 0.6f));
   drive->add_option("--duration", drive_s, "Seconds")->check(CLI::PositiveNumber);
   drive->add_option("--rate", rate_hz, "Telemetry lines per second")->check(CLI::Range(0.1, 50.0));
+  double silent_after_s = 0.0;
+  drive
+      ->add_option("--go-silent-after", silent_after_s,
+                   "Stop sending commands after this many seconds and keep listening, to watch "
+                   "the firmware's command watchdog")
+      ->check(CLI::NonNegativeNumber);
 
   auto* estop = app.add_subcommand("estop", "Latch the firmware's e-stop");
-  auto* clear = app.add_subcommand("clear-estop", "Clear a latched e-stop (the truck stays disarmed)");
+  auto* clear =
+      app.add_subcommand("clear-estop", "Clear a latched e-stop (the truck stays disarmed)");
 
   auto* param = app.add_subcommand("param", "Firmware parameters");
   param->require_subcommand(1);
@@ -77,7 +88,7 @@ int main(int argc, char** argv) {
     return tools::Monitor(*session, duration_s, rate_hz);
   }
   if (drive->parsed()) {
-    return tools::Drive(*session, speed_mps, steering_rad, drive_s, rate_hz);
+    return tools::Drive(*session, speed_mps, steering_rad, drive_s, rate_hz, silent_after_s);
   }
   if (estop->parsed() || clear->parsed()) {
     return tools::EmergencyStop(*session, clear->parsed());
@@ -92,4 +103,17 @@ int main(int argc, char** argv) {
     return tools::SetParam(*session, name, value);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cyclops-link: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cyclops-link: unexpected error\n");
+  }
+  return 1;
 }

@@ -128,9 +128,8 @@ void OpencrLink::OnFirmwareHello(const cyclops_link_Hello& hello, TimePoint now)
   if (hello.protocol_version != link::kProtocolVersion || hello.schema_hash != link::kSchemaHash) {
     EnterState(LinkState::kRejected,
                "firmware " + info.build_id + " speaks protocol " +
-                   std::to_string(hello.protocol_version) + " schema " +
-                   Hex32(hello.schema_hash) + ", this build protocol " +
-                   std::to_string(link::kProtocolVersion) + " schema " +
+                   std::to_string(hello.protocol_version) + " schema " + Hex32(hello.schema_hash) +
+                   ", this build protocol " + std::to_string(link::kProtocolVersion) + " schema " +
                    Hex32(link::kSchemaHash) + ": flash the OpenCR with a matching build");
     return;
   }
@@ -146,9 +145,8 @@ void OpencrLink::OnFirmwareHello(const cyclops_link_Hello& hello, TimePoint now)
     if (state_ == LinkState::kConnected) {
       ++statistics_.firmware_restarts;
     }
-    EnterState(LinkState::kConnecting,
-               std::string("firmware restarted (") +
-                   cyclops_link_ResetCause_name(hello.reset_cause) + ")");
+    EnterState(LinkState::kConnecting, std::string("firmware restarted (") +
+                                           cyclops_link_ResetCause_name(hello.reset_cause) + ")");
     MaybeSendHello(now);
     return;
   }
@@ -279,7 +277,9 @@ void OpencrLink::SetDriveSetpoint(float speed_mps, float steering_rad) {
   setpoint_time_ = clock_.Now();
 }
 
-void OpencrLink::ReleaseDrive() { setpoint_time_.reset(); }
+void OpencrLink::ReleaseDrive() {
+  setpoint_time_.reset();
+}
 
 bool OpencrLink::setpoint_stale() const {
   return !setpoint_time_ || clock_.Now() - *setpoint_time_ > config_.setpoint_timeout;

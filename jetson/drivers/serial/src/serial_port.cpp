@@ -181,7 +181,7 @@ Result<std::size_t> SerialPort::Read(std::span<std::uint8_t> buffer,
   }
   const sp_return n = sp_nonblocking_read(port_, buffer.data(), buffer.size());
   if (n < 0) {
-    const Status status = SpStatus(path_, "read", n);
+    Status status = SpStatus(path_, "read", n);
     Disconnect(status.message());
     return status;
   }
@@ -201,14 +201,13 @@ Status SerialPort::Write(std::span<const std::uint8_t> bytes) {
   const auto timeout_ms = static_cast<unsigned>(options_.write_timeout.count());
   const sp_return n = sp_blocking_write(port_, bytes.data(), bytes.size(), timeout_ms);
   if (n < 0) {
-    const Status status = SpStatus(path_, "write", n);
+    Status status = SpStatus(path_, "write", n);
     Disconnect(status.message());
     return status;
   }
   if (static_cast<std::size_t>(n) != bytes.size()) {
-    return {StatusCode::kDeadlineExceeded,
-            path_ + ": write timed out after " + std::to_string(n) + " of " +
-                std::to_string(bytes.size()) + " bytes"};
+    return {StatusCode::kDeadlineExceeded, path_ + ": write timed out after " + std::to_string(n) +
+                                               " of " + std::to_string(bytes.size()) + " bytes"};
   }
   return Status::Ok();
 }

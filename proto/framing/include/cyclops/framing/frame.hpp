@@ -65,7 +65,7 @@ enum class FrameStatus : std::uint8_t {
 const char* ToString(FrameStatus status);
 
 struct ParsedFrame {
-  FrameStatus status;
+  FrameStatus status = FrameStatus::kOk;
   Frame frame;  // valid when status is kOk; payload points into the parsed buffer
 };
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
 #include "cyclops/framing/frame_decoder.hpp"
 #include "cyclops/framing/sequence.hpp"
@@ -26,6 +27,32 @@ struct AnyMessage {
     cyclops_link_Log log;
   };
 };
+
+// The member of `message` holding a `Message`, or nullptr if it holds another type.
+template <LinkMessage Message>
+const Message* As(const AnyMessage& message) {
+  if (message.type != MessageTraits<Message>::kType) {
+    return nullptr;
+  }
+  if constexpr (std::is_same_v<Message, cyclops_link_DriveCommand>) {
+    return &message.drive_command;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_Telemetry>) {
+    return &message.telemetry;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_Heartbeat>) {
+    return &message.heartbeat;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_Hello>) {
+    return &message.hello;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_ParamSet>) {
+    return &message.param_set;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_ParamGet>) {
+    return &message.param_get;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_ParamValue>) {
+    return &message.param_value;
+  } else {
+    static_assert(std::is_same_v<Message, cyclops_link_Log>);
+    return &message.log;
+  }
+}
 
 // The framing, decoding and accounting that both ends of the link share, with no I/O: bytes go in
 // through Receive, frames come out of Encode, and the caller moves them. No heap; the firmware

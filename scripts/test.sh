@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Every test: set up, then build and test each preset - host (debug, ASan + UBSan: unit,
+# protocol, fuzz-corpus replay), the OpenCR cross build (freestanding check and size), the fuzz
+# preset (libFuzzer corpus replay and a timed run of every harness), and release (benchmark
+# budgets, and the benchmark figures).
+#   FUZZ_SECONDS=60 (default) sets the timed fuzz run per harness; CYCLOPS_WERROR=ON is the CI
+#   default here, so warnings fail the build.
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$repo"
+export CYCLOPS_WERROR="${CYCLOPS_WERROR:-ON}"
+export FUZZ_SECONDS="${FUZZ_SECONDS:-60}"
+
+section() { printf '\n==== %s\n' "$*"; }
+
+bash scripts/setup.sh
+
+section "host: debug, ASan + UBSan"
+cmake --workflow --preset host
+
+section "lint: clang-format and clang-tidy"
+bash scripts/lint.sh build/host
+
+section "opencr: firmware cross build"
+cmake --workflow --preset opencr
+
+section "fuzz: libFuzzer corpus replay, then ${FUZZ_SECONDS} s per harness"
+cmake --workflow --preset fuzz
+cmake --build --preset fuzz --target fuzz-smoke
+
+section "release: benchmark budgets and figures"
+cmake --workflow --preset release
+build/release/tests/bench_link --benchmark_min_time=0.2

@@ -1,0 +1,110 @@
+#pragma once
+
+// The firmware core on the cheapest possible fake hardware, so that what a benchmark measures
+// is the core's own work: a channel that reads from a prepared frame and discards writes.
+
+#include <cstring>
+#include <vector>
+
+#include "cyclops/fw/firmware.hpp"
+#include "cyclops/link/endpoint.hpp"
+
+namespace cyclops::bench {
+
+class SpanChannel final : public fw::hal::ByteChannel {
+ public:
+  std::size_t Read(std::span<std::uint8_t> buffer) override {
+    const std::size_t n = std::min(buffer.size(), pending.size());
+    std::memcpy(buffer.data(), pending.data(), n);
+    pending = pending.subspan(n);
+    return n;
+  }
+  std::size_t WritableBytes() const override { return 1 << 16; }
+  void Write(std::span<const std::uint8_t>) override {}
+
+  std::span<const std::uint8_t> pending;
+};
+
+struct StillClock final : fw::hal::Clock {
+  std::uint64_t NowUs() const override { return 1'000'000; }
+};
+struct NullPulse final : fw::hal::PulseOutput {
+  void SetPulseUs(std::uint16_t) override {}
+};
+struct StillEncoder final : fw::hal::WheelEncoder {
+  fw::hal::EncoderReading Read() const override { return {}; }
+};
+struct NullWatchdog final : fw::hal::Watchdog {
+  void Kick() override {}
+};
+
+// An armed firmware, fed one fresh DriveCommand frame per call.
+class FirmwareOnSpans {
+ public:
+  static constexpr std::size_t kFrames = 4096;
+
+  FirmwareOnSpans()
+      : firmware_(fw::hal::Board{clock_, channel_, esc_, servo_, encoder_, watchdog_,
+                                 cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
+                  fw::Params::ForTruck(0), "bench") {
+    link::Endpoint host;
+    cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
+    hello.protocol_version = link::kProtocolVersion;
+    hello.schema_hash = link::kSchemaHash;
+    hello.role = cyclops_link_Role_ROLE_HOST;
+    hello.session_id = 1;
+    Feed(host.Encode(hello));
+    for (std::uint32_t i = 0; i < kFrames; ++i) {
+      cyclops_link_DriveCommand c = cyclops_link_DriveCommand_init_zero;
+      c.sequence = i + 1;
+      c.speed_ref_mps = 1.2f;
+      c.steering_rad = -0.0873f;
+      c.arm = i == 0;
+      const auto frame = host.Encode(c);
+      frames_.emplace_back(frame.begin(), frame.end());
+    }
+    FeedNextCommand();  // arms
+  }
+
+  void FeedNextCommand() {
+    if (next_ == frames_.size()) {
+      // Sequences must keep rising: start a new host session and go round again.
+      RestartSession();
+    }
+    Feed(frames_[next_++]);
+  }
+
+  const fw::Firmware& firmware() const { return firmware_; }
+
+ private:
+  void Feed(std::span<const std::uint8_t> bytes) {
+    channel_.pending = bytes;
+    firmware_.Poll();
+  }
+
+  void RestartSession() {
+    link::Endpoint host;
+    cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
+    hello.protocol_version = link::kProtocolVersion;
+    hello.schema_hash = link::kSchemaHash;
+    hello.role = cyclops_link_Role_ROLE_HOST;
+    hello.session_id = 2;
+    const auto frame = host.Encode(hello);
+    hello_.assign(frame.begin(), frame.end());
+    Feed(hello_);
+    next_ = 0;
+  }
+
+  StillClock clock_;
+  SpanChannel channel_;
+  NullPulse esc_;
+  NullPulse servo_;
+  StillEncoder encoder_;
+  NullWatchdog watchdog_;
+  fw::Firmware firmware_;
+  std::vector<std::vector<std::uint8_t>> frames_;
+  std::vector<std::uint8_t> hello_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace cyclops::bench
