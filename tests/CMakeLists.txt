@@ -96,3 +96,8 @@ add_test(NAME fuzz_seeds_current
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_seeds.sh" "$<TARGET_FILE:make_fuzz_seeds>"
           "${CYCLOPS_FUZZ_CORPUS}")
 set_tests_properties(fuzz_seeds_current PROPERTIES LABELS "fuzz;protocol")
+
+add_test(NAME cli_contracts
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_errors.sh" "$<TARGET_FILE:cyclops-link>"
+          "$<TARGET_FILE:cyclops-opencr-host>")
+set_tests_properties(cli_contracts PROPERTIES LABELS "unit")

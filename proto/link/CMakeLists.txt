@@ -5,7 +5,7 @@ cyclops_set_warnings(cyclops_link)
 
 if(BUILD_TESTING AND NOT CMAKE_CROSSCOMPILING)
   cyclops_add_gtest(link_codec_test
-    SOURCES test/codec_test.cpp test/endpoint_test.cpp
+    SOURCES test/codec_test.cpp test/endpoint_test.cpp test/property_test.cpp
     LIBS cyclops_link
     LABELS unit protocol)
 endif()

@@ -48,12 +48,7 @@ class FirmwareOnSpans {
                                  cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                   fw::Params::ForTruck(0), "bench") {
     link::Endpoint host;
-    cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-    hello.protocol_version = link::kProtocolVersion;
-    hello.schema_hash = link::kSchemaHash;
-    hello.role = cyclops_link_Role_ROLE_HOST;
-    hello.session_id = 1;
-    Feed(host.Encode(hello));
+    Feed(host.Encode(HostHello(1)));
     for (std::uint32_t i = 0; i < kFrames; ++i) {
       cyclops_link_DriveCommand c = cyclops_link_DriveCommand_init_zero;
       c.sequence = i + 1;
@@ -82,16 +77,18 @@ class FirmwareOnSpans {
     firmware_.Poll();
   }
 
-  void RestartSession() {
-    link::Endpoint host;
+  static cyclops_link_Hello HostHello(std::uint32_t session_id) {
     cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
     hello.protocol_version = link::kProtocolVersion;
     hello.schema_hash = link::kSchemaHash;
     hello.role = cyclops_link_Role_ROLE_HOST;
-    hello.session_id = 2;
-    const auto frame = host.Encode(hello);
-    hello_.assign(frame.begin(), frame.end());
-    Feed(hello_);
+    hello.session_id = session_id;
+    return hello;
+  }
+
+  void RestartSession() {
+    link::Endpoint host;
+    Feed(host.Encode(HostHello(++sessions_)));
     next_ = 0;
   }
 
@@ -103,8 +100,8 @@ class FirmwareOnSpans {
   NullWatchdog watchdog_;
   fw::Firmware firmware_;
   std::vector<std::vector<std::uint8_t>> frames_;
-  std::vector<std::uint8_t> hello_;
   std::size_t next_ = 0;
+  std::uint32_t sessions_ = 1;
 };
 
 }  // namespace cyclops::bench

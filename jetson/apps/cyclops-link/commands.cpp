@@ -2,7 +2,7 @@
 
 #include <csignal>
 #include <cstdio>
-#include <thread>
+#include <optional>
 
 #include "cyclops/comms/param_names.hpp"
 
@@ -112,17 +112,16 @@ std::unique_ptr<Session> Session::Connect(const ConnectOptions& options, int& ex
     return nullptr;
   }
   std::unique_ptr<Session> session(new Session(std::move(port).value(), options));
-  const TimePoint deadline = session->clock_.Now() + options.connect_timeout;
   comms::OpencrLink& link = session->link_;
-  while (link.state() != comms::LinkState::kConnected && session->clock_.Now() < deadline &&
-         !StopRequested()) {
-    link.Poll(milliseconds(5));
-    if (link.state() == comms::LinkState::kRejected) {
-      std::fprintf(stderr, "cyclops-link: %s: %s\n", options.port.c_str(),
-                   link.status_message().c_str());
-      exit_code = kExitFirmware;
-      return nullptr;
-    }
+  session->PollUntil(options.connect_timeout, [&] {
+    return link.state() == comms::LinkState::kConnected ||
+           link.state() == comms::LinkState::kRejected;
+  });
+  if (link.state() == comms::LinkState::kRejected) {
+    std::fprintf(stderr, "cyclops-link: %s: %s\n", options.port.c_str(),
+                 link.status_message().c_str());
+    exit_code = kExitFirmware;
+    return nullptr;
   }
   if (link.state() != comms::LinkState::kConnected) {
     const std::string why =
@@ -137,20 +136,25 @@ std::unique_ptr<Session> Session::Connect(const ConnectOptions& options, int& ex
   return session;
 }
 
-void Session::Run(milliseconds duration) {
-  const TimePoint end = clock_.Now() + duration;
-  do {
-    link_.Poll(milliseconds(1));
-    PrintLogs();
-  } while (clock_.Now() < end);
-}
-
 void Session::PrintLogs() {
   for (const cyclops_link_Log& log : link_.TakeLogs()) {
     const char* level = cyclops_link_LogLevel_name(log.level);
-    std::printf("firmware [%s] %s\n", level != nullptr ? level + 10 : "?",
-                log.text);  // "LOG_LEVEL_"
+    std::printf("firmware [%s] %s\n", level != nullptr ? level + 10 : "?",  // "LOG_LEVEL_"
+                log.text);
   }
+}
+
+void Session::PrintTelemetryAt(double rate_hz) {
+  const TimePoint start = clock_.Now();
+  const auto period =
+      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  link_.set_telemetry_handler(
+      [start, period, next = start](const comms::TelemetrySample& sample) mutable {
+        if (sample.received >= next) {
+          next += period;
+          PrintTelemetry(sample, start);
+        }
+      });
 }
 
 int ShowInfo(Session& session) {
@@ -169,53 +173,39 @@ int ShowInfo(Session& session) {
   return 0;
 }
 
+namespace {
+
+int LinkDown(const comms::OpencrLink& link) {
+  std::fprintf(stderr, "cyclops-link: link %s: %s\n", comms::ToString(link.state()),
+               link.status_message().c_str());
+  return kExitFirmware;
+}
+
+}  // namespace
+
 int Monitor(Session& session, double duration_s, double rate_hz) {
   comms::OpencrLink& link = session.link();
-  SteadyClock clock;
-  const TimePoint start = clock.Now();
-  const auto period =
-      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
-  TimePoint next_print = start;
-  link.set_telemetry_handler([&](const comms::TelemetrySample& sample) {
-    if (sample.received >= next_print) {
-      next_print += period;
-      PrintTelemetry(sample, start);
-    }
-  });
-  while (!StopRequested() && (duration_s <= 0.0 || Seconds(clock.Now() - start) < duration_s)) {
-    link.Poll(milliseconds(5));
-    session.PrintLogs();
-    if (link.state() != comms::LinkState::kConnected) {
-      std::fprintf(stderr, "cyclops-link: link %s: %s\n", comms::ToString(link.state()),
-                   link.status_message().c_str());
-      return kExitFirmware;
-    }
-  }
-  link.set_telemetry_handler(nullptr);
-  return 0;
+  session.PrintTelemetryAt(rate_hz);
+  const auto duration = duration_s > 0.0 ? milliseconds(static_cast<long long>(duration_s * 1e3))
+                                         : milliseconds::max() / 2;
+  session.PollUntil(duration, [&] { return link.state() != comms::LinkState::kConnected; });
+  session.StopPrintingTelemetry();
+  return link.state() == comms::LinkState::kConnected ? 0 : LinkDown(link);
 }
 
 int Drive(Session& session, float speed_mps, float steering_rad, double duration_s, double rate_hz,
           double silent_after_s) {
   comms::OpencrLink& link = session.link();
-  SteadyClock clock;
+  const Clock& clock = session.clock();
   const TimePoint start = clock.Now();
-  const auto period =
-      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / rate_hz));
-  TimePoint next_print = start;
-  link.set_telemetry_handler([&](const comms::TelemetrySample& sample) {
-    if (sample.received >= next_print) {
-      next_print += period;
-      PrintTelemetry(sample, start);
-    }
-  });
+  auto elapsed_s = [&] { return Seconds(clock.Now() - start); };
+  session.PrintTelemetryAt(rate_hz);
   link.Arm();
   std::printf("driving at %.2f m/s, steering %+.3f rad for %.1f s\n",
               static_cast<double>(speed_mps), static_cast<double>(steering_rad), duration_s);
   bool silent = false;
-  while (!StopRequested() && Seconds(clock.Now() - start) < duration_s &&
-         link.state() == comms::LinkState::kConnected) {
-    if (!silent && silent_after_s > 0.0 && Seconds(clock.Now() - start) >= silent_after_s) {
+  session.PollUntil(milliseconds(static_cast<long long>(duration_s * 1e3)), [&] {
+    if (!silent && silent_after_s > 0.0 && elapsed_s() >= silent_after_s) {
       silent = true;
       link.ReleaseDrive();
       std::printf("the Jetson stops sending commands (the firmware is on its own)\n");
@@ -223,35 +213,25 @@ int Drive(Session& session, float speed_mps, float steering_rad, double duration
     if (!silent) {
       link.SetDriveSetpoint(speed_mps, steering_rad);
     }
-    link.Poll(milliseconds(2));
-    session.PrintLogs();
-  }
-  // A controlled stop: command zero until the wheel stops (at most 3 s), then let go.
-  const TimePoint stop_start = clock.Now();
+    return link.state() != comms::LinkState::kConnected;
+  });
   if (!silent) {
+    // A controlled stop: command zero until the wheel stops (at most 3 s), then let go.
     std::printf("stopping\n");
-  }
-  while (!silent && link.state() == comms::LinkState::kConnected &&
-         Seconds(clock.Now() - stop_start) < 3.0) {
-    link.SetDriveSetpoint(0.0f, 0.0f);
-    link.Poll(milliseconds(2));
-    session.PrintLogs();
-    const auto& t = link.telemetry();
-    if (t && t->message.speed_mps < 0.02f && t->message.esc_pulse_us <= 1500 &&
-        Seconds(clock.Now() - stop_start) > 0.1) {
-      break;
-    }
+    const TimePoint stop_start = clock.Now();
+    session.PollUntil(milliseconds(3000), [&] {
+      link.SetDriveSetpoint(0.0f, 0.0f);
+      const auto& t = link.telemetry();
+      return link.state() != comms::LinkState::kConnected ||
+             (t && t->message.speed_mps < 0.02f && t->message.esc_pulse_us <= 1500 &&
+              clock.Now() - stop_start > milliseconds(100));
+    });
   }
   link.ReleaseDrive();
-  link.set_telemetry_handler(nullptr);
+  session.StopPrintingTelemetry();
   session.Run(milliseconds(50));
   PrintStatistics(link.statistics(), link.remote_counters());
-  if (link.state() != comms::LinkState::kConnected) {
-    std::fprintf(stderr, "cyclops-link: link %s: %s\n", comms::ToString(link.state()),
-                 link.status_message().c_str());
-    return kExitFirmware;
-  }
-  return 0;
+  return link.state() == comms::LinkState::kConnected ? 0 : LinkDown(link);
 }
 
 int EmergencyStop(Session& session, bool clear) {
@@ -262,21 +242,17 @@ int EmergencyStop(Session& session, bool clear) {
     link.EmergencyStop();
   }
   // Until the firmware's telemetry confirms, for at most a second.
-  SteadyClock clock;
-  const TimePoint end = clock.Now() + std::chrono::seconds(1);
-  while (clock.Now() < end) {
-    link.Poll(milliseconds(2));
-    session.PrintLogs();
+  auto confirmed = [&] {
     const auto& t = link.telemetry();
-    const bool estopped = t && t->message.mode == cyclops_link_Mode_MODE_ESTOP;
-    if (t && estopped != clear) {
-      std::printf("firmware mode %s\n", ModeText(t->message.mode));
-      return 0;
-    }
+    return t && (t->message.mode == cyclops_link_Mode_MODE_ESTOP) != clear;
+  };
+  if (!session.PollUntil(milliseconds(1000), confirmed)) {
+    std::fprintf(stderr, "cyclops-link: the firmware did not confirm the %s\n",
+                 clear ? "e-stop clear" : "e-stop");
+    return kExitRequest;
   }
-  std::fprintf(stderr, "cyclops-link: the firmware did not confirm the %s\n",
-               clear ? "e-stop clear" : "e-stop");
-  return kExitRequest;
+  std::printf("firmware mode %s\n", ModeText(link.telemetry()->message.mode));
+  return 0;
 }
 
 int ListParams(Session& session) {
@@ -284,17 +260,15 @@ int ListParams(Session& session) {
   const std::uint32_t request = link.RequestAllParams();
   const std::size_t expected = comms::AllParamIds().size();
   std::size_t got = 0;
-  SteadyClock clock;
-  const TimePoint end = clock.Now() + std::chrono::seconds(2);
-  while (got < expected && clock.Now() < end) {
-    link.Poll(milliseconds(5));
+  session.PollUntil(milliseconds(2000), [&] {
     for (const auto& v : link.TakeParamValues()) {
       if (v.request_id == request) {
         PrintParam(v);
         ++got;
       }
     }
-  }
+    return got == expected;
+  });
   if (got < expected) {
     std::fprintf(stderr, "cyclops-link: %zu of %zu parameters arrived\n", got, expected);
     return kExitRequest;
@@ -305,20 +279,21 @@ int ListParams(Session& session) {
 namespace {
 
 int AwaitParam(Session& session, std::uint32_t request) {
-  SteadyClock clock;
-  const TimePoint end = clock.Now() + std::chrono::seconds(1);
-  while (clock.Now() < end) {
-    session.link().Poll(milliseconds(5));
+  std::optional<cyclops_link_ParamValue> reply;
+  session.PollUntil(milliseconds(1000), [&] {
     for (const auto& v : session.link().TakeParamValues()) {
-      if (v.request_id != request) {
-        continue;
+      if (v.request_id == request) {
+        reply = v;
       }
-      PrintParam(v);
-      return v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
     }
+    return reply.has_value();
+  });
+  if (!reply) {
+    std::fprintf(stderr, "cyclops-link: no answer from the firmware\n");
+    return kExitRequest;
   }
-  std::fprintf(stderr, "cyclops-link: no answer from the firmware\n");
-  return kExitRequest;
+  PrintParam(*reply);
+  return reply->status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
 }
 
 std::optional<cyclops_link_ParamId> ParseName(const std::string& name) {

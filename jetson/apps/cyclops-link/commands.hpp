@@ -21,6 +21,10 @@ struct ConnectOptions {
   std::optional<std::uint32_t> truck_id;
 };
 
+// Set by SIGINT; long-running commands end gracefully when it is.
+bool StopRequested();
+void InstallStopHandler();
+
 // An open port with a handshaken link, for one command of the tool.
 class Session {
  public:
@@ -29,12 +33,33 @@ class Session {
   static std::unique_ptr<Session> Connect(const ConnectOptions& options, int& exit_code);
 
   comms::OpencrLink& link() { return link_; }
-  // Polls the link for `duration`, printing firmware log lines as they arrive.
-  void Run(std::chrono::milliseconds duration);
-  void PrintLogs();
+  const Clock& clock() const { return clock_; }
+
+  // Polls the link, printing firmware log lines as they arrive, until `done()` holds (true),
+  // `timeout` passes or Ctrl-C (false).
+  template <class Done>
+  bool PollUntil(std::chrono::milliseconds timeout, Done&& done) {
+    const TimePoint end = clock_.Now() + timeout;
+    while (clock_.Now() < end && !StopRequested()) {
+      link_.Poll(std::chrono::milliseconds(2));
+      PrintLogs();
+      if (done()) {
+        return true;
+      }
+    }
+    return false;
+  }
+  void Run(std::chrono::milliseconds duration) {
+    PollUntil(duration, [] { return false; });
+  }
+  // From now on, prints a telemetry line at most `rate_hz` times a second.
+  void PrintTelemetryAt(double rate_hz);
+  void StopPrintingTelemetry() { link_.set_telemetry_handler(nullptr); }
 
  private:
   Session(std::unique_ptr<drivers::SerialPort> port, const ConnectOptions& options);
+
+  void PrintLogs();
 
   SteadyClock clock_;
   std::unique_ptr<drivers::SerialPort> port_;
@@ -52,9 +77,5 @@ int EmergencyStop(Session& session, bool clear);
 int ListParams(Session& session);
 int GetParam(Session& session, const std::string& name);
 int SetParam(Session& session, const std::string& name, float value);
-
-// Set by SIGINT; long-running commands end gracefully when it is.
-bool StopRequested();
-void InstallStopHandler();
 
 }  // namespace cyclops::tools

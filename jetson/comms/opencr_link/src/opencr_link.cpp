@@ -162,6 +162,15 @@ void OpencrLink::OnTelemetry(const cyclops_link_Telemetry& telemetry, TimePoint 
   if (state_ != LinkState::kConnected) {
     return;  // not ours until the handshake completes
   }
+  if (telemetry_ && telemetry.mcu_time_us < telemetry_->message.mcu_time_us) {
+    // The firmware's clock went back: it restarted, and its boot Hello was lost. It holds no
+    // session, so open a new one.
+    ++statistics_.firmware_restarts;
+    EnterState(LinkState::kConnecting, "firmware restarted (its clock went back)");
+    telemetry_.reset();
+    MaybeSendHello(now);
+    return;
+  }
   telemetry_ = TelemetrySample{telemetry, now};
   if (arm_pending_ && telemetry.mode == cyclops_link_Mode_MODE_ARMED) {
     arm_pending_ = false;

@@ -208,6 +208,24 @@ TEST_F(LinkBench, ReconnectsAfterAFirmwareRestart) {
   EXPECT_FALSE(link_.arm_pending());
 }
 
+TEST_F(LinkBench, NoticesARestartWhoseHelloWasLost) {
+  Step(5);
+  link_.Arm();
+  Drive(100, 1.0f);
+  // Telemetry from a firmware whose clock started over, with no Hello before it.
+  link::Endpoint rebooted;
+  cyclops_link_Telemetry t = cyclops_link_Telemetry_init_zero;
+  t.mcu_time_us = 1000;
+  t.mode = cyclops_link_Mode_MODE_DISARMED;
+  stream_.Feed(rebooted.Encode(t));
+  link_.Poll();
+  EXPECT_EQ(link_.state(), LinkState::kConnecting);
+  EXPECT_EQ(link_.statistics().firmware_restarts, 1u);
+  Drive(300, 1.0f);
+  EXPECT_EQ(link_.state(), LinkState::kConnected);
+  EXPECT_FALSE(link_.arm_pending());
+}
+
 TEST_F(LinkBench, SetsAndListsParameters) {
   Step(5);
   const std::uint32_t set_id = link_.SetParam(cyclops_link_ParamId_PARAM_SPEED_KP, 0.9f);
