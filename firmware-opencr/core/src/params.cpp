@@ -22,7 +22,8 @@ constexpr std::array<MotorMap3, 3> kTableII = {{
     cyclops_link_ParamId_PARAM_##id, &Params::field, min, max, disarmed_only, integer \
   }
 
-constexpr std::array kSpecs = {
+// A plain array: GCC 12 places a deduced constexpr std::array in .data (RAM) rather than flash.
+constexpr ParamSpec kSpecs[] = {
     CYCLOPS_PARAM(SPEED_KF, speed_kf, 0.0f, 5.0f, false, false),
     CYCLOPS_PARAM(SPEED_KP, speed_kp, 0.0f, 10.0f, false, false),
     CYCLOPS_PARAM(SPEED_KI_PER_S, speed_ki_per_s, 0.0f, 50.0f, false, false),
@@ -52,13 +53,15 @@ constexpr std::array kSpecs = {
 
 #undef CYCLOPS_PARAM
 
+constexpr std::size_t kSpecCount = sizeof kSpecs / sizeof kSpecs[0];
+
 constexpr bool SpecsCoverEveryIdInOrder() {
-  for (std::size_t i = 0; i < kSpecs.size(); ++i) {
+  for (std::size_t i = 0; i < kSpecCount; ++i) {
     if (static_cast<std::size_t>(kSpecs[i].id) != i + 1) {
       return false;
     }
   }
-  return static_cast<std::size_t>(_cyclops_link_ParamId_MAX) == kSpecs.size();
+  return static_cast<std::size_t>(_cyclops_link_ParamId_MAX) == kSpecCount;
 }
 static_assert(SpecsCoverEveryIdInOrder(), "kSpecs must list every ParamId once, in id order");
 
@@ -80,7 +83,7 @@ std::span<const ParamSpec> ParamSpecs() {
 
 const ParamSpec* FindParamSpec(cyclops_link_ParamId id) {
   const auto index = static_cast<std::size_t>(id);
-  if (index == 0 || index > kSpecs.size()) {
+  if (index == 0 || index > kSpecCount) {
     return nullptr;
   }
   return &kSpecs[index - 1];
