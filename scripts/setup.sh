@@ -16,6 +16,8 @@ packages=(
   clang libclang-rt-14-dev clang-format clang-tidy
   # OpenCR cross toolchain (Cortex-M7, newlib-nano)
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  # firmware in the loop (mps2-an500, Cortex-M7) and flashing the OpenCR over its ROM bootloader
+  qemu-system-arm dfu-util
   # firmware link: nanopb generator and headers, protoc for the schema hash
   nanopb libnanopb-dev protobuf-compiler python3-protobuf
   # Jetson side: serial ports, command line

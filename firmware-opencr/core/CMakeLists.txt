@@ -8,6 +8,7 @@ add_library(cyclops_fw_core STATIC
   src/encoder_speed.cpp
   src/firmware.cpp
   src/motor_map.cpp
+  src/param_image.cpp
   src/params.cpp
   src/speed_controller.cpp
   src/steering_map.cpp)
@@ -26,6 +27,7 @@ if(BUILD_TESTING AND NOT CMAKE_CROSSCOMPILING)
       test/encoder_speed_test.cpp
       test/firmware_test.cpp
       test/motor_map_test.cpp
+      test/param_image_test.cpp
       test/params_test.cpp
       test/speed_controller_test.cpp
       test/steering_map_test.cpp

@@ -37,6 +37,13 @@ struct StillEncoder final : fw::hal::WheelEncoder {
 struct NullWatchdog final : fw::hal::Watchdog {
   void Kick() override {}
 };
+struct ErasedParamStore final : fw::hal::ParamStore {
+  bool Read(std::span<std::uint8_t> out) override {
+    std::memset(out.data(), 0xFF, out.size());
+    return true;
+  }
+  bool Write(std::span<const std::uint8_t>) override { return true; }
+};
 
 // An armed firmware, fed one fresh DriveCommand frame per call.
 class FirmwareOnSpans {
@@ -44,7 +51,7 @@ class FirmwareOnSpans {
   static constexpr std::size_t kFrames = 4096;
 
   FirmwareOnSpans()
-      : firmware_(fw::hal::Board{clock_, channel_, esc_, servo_, encoder_, watchdog_,
+      : firmware_(fw::hal::Board{clock_, channel_, esc_, servo_, encoder_, watchdog_, store_,
                                  cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                   fw::Params::ForTruck(0), "bench") {
     link::Endpoint host;
@@ -98,6 +105,7 @@ class FirmwareOnSpans {
   NullPulse servo_;
   StillEncoder encoder_;
   NullWatchdog watchdog_;
+  ErasedParamStore store_;
   fw::Firmware firmware_;
   std::vector<std::vector<std::uint8_t>> frames_;
   std::size_t next_ = 0;

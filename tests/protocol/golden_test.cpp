@@ -319,6 +319,25 @@ TEST(Golden, ParamSetAndGetAll) {
   EXPECT_FLOAT_EQ(fw.firmware.params().speed_ki_per_s, 1.5f);
 }
 
+TEST(Golden, ParamSave) {
+  cyclops_link_ParamSave save = cyclops_link_ParamSave_init_zero;
+  save.request_id = 12;
+  Sender s(21);
+  const auto frame = Golden("param_save", "ParamSave: request 12, the parameters in force",
+                            s.endpoint.Encode(save));
+  EXPECT_EQ(DecodeOne(frame).param_save.request_id, 12u);
+
+  FirmwareSide fw;
+  fw.OpenSession();
+  fw.Replies();
+  fw.Feed(frame);
+  const auto replies = fw.Replies();
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0].param_value.request_id, 12u);
+  EXPECT_EQ(replies[0].param_value.status, cyclops_link_ParamStatus_PARAM_STATUS_OK);
+  EXPECT_EQ(fw.fake.param_store.writes, 1u);
+}
+
 TEST(Golden, ParamValueAndLog) {
   cyclops_link_ParamValue v = cyclops_link_ParamValue_init_zero;
   v.request_id = 10;

@@ -14,6 +14,7 @@
 #include "cyclops/build_info.hpp"
 #include "cyclops/fw/firmware.hpp"
 #include "cyclops/fw/params.hpp"
+#include "file_param_store.hpp"
 #include "host_clock.hpp"
 #include "itimer_watchdog.hpp"
 #include "plant.hpp"
@@ -39,6 +40,7 @@ int Run(int argc, char** argv) {
   int plant_truck = -1;
   double duration_s = 0.0;
   float plant_lag_s = 0.25f;
+  std::string params_path;
   app.add_option("--link", link_path, "Symlink to create to the pty slave (e.g. /tmp/opencr0)");
   app.add_option("--truck-id", truck_id, "Truck id: selects the default motor map (0 LV, 1, 2)")
       ->check(CLI::Range(0u, 15u));
@@ -47,6 +49,8 @@ int Run(int argc, char** argv) {
       ->check(CLI::Range(0, 2));
   app.add_option("--plant-lag", plant_lag_s, "Plant speed lag time constant, s")
       ->check(CLI::Range(0.01f, 5.0f));
+  app.add_option("--params", params_path,
+                 "File standing in for the parameter flash sector (default: memory only)");
   app.add_option("--duration", duration_s, "Exit after this many seconds (0: run until killed)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
@@ -65,13 +69,10 @@ int Run(int argc, char** argv) {
                        params.encoder_counts_per_rev, params.wheel_diameter_m});
     host::HostClock clock;
     host::ItimerWatchdog watchdog(500);
-    const hal::Board board{clock,
-                           channel,
-                           plant.esc(),
-                           plant.servo(),
-                           plant,
-                           watchdog,
-                           cyclops_link_ResetCause_RESET_CAUSE_POWER_ON};
+    host::FileParamStore store(params_path);
+    const hal::Board board{
+        clock, channel,  plant.esc(), plant.servo(),
+        plant, watchdog, store,       cyclops_link_ResetCause_RESET_CAUSE_POWER_ON};
     Firmware firmware(board, params, cyclops::kBuildId);
 
     std::printf("cyclops-opencr-host: truck %u serving the link on %s%s%s\n", truck_id,

@@ -39,20 +39,28 @@ void Append(char* out, std::size_t size, const char* text) {
   out[used] = '\0';
 }
 
+Params LoadStored(hal::ParamStore& store, const Params& defaults, ParamLoad& load) {
+  std::array<std::uint8_t, kParamImageMaxSize> image{};
+  Params params = defaults;
+  load = store.Read(image) ? LoadParams(image, params) : ParamLoad::kCorrupt;
+  return params;
+}
+
 }  // namespace
 
-Firmware::Firmware(const hal::Board& board, const Params& params, const char* build_id)
+Firmware::Firmware(const hal::Board& board, const Params& defaults, const char* build_id)
     : board_(board),
-      params_(params),
+      defaults_(defaults),
+      params_(LoadStored(board.param_store, defaults, param_load_)),
       build_id_(build_id),
-      gate_(GateConfig(params)),
-      speed_loop_(Gains(params)),
-      motor_map_(MakeMotorMap(params)),
-      steering_(params.servo_center_us, params.servo_scale_us_per_rad, params.servo_min_us,
-                params.servo_max_us, params.servo_slew_rad_per_s),
-      encoder_speed_(params.encoder_counts_per_rev, params.wheel_diameter_m, params.speed_filter_hz,
-                     params.zero_speed_timeout_ms * 1e-3f),
-      esc_pulse_us_(static_cast<std::uint16_t>(params.esc_neutral_us)) {
+      gate_(GateConfig(params_)),
+      speed_loop_(Gains(params_)),
+      motor_map_(MakeMotorMap(params_)),
+      steering_(params_.servo_center_us, params_.servo_scale_us_per_rad, params_.servo_min_us,
+                params_.servo_max_us, params_.servo_slew_rad_per_s),
+      encoder_speed_(params_.encoder_counts_per_rev, params_.wheel_diameter_m,
+                     params_.speed_filter_hz, params_.zero_speed_timeout_ms * 1e-3f),
+      esc_pulse_us_(static_cast<std::uint16_t>(params_.esc_neutral_us)) {
   ApplyParams();
   board_.esc.SetPulseUs(esc_pulse_us_);
   board_.servo.SetPulseUs(steering_.pulse_us());
@@ -60,6 +68,8 @@ Firmware::Firmware(const hal::Board& board, const Params& params, const char* bu
   next_tick_us_ = now + period_us_;
   next_telemetry_us_ = now + telemetry_period_us_;
   next_heartbeat_us_ = now + kHeartbeatPeriodUs;
+  last_telemetry_us_ = now;
+  mode_since_us_ = now;
 }
 
 void Firmware::ApplyParams() {
@@ -90,19 +100,25 @@ void Firmware::Poll() {
   if (hello_pending_) {
     SendHello(now, 0);
   }
+  bool ticked = false;
+  bool tick_on_time = false;
   if (now >= next_tick_us_) {
     // A whole period late means a tick was missed: count it and re-phase rather than burst.
-    if (now >= next_tick_us_ + period_us_) {
+    tick_on_time = now < next_tick_us_ + period_us_;
+    if (tick_on_time) {
+      next_tick_us_ += period_us_;
+    } else {
       ++loop_overruns_;
       next_tick_us_ = now + period_us_;
-    } else {
-      next_tick_us_ += period_us_;
     }
     ControlTick(now);
+    ticked = true;
   }
+  const bool telemetry_on_time = now - last_telemetry_us_ <= 2 * telemetry_period_us_;
   if (now >= next_telemetry_us_) {
     next_telemetry_us_ = now + telemetry_period_us_;
     SendTelemetry(now);
+    last_telemetry_us_ = now;
   }
   if (now >= next_heartbeat_us_) {
     next_heartbeat_us_ = now + kHeartbeatPeriodUs;
@@ -112,6 +128,15 @@ void Firmware::Poll() {
     Send(beat);
   }
   ContinueParamDump();
+  // The hardware watchdog is fed once per control tick, and only when every periodic task ran
+  // on schedule: a loop that keeps overrunning ends in a reset even though it still runs.
+  if (ticked) {
+    if (tick_on_time && telemetry_on_time) {
+      board_.watchdog.Kick();
+    } else {
+      ++kicks_withheld_;
+    }
+  }
 }
 
 std::uint64_t Firmware::next_deadline_us() const {
@@ -134,6 +159,9 @@ void Firmware::OnMessage(const link::AnyMessage& message, std::uint64_t now_us) 
     case link::MessageType::kParamGet:
       OnParamGet(message.param_get);
       return;
+    case link::MessageType::kParamSave:
+      OnParamSave(message.param_save);
+      return;
     case link::MessageType::kHeartbeat:
       return;  // the host is alive; only DriveCommands feed the command watchdog
     case link::MessageType::kTelemetry:
@@ -155,15 +183,21 @@ void Firmware::OnHostHello(const cyclops_link_Hello& hello, std::uint64_t now_us
   if (!session_open_) {
     static constexpr const char* kParts[] = {"host Hello refused: protocol or schema mismatch"};
     SendLog(cyclops_link_LogLevel_LOG_LEVEL_ERROR, now_us, kParts, 1);
+  } else if (param_load_ != ParamLoad::kLoaded) {
+    // Tell every new host where the parameters came from, as the boot log may have been lost.
+    const char* parts[] = {"parameter store ", ToString(param_load_), ": build defaults in use"};
+    SendLog(param_load_ == ParamLoad::kEmpty ? cyclops_link_LogLevel_LOG_LEVEL_INFO
+                                             : cyclops_link_LogLevel_LOG_LEVEL_WARNING,
+            now_us, parts, 3);
   }
-  LogModeChange(logged_mode_, now_us);
+  OnModeChange(now_us);
 }
 
 void Firmware::OnDriveCommand(const cyclops_link_DriveCommand& command, std::uint64_t now_us) {
   if (!session_open_ || gate_.OnCommand(command, now_us) != CommandVerdict::kAccepted) {
     endpoint_.CountRejectedCommand();
   }
-  LogModeChange(logged_mode_, now_us);
+  OnModeChange(now_us);
 }
 
 void Firmware::OnParamSet(const cyclops_link_ParamSet& request) {
@@ -188,6 +222,25 @@ void Firmware::OnParamGet(const cyclops_link_ParamGet& request) {
                                               ? cyclops_link_ParamStatus_PARAM_STATUS_OK
                                               : cyclops_link_ParamStatus_PARAM_STATUS_UNKNOWN_ID;
   SendParamValue(request.request_id, request.id, status);
+}
+
+void Firmware::OnParamSave(const cyclops_link_ParamSave& request) {
+  cyclops_link_ParamStatus status = cyclops_link_ParamStatus_PARAM_STATUS_BUSY;
+  if (session_open_ && !gate_.outputs_live()) {
+    if (request.restore_defaults) {
+      params_ = defaults_;
+      ApplyParams();
+    }
+    std::array<std::uint8_t, kParamImageMaxSize> image{};
+    const std::size_t size = SerializeParams(params_, image);
+    param_store_failed_ = size == 0 || !board_.param_store.Write(std::span(image.data(), size));
+    status = param_store_failed_ ? cyclops_link_ParamStatus_PARAM_STATUS_STORE_FAILED
+                                 : cyclops_link_ParamStatus_PARAM_STATUS_OK;
+    if (!param_store_failed_) {
+      param_load_ = ParamLoad::kLoaded;
+    }
+  }
+  SendParamValue(request.request_id, cyclops_link_ParamId_PARAM_UNSPECIFIED, status);
 }
 
 void Firmware::ContinueParamDump() {
@@ -220,20 +273,26 @@ void Firmware::ControlTick(std::uint64_t now_us) {
   const float dt_s = static_cast<float>(period_us_) * 1e-6f;
   const float speed_mps = encoder_speed_.Update(board_.encoder.Read(), now_us, dt_s);
   gate_.Update(now_us, dt_s);
-  LogModeChange(logged_mode_, now_us);
+  OnModeChange(now_us);
 
   const float target_mps = gate_.speed_target_mps();
   if (gate_.outputs_live() && target_mps > 0.0f) {
     const SpeedLoopTerms& terms = speed_loop_.Step(target_mps, speed_mps, dt_s);
     esc_pulse_us_ = motor_map_.PulseUs(terms.command_mps);
   } else {
-    // Stopped, disarmed or e-stopped: neutral, and no integrator left over for the next start.
+    // Stopped, disarmed or e-stopped: no integrator left over for the next start.
     speed_loop_.Reset();
-    esc_pulse_us_ = motor_map_.PulseUs(0.0f);
+    esc_pulse_us_ = EscPulse(now_us);
   }
   board_.esc.SetPulseUs(esc_pulse_us_);
   board_.servo.SetPulseUs(steering_.Step(gate_.steering_target_rad(), dt_s));
-  board_.watchdog.Kick();
+}
+
+std::uint16_t Firmware::EscPulse(std::uint64_t now_us) {
+  const bool braking = gate_.mode() == cyclops_link_Mode_MODE_ESTOP &&
+                       params_.esc_brake_us > 0.0f &&
+                       now_us - mode_since_us_ < MsToUs(params_.estop_brake_ms);
+  return braking ? static_cast<std::uint16_t>(params_.esc_brake_us) : motor_map_.PulseUs(0.0f);
 }
 
 std::uint32_t Firmware::Faults() const {
@@ -253,6 +312,10 @@ std::uint32_t Firmware::Faults() const {
   }
   if (endpoint_.counters().tx_overflows != 0) {
     faults |= cyclops_link_Fault_FAULT_TX_OVERFLOW;
+  }
+  if (param_store_failed_ || param_load_ == ParamLoad::kCorrupt ||
+      param_load_ == ParamLoad::kInvalid) {
+    faults |= cyclops_link_Fault_FAULT_PARAM_STORE;
   }
   return faults;
 }
@@ -302,12 +365,14 @@ void Firmware::SendHello(std::uint64_t now_us, std::uint32_t session_id) {
   hello_pending_ = session_id == 0 && !sent && hello_pending_;
 }
 
-void Firmware::LogModeChange(cyclops_link_Mode from, std::uint64_t now_us) {
+void Firmware::OnModeChange(std::uint64_t now_us) {
   if (gate_.mode_changes() == seen_mode_changes_) {
     return;
   }
+  const cyclops_link_Mode from = logged_mode_;
   seen_mode_changes_ = gate_.mode_changes();
   logged_mode_ = gate_.mode();
+  mode_since_us_ = now_us;
   const char* parts[] = {"mode ", cyclops_link_Mode_name(from),
                          " -> ",  cyclops_link_Mode_name(gate_.mode()),
                          ": ",    ToString(gate_.mode_cause())};

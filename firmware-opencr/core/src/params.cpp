@@ -49,6 +49,8 @@ constexpr ParamSpec kSpecs[] = {
     CYCLOPS_PARAM(SPEED_FILTER_HZ, speed_filter_hz, 0.5f, 200.0f, false, false),
     CYCLOPS_PARAM(ZERO_SPEED_TIMEOUT_MS, zero_speed_timeout_ms, 10.0f, 2000.0f, false, true),
     CYCLOPS_PARAM(TRUCK_ID, truck_id, 0.0f, 15.0f, true, true),
+    CYCLOPS_PARAM(ESC_BRAKE_US, esc_brake_us, 0.0f, 2000.0f, true, true),
+    CYCLOPS_PARAM(ESTOP_BRAKE_MS, estop_brake_ms, 0.0f, 5000.0f, true, true),
 };
 
 #undef CYCLOPS_PARAM

@@ -195,6 +195,100 @@ TEST_F(FirmwareTest, SetsAndReportsParameters) {
   EXPECT_FLOAT_EQ(firmware_.params().speed_kp, 1.25f);
 }
 
+TEST_F(FirmwareTest, SavesParametersAndBootsWithThem) {
+  Hello();
+  cyclops_link_ParamSet set = cyclops_link_ParamSet_init_zero;
+  set.id = cyclops_link_ParamId_PARAM_SERVO_CENTER_US;
+  set.value = 1530.0f;
+  SendToFirmware(host_.Encode(set));
+  cyclops_link_ParamSave save = cyclops_link_ParamSave_init_zero;
+  save.request_id = 5;
+  SendToFirmware(host_.Encode(save));
+  Run(0);
+  const auto replies = ReceivedOf(link::MessageType::kParamValue);
+  ASSERT_EQ(replies.size(), 2u);
+  EXPECT_EQ(replies[1].param_value.request_id, 5u);
+  EXPECT_EQ(replies[1].param_value.status, cyclops_link_ParamStatus_PARAM_STATUS_OK);
+
+  // A reset: a new firmware on the same store starts with the saved centre.
+  testing::FakeBoard after_reset;
+  after_reset.param_store.bytes = fake_.param_store.bytes;
+  Firmware rebooted(after_reset.board(), Params::ForTruck(1), "test-build");
+  EXPECT_EQ(rebooted.param_load(), ParamLoad::kLoaded);
+  EXPECT_FLOAT_EQ(rebooted.params().servo_center_us, 1530.0f);
+  EXPECT_EQ(after_reset.servo.pulse_us, 1530);
+}
+
+TEST_F(FirmwareTest, RefusesToSaveWhileDriving) {
+  Hello();
+  Drive(1.0f, 0.0f, true);
+  cyclops_link_ParamSave save = cyclops_link_ParamSave_init_zero;
+  SendToFirmware(host_.Encode(save));
+  Run(15'000);
+  const auto replies = ReceivedOf(link::MessageType::kParamValue);
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0].param_value.status, cyclops_link_ParamStatus_PARAM_STATUS_BUSY);
+  EXPECT_EQ(fake_.param_store.writes, 0u);
+}
+
+TEST_F(FirmwareTest, ReportsAFailedStoreWrite) {
+  Hello();
+  fake_.param_store.fail_writes = true;
+  cyclops_link_ParamSave save = cyclops_link_ParamSave_init_zero;
+  SendToFirmware(host_.Encode(save));
+  Run(30'000);
+  const auto replies = ReceivedOf(link::MessageType::kParamValue);
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0].param_value.status, cyclops_link_ParamStatus_PARAM_STATUS_STORE_FAILED);
+  SendToFirmware(host_.Encode(cyclops_link_Heartbeat{}));
+  Run(30'000);
+  const auto telemetry = ReceivedOf(link::MessageType::kTelemetry);
+  ASSERT_FALSE(telemetry.empty());
+  EXPECT_TRUE(telemetry.back().telemetry.faults & cyclops_link_Fault_FAULT_PARAM_STORE);
+}
+
+TEST(FirmwareBoot, ACorruptStoreMeansDefaultsAndAFault) {
+  testing::FakeBoard fake;
+  fake.param_store.bytes.assign(64, 0x5A);
+  Firmware firmware(fake.board(), Params::ForTruck(0), "test");
+  EXPECT_EQ(firmware.param_load(), ParamLoad::kCorrupt);
+  EXPECT_FLOAT_EQ(firmware.params().speed_kp, 0.8f);
+}
+
+TEST_F(FirmwareTest, BrakesForTheConfiguredTimeOnAnEstop) {
+  Hello();
+  for (const auto& [id, value] : {std::pair{cyclops_link_ParamId_PARAM_ESC_BRAKE_US, 1300.0f},
+                                  std::pair{cyclops_link_ParamId_PARAM_ESTOP_BRAKE_MS, 200.0f}}) {
+    cyclops_link_ParamSet set = cyclops_link_ParamSet_init_zero;
+    set.id = id;
+    set.value = value;
+    SendToFirmware(host_.Encode(set));
+  }
+  Drive(1.0f, 0.0f, true);
+  Run(20'000);
+  Drive(1.0f, 0.0f, false, true);
+  Run(20'000);
+  EXPECT_EQ(firmware_.gate().mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_EQ(fake_.esc.pulse_us, 1300);
+  Run(200'000);
+  EXPECT_EQ(fake_.esc.pulse_us, 1500);
+}
+
+TEST_F(FirmwareTest, FeedsTheWatchdogOnlyFromTicksThatRanOnSchedule) {
+  Run(100'000);
+  const std::uint32_t kicks = fake_.watchdog.kicks;
+  EXPECT_GE(kicks, 9u);
+  EXPECT_LE(kicks, 11u);
+  EXPECT_EQ(firmware_.watchdog_kicks_withheld(), 0u);
+  // The loop stalls for five periods: the late tick runs but does not feed the watchdog.
+  fake_.clock.now_us += 50'000;
+  Run(0);
+  EXPECT_EQ(firmware_.watchdog_kicks_withheld(), 1u);
+  EXPECT_EQ(fake_.watchdog.kicks, kicks);
+  Run(20'000);
+  EXPECT_GT(fake_.watchdog.kicks, kicks);
+}
+
 TEST_F(FirmwareTest, DumpsEveryParameterEvenThroughASmallTransmitRing) {
   fake_.link.tx_capacity = 600;
   cyclops_link_ParamGet get = cyclops_link_ParamGet_init_zero;

@@ -292,7 +292,11 @@ int AwaitParam(Session& session, std::uint32_t request) {
     std::fprintf(stderr, "cyclops-link: no answer from the firmware\n");
     return kExitRequest;
   }
-  PrintParam(*reply);
+  if (reply->id == cyclops_link_ParamId_PARAM_UNSPECIFIED) {
+    std::printf("parameter store: %s\n", cyclops_link_ParamStatus_name(reply->status));
+  } else {
+    PrintParam(*reply);
+  }
   return reply->status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
 }
 
@@ -314,6 +318,10 @@ int GetParam(Session& session, const std::string& name) {
 int SetParam(Session& session, const std::string& name, float value) {
   const auto id = ParseName(name);
   return id ? AwaitParam(session, session.link().SetParam(*id, value)) : kExitRequest;
+}
+
+int SaveParams(Session& session, bool restore_defaults) {
+  return AwaitParam(session, session.link().SaveParams(restore_defaults));
 }
 
 }  // namespace cyclops::tools

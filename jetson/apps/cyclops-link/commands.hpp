@@ -77,5 +77,6 @@ int EmergencyStop(Session& session, bool clear);
 int ListParams(Session& session);
 int GetParam(Session& session, const std::string& name);
 int SetParam(Session& session, const std::string& name, float value);
+int SaveParams(Session& session, bool restore_defaults);
 
 }  // namespace cyclops::tools

@@ -66,6 +66,10 @@ int Run(int argc, char** argv) {
   auto* set = param->add_subcommand("set", "Set a parameter (acknowledged by the firmware)");
   set->add_option("name", name, "Parameter name")->required();
   set->add_option("value", value, "New value, in the unit of its name")->required();
+  bool restore_defaults = false;
+  auto* save = param->add_subcommand(
+      "save", "Write the parameters in force to the firmware's flash (only while disarmed)");
+  save->add_flag("--defaults", restore_defaults, "Restore the build's defaults first");
 
   CLI11_PARSE(app, argc, argv);
   options.connect_timeout =
@@ -101,6 +105,9 @@ int Run(int argc, char** argv) {
   }
   if (set->parsed()) {
     return tools::SetParam(*session, name, value);
+  }
+  if (save->parsed()) {
+    return tools::SaveParams(*session, restore_defaults);
   }
   return 0;
 }

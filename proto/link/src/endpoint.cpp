@@ -46,6 +46,9 @@ bool Endpoint::DecodeFrame() {
     case MessageType::kLog:
       ok = DecodePayload(frame.payload, message_.log);
       break;
+    case MessageType::kParamSave:
+      ok = DecodePayload(frame.payload, message_.param_save);
+      break;
   }
   if (!ok) {
     ++decode_errors_;

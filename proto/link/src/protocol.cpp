@@ -4,7 +4,7 @@ namespace cyclops::link {
 
 bool IsKnownMessageType(std::uint8_t type) {
   return type >= static_cast<std::uint8_t>(MessageType::kDriveCommand) &&
-         type <= static_cast<std::uint8_t>(MessageType::kLog);
+         type <= static_cast<std::uint8_t>(MessageType::kParamSave);
 }
 
 const char* ToString(MessageType type) {
@@ -25,6 +25,8 @@ const char* ToString(MessageType type) {
       return "ParamValue";
     case MessageType::kLog:
       return "Log";
+    case MessageType::kParamSave:
+      return "ParamSave";
   }
   return "unknown";
 }

@@ -83,8 +83,9 @@ TEST(Codec, MessageTypesAreTheDocumentedNumbers) {
   EXPECT_EQ(static_cast<int>(MessageTraits<cyclops_link_ParamGet>::kType), 6);
   EXPECT_EQ(static_cast<int>(MessageTraits<cyclops_link_ParamValue>::kType), 7);
   EXPECT_EQ(static_cast<int>(MessageTraits<cyclops_link_Log>::kType), 8);
+  EXPECT_EQ(static_cast<int>(MessageTraits<cyclops_link_ParamSave>::kType), 9);
   EXPECT_FALSE(IsKnownMessageType(0));
-  EXPECT_FALSE(IsKnownMessageType(9));
+  EXPECT_FALSE(IsKnownMessageType(10));
 }
 
 }  // namespace

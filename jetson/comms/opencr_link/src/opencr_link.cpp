@@ -106,6 +106,7 @@ void OpencrLink::OnMessage(const link::AnyMessage& message, TimePoint now) {
     case link::MessageType::kDriveCommand:
     case link::MessageType::kParamSet:
     case link::MessageType::kParamGet:
+    case link::MessageType::kParamSave:
       break;
   }
   endpoint_.CountUnexpectedType();
@@ -338,6 +339,14 @@ std::uint32_t OpencrLink::SetParam(cyclops_link_ParamId id, float value) {
   set.value = value;
   Transmit(endpoint_.Encode(set));
   return set.request_id;
+}
+
+std::uint32_t OpencrLink::SaveParams(bool restore_defaults) {
+  cyclops_link_ParamSave save = cyclops_link_ParamSave_init_zero;
+  save.request_id = next_request_id_++;
+  save.restore_defaults = restore_defaults;
+  Transmit(endpoint_.Encode(save));
+  return save.request_id;
 }
 
 std::vector<cyclops_link_ParamValue> OpencrLink::TakeParamValues() {

@@ -7,6 +7,7 @@
 #include "cyclops/fw/encoder_speed.hpp"
 #include "cyclops/fw/hal/board.hpp"
 #include "cyclops/fw/motor_map.hpp"
+#include "cyclops/fw/param_image.hpp"
 #include "cyclops/fw/params.hpp"
 #include "cyclops/fw/speed_controller.hpp"
 #include "cyclops/fw/steering_map.hpp"
@@ -21,7 +22,9 @@ class Firmware {
  public:
   static constexpr std::uint64_t kHeartbeatPeriodUs = 100'000;
 
-  Firmware(const hal::Board& board, const Params& params, const char* build_id);
+  // Starts from `defaults`, replaced by the parameters in the board's store if it holds a valid
+  // image (param_load() says which).
+  Firmware(const hal::Board& board, const Params& defaults, const char* build_id);
   Firmware(const Firmware&) = delete;
   Firmware& operator=(const Firmware&) = delete;
 
@@ -37,6 +40,8 @@ class Firmware {
   std::uint16_t servo_pulse_us() const { return steering_.pulse_us(); }
   float speed_mps() const { return encoder_speed_.speed_mps(); }
   std::uint32_t loop_overruns() const { return loop_overruns_; }
+  ParamLoad param_load() const { return param_load_; }
+  std::uint32_t watchdog_kicks_withheld() const { return kicks_withheld_; }
   cyclops_link_LinkCounters link_counters() const { return endpoint_.counters(); }
 
  private:
@@ -45,13 +50,15 @@ class Firmware {
   void OnDriveCommand(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
   void OnParamSet(const cyclops_link_ParamSet& request);
   void OnParamGet(const cyclops_link_ParamGet& request);
+  void OnParamSave(const cyclops_link_ParamSave& request);
   void ControlTick(std::uint64_t now_us);
   void SendTelemetry(std::uint64_t now_us);
   void SendHello(std::uint64_t now_us, std::uint32_t session_id);
   void SendParamValue(std::uint32_t request_id, cyclops_link_ParamId id,
                       cyclops_link_ParamStatus status);
   void ContinueParamDump();
-  void LogModeChange(cyclops_link_Mode from, std::uint64_t now_us);
+  void OnModeChange(std::uint64_t now_us);
+  std::uint16_t EscPulse(std::uint64_t now_us);
   void SendLog(cyclops_link_LogLevel level, std::uint64_t now_us, const char* const* parts,
                std::size_t count);
   void ApplyParams();
@@ -65,7 +72,11 @@ class Firmware {
   }
 
   hal::Board board_;
+  Params defaults_;
+  // Before params_: the constructor sets it while loading params_ from the store.
+  ParamLoad param_load_ = ParamLoad::kEmpty;
   Params params_;
+  bool param_store_failed_ = false;
   const char* build_id_;
   link::Endpoint endpoint_;
   CommandGate gate_;
@@ -85,6 +96,9 @@ class Firmware {
   std::uint32_t loop_overruns_ = 0;
   std::uint32_t seen_mode_changes_ = 0;
   cyclops_link_Mode logged_mode_ = cyclops_link_Mode_MODE_DISARMED;
+  std::uint64_t mode_since_us_ = 0;
+  std::uint64_t last_telemetry_us_ = 0;
+  std::uint32_t kicks_withheld_ = 0;
   std::uint16_t esc_pulse_us_ = 0;
   // A ParamGet(all) in progress: the next id to send, 0 when none.
   std::uint32_t param_dump_next_ = 0;

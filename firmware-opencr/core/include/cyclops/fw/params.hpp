@@ -41,6 +41,9 @@ struct Params {
   float speed_filter_hz = 10.0f;
   float zero_speed_timeout_ms = 250.0f;
   float truck_id = 0.0f;
+  // No brake by default: an e-stop leaves the ESC at neutral.
+  float esc_brake_us = 0.0f;
+  float estop_brake_ms = 0.0f;
 
   // The defaults for one truck: its Table II motor map. Trucks beyond 2 get truck 0's.
   static Params ForTruck(std::uint32_t truck_id);

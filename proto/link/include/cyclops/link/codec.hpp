@@ -30,6 +30,7 @@ static_assert(MessageTraits<cyclops_link_Heartbeat>::kMaxSize <= framing::kMaxPa
 static_assert(MessageTraits<cyclops_link_ParamSet>::kMaxSize <= framing::kMaxPayloadSize);
 static_assert(MessageTraits<cyclops_link_ParamGet>::kMaxSize <= framing::kMaxPayloadSize);
 static_assert(MessageTraits<cyclops_link_ParamValue>::kMaxSize <= framing::kMaxPayloadSize);
+static_assert(MessageTraits<cyclops_link_ParamSave>::kMaxSize <= framing::kMaxPayloadSize);
 
 // Encodes `message` as a payload. Returns its size (0 for an all-default proto3 message), or
 // nothing if it does not fit `out` (never for an `out` of kMaxPayloadSize bytes).

@@ -25,6 +25,7 @@ struct AnyMessage {
     cyclops_link_ParamGet param_get;
     cyclops_link_ParamValue param_value;
     cyclops_link_Log log;
+    cyclops_link_ParamSave param_save;
   };
 };
 
@@ -48,6 +49,8 @@ const Message* As(const AnyMessage& message) {
     return &message.param_get;
   } else if constexpr (std::is_same_v<Message, cyclops_link_ParamValue>) {
     return &message.param_value;
+  } else if constexpr (std::is_same_v<Message, cyclops_link_ParamSave>) {
+    return &message.param_save;
   } else {
     static_assert(std::is_same_v<Message, cyclops_link_Log>);
     return &message.log;

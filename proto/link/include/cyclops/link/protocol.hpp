@@ -20,6 +20,7 @@ enum class MessageType : std::uint8_t {
   kParamGet = 6,
   kParamValue = 7,
   kLog = 8,
+  kParamSave = 9,
 };
 
 bool IsKnownMessageType(std::uint8_t type);
@@ -43,6 +44,7 @@ CYCLOPS_LINK_MESSAGE(ParamSet, kParamSet);
 CYCLOPS_LINK_MESSAGE(ParamGet, kParamGet);
 CYCLOPS_LINK_MESSAGE(ParamValue, kParamValue);
 CYCLOPS_LINK_MESSAGE(Log, kLog);
+CYCLOPS_LINK_MESSAGE(ParamSave, kParamSave);
 
 #undef CYCLOPS_LINK_MESSAGE
 

@@ -123,6 +123,9 @@ class OpencrLink {
   std::uint32_t RequestParam(cyclops_link_ParamId id);
   std::uint32_t RequestAllParams();
   std::uint32_t SetParam(cyclops_link_ParamId id, float value);
+  // Writes the parameters in force to the firmware's flash (optionally defaults first); the
+  // reply is a ParamValue with id PARAM_UNSPECIFIED.
+  std::uint32_t SaveParams(bool restore_defaults);
   // ParamValue replies and firmware Log lines received since the last call.
   std::vector<cyclops_link_ParamValue> TakeParamValues();
   std::vector<cyclops_link_Log> TakeLogs();

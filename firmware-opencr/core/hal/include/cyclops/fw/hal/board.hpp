@@ -2,6 +2,7 @@
 
 #include "cyclops/fw/hal/byte_channel.hpp"
 #include "cyclops/fw/hal/clock.hpp"
+#include "cyclops/fw/hal/param_store.hpp"
 #include "cyclops/fw/hal/pulse_output.hpp"
 #include "cyclops/fw/hal/watchdog.hpp"
 #include "cyclops/fw/hal/wheel_encoder.hpp"
@@ -17,6 +18,7 @@ struct Board {
   PulseOutput& servo;
   WheelEncoder& encoder;
   Watchdog& watchdog;
+  ParamStore& param_store;
   cyclops_link_ResetCause reset_cause;
 };
 

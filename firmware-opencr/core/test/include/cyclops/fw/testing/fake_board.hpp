@@ -65,6 +65,28 @@ class FakeWatchdog final : public hal::Watchdog {
   std::uint32_t kicks = 0;
 };
 
+// Starts erased (reads as 0xFF); keeps what was written.
+class FakeParamStore final : public hal::ParamStore {
+ public:
+  bool Read(std::span<std::uint8_t> out) override {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      out[i] = i < bytes.size() ? bytes[i] : 0xFF;
+    }
+    return true;
+  }
+  bool Write(std::span<const std::uint8_t> image) override {
+    ++writes;
+    if (fail_writes) {
+      return false;
+    }
+    bytes.assign(image.begin(), image.end());
+    return true;
+  }
+  std::vector<std::uint8_t> bytes;
+  bool fail_writes = false;
+  std::uint32_t writes = 0;
+};
+
 struct FakeBoard {
   FakeClock clock;
   FakeChannel link;
@@ -72,10 +94,11 @@ struct FakeBoard {
   FakePulse servo;
   FakeEncoder encoder;
   FakeWatchdog watchdog;
+  FakeParamStore param_store;
 
   hal::Board board() {
-    return {
-        clock, link, esc, servo, encoder, watchdog, cyclops_link_ResetCause_RESET_CAUSE_POWER_ON};
+    return {clock,   link,     esc,         servo,
+            encoder, watchdog, param_store, cyclops_link_ResetCause_RESET_CAUSE_POWER_ON};
   }
 };
 
