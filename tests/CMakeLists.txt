@@ -81,15 +81,26 @@ if(CYCLOPS_BENCHMARKS)
   target_include_directories(bench_link PRIVATE bench)
   cyclops_set_warnings(bench_link)
 
-  add_executable(bench_fw_frame_cost bench/fw_frame_cost.cpp)
-  target_link_libraries(bench_fw_frame_cost PRIVATE cyclops_fw_core)
-  target_include_directories(bench_fw_frame_cost PRIVATE bench)
-  cyclops_set_warnings(bench_fw_frame_cost)
-  # An instruction count is deterministic, so the budget is a test, not a timing.
+  # Instruction counts are deterministic, so their budgets are tests, not timings.
+  foreach(cost IN ITEMS fw_frame_cost fw_tick_cost)
+    add_executable(bench_${cost} bench/${cost}.cpp)
+    target_link_libraries(bench_${cost} PRIVATE cyclops_fw_core)
+    target_include_directories(bench_${cost} PRIVATE bench)
+    cyclops_set_warnings(bench_${cost})
+  endforeach()
   add_test(NAME fw_drive_command_frame_budget
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/fw_frame_cost.sh"
-            "$<TARGET_FILE:bench_fw_frame_cost>" 5000)
-  set_tests_properties(fw_drive_command_frame_budget PROPERTIES LABELS "bench;protocol")
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/cost.sh" "$<TARGET_FILE:bench_fw_frame_cost>"
+            fw_drive_command_frame 1000 frame 5000)
+  # Per 10 ms: the control tick with command handling (budget 2,000 = 0.1 % of the 216 MHz
+  # core), and the same with 50 Hz telemetry, whose nanopb encoding costs more than all the rest.
+  add_test(NAME fw_tick_control_budget
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/cost.sh" "$<TARGET_FILE:bench_fw_tick_cost>"
+            fw_tick_control_and_commands_host 1000 tick 2000 commands)
+  add_test(NAME fw_tick_budget
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/cost.sh" "$<TARGET_FILE:bench_fw_tick_cost>"
+            fw_tick_with_telemetry_host 1000 tick 6000)
+  set_tests_properties(fw_drive_command_frame_budget fw_tick_control_budget fw_tick_budget
+    PROPERTIES LABELS "bench;protocol")
 endif()
 
 add_test(NAME fuzz_seeds_current

@@ -8,7 +8,7 @@
 
 #include "cyclops/fw/firmware.hpp"
 #include "cyclops/link/endpoint.hpp"
-#include "span_channel.hpp"
+#include "firmware_bench.hpp"
 
 namespace {
 
@@ -40,9 +40,6 @@ cyclops_link_Telemetry SampleTelemetry() {
   t.steering_rad = -0.0873f;
   t.last_command_sequence = 123456;
   t.last_command_age_us = 4321;
-  t.has_link = true;
-  t.link.frames_ok = 500000;
-  t.link.crc_errors = 12;
   return t;
 }
 

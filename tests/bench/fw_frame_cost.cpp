@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "span_channel.hpp"
+#include "firmware_bench.hpp"
 
 int main() {
   constexpr int kWarmup = 64;

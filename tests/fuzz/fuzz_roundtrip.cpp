@@ -105,10 +105,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.last_command_sequence = in.ConsumeIntegral<std::uint32_t>();
       m.last_command_age_us = in.ConsumeIntegral<std::uint32_t>();
       m.loop_overruns = in.ConsumeIntegral<std::uint32_t>();
-      m.has_link = in.ConsumeBool();
-      if (m.has_link) {
-        m.link = AnyCounters(in);
-      }
       RoundTrip(m, sequence);
       break;
     }
@@ -116,6 +112,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cyclops_link_Heartbeat m = cyclops_link_Heartbeat_init_zero;
       m.uptime_ms = in.ConsumeIntegral<std::uint32_t>();
       m.mode = AnyEnum<cyclops_link_Mode>(in);
+      m.has_link = in.ConsumeBool();
+      if (m.has_link) {
+        m.link = AnyCounters(in);
+      }
       RoundTrip(m, sequence);
       break;
     }

@@ -93,8 +93,6 @@ cyclops_link_Telemetry Telemetry(std::uint32_t ack) {
   t.speed_mps = 0.5f;
   t.last_command_sequence = ack;
   t.last_command_age_us = 1000;
-  t.has_link = true;
-  t.link.frames_ok = 10;
   return t;
 }
 

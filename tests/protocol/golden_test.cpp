@@ -221,12 +221,17 @@ TEST(Golden, Heartbeat) {
   cyclops_link_Heartbeat b = cyclops_link_Heartbeat_init_zero;
   b.uptime_ms = 4'000'000'000u;
   b.mode = cyclops_link_Mode_MODE_FAILSAFE;
+  b.has_link = true;
+  b.link.frames_ok = 1000;
+  b.link.crc_errors = 3;
+  b.link.sequence_lost = 2;
   Sender s(0x1234);
-  const auto frame =
-      Golden("heartbeat", "Heartbeat: uptime 4e9 ms, FAILSAFE", s.endpoint.Encode(b));
+  const auto frame = Golden("heartbeat", "Heartbeat, firmware: uptime 4e9 ms, FAILSAFE, counters",
+                            s.endpoint.Encode(b));
   const link::AnyMessage m = DecodeOne(frame);
   EXPECT_EQ(m.heartbeat.uptime_ms, 4'000'000'000u);
   EXPECT_EQ(m.heartbeat.mode, cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_EQ(m.heartbeat.link.crc_errors, 3u);
   // Both ends accept a heartbeat without complaint.
   FirmwareSide fw;
   fw.Feed(frame);
@@ -254,10 +259,6 @@ TEST(Golden, Telemetry) {
   t.last_command_sequence = 98;
   t.last_command_age_us = 4500;
   t.loop_overruns = 1;
-  t.has_link = true;
-  t.link.frames_ok = 1000;
-  t.link.crc_errors = 3;
-  t.link.sequence_lost = 2;
   Sender s(7);
   const auto frame =
       Golden("telemetry", "Telemetry: ARMED at 1.0 m/s, esc 1731 us, servo 1540 us, ack 98",
@@ -267,7 +268,6 @@ TEST(Golden, Telemetry) {
   EXPECT_EQ(m.telemetry.mcu_time_us, 12'345'678'901ull);
   EXPECT_EQ(m.telemetry.encoder_count, -42);
   EXPECT_FLOAT_EQ(m.telemetry.aw_term_mps, -0.001f);
-  EXPECT_EQ(m.telemetry.link.crc_errors, 3u);
   EXPECT_EQ(m.telemetry.esc_pulse_us, 1731u);
   // The Jetson link (once connected) keeps it as the latest sample.
   ManualClock clock;
@@ -287,7 +287,7 @@ TEST(Golden, Telemetry) {
   link.Poll();
   ASSERT_TRUE(link.telemetry().has_value());
   EXPECT_EQ(link.telemetry()->message.sequence, 99u);
-  EXPECT_EQ(link.remote_counters()->frames_ok, 1000u);
+  EXPECT_EQ(link.telemetry()->message.esc_pulse_us, 1731u);
 }
 
 TEST(Golden, ParamSetAndGetAll) {

@@ -85,18 +85,25 @@ void Firmware::ApplyParams() {
 }
 
 void Firmware::Poll() {
-  std::array<std::uint8_t, 64> rx{};
+  // Not zero-initialised: Read fills what it reports, and this runs on every wake-up.
+  std::array<std::uint8_t, 64> rx;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  bool received = false;
   for (;;) {
     const std::size_t n = board_.link.Read(rx);
     if (n == 0) {
       break;
     }
+    received = true;
     const std::uint64_t now = board_.clock.NowUs();
+    last_host_frame_us_ = now;
     endpoint_.Receive(std::span(rx.data(), n),
                       [&](const link::AnyMessage& message) { OnMessage(message, now); });
   }
-
+  // Nothing arrived and nothing is due: the common case of a main loop that wakes often.
   const std::uint64_t now = board_.clock.NowUs();
+  if (!received && now < next_deadline_us() && !hello_pending_ && param_dump_next_ == 0) {
+    return;
+  }
   if (hello_pending_) {
     SendHello(now, 0);
   }
@@ -125,6 +132,12 @@ void Firmware::Poll() {
     cyclops_link_Heartbeat beat = cyclops_link_Heartbeat_init_zero;
     beat.uptime_ms = UptimeMs(now);
     beat.mode = gate_.mode();
+    // The counters ride on every fifth heartbeat (1 Hz): encoding them costs more than the
+    // rest of a control tick.
+    beat.has_link = heartbeats_sent_++ % 5 == 0;
+    if (beat.has_link) {
+      beat.link = endpoint_.counters();
+    }
     Send(beat);
   }
   ContinueParamDump();
@@ -313,6 +326,9 @@ std::uint32_t Firmware::Faults() const {
   if (endpoint_.counters().tx_overflows != 0) {
     faults |= cyclops_link_Fault_FAULT_TX_OVERFLOW;
   }
+  if (board_.clock.NowUs() - last_host_frame_us_ > kHostSilentUs) {
+    faults |= cyclops_link_Fault_FAULT_HOST_SILENT;
+  }
   if (param_store_failed_ || param_load_ == ParamLoad::kCorrupt ||
       param_load_ == ParamLoad::kInvalid) {
     faults |= cyclops_link_Fault_FAULT_PARAM_STORE;
@@ -344,8 +360,6 @@ void Firmware::SendTelemetry(std::uint64_t now_us) {
                               ? 0xFFFFFFFFu
                               : static_cast<std::uint32_t>(age);
   t.loop_overruns = loop_overruns_;
-  t.has_link = true;
-  t.link = endpoint_.counters();
   Send(t);
 }
 

@@ -158,20 +158,39 @@ TEST_F(FirmwareTest, EstopGoesNeutralAtOnceAndLatches) {
   EXPECT_EQ(firmware_.gate().mode(), cyclops_link_Mode_MODE_DISARMED);
 }
 
-TEST_F(FirmwareTest, SendsTelemetryAtItsPeriodWithTheLinkCounters) {
+TEST_F(FirmwareTest, SendsTelemetryAtItsPeriodAndTheCountersInHeartbeats) {
   Hello();
   Drive(0.5f, 0.0f, true);
-  Run(200'000);
-  const auto telemetry = ReceivedOf(link::MessageType::kTelemetry);
-  EXPECT_GE(telemetry.size(), 9u);
-  EXPECT_LE(telemetry.size(), 11u);
-  const cyclops_link_Telemetry& t = telemetry.back().telemetry;
-  EXPECT_TRUE(t.has_link);
-  EXPECT_EQ(t.link.frames_ok, 2u);
-  EXPECT_EQ(t.last_command_sequence, 1u);
+  Run(400'000);
+  std::vector<link::AnyMessage> telemetry;
+  std::vector<link::AnyMessage> heartbeats;
+  for (const auto& m : Received()) {
+    if (m.type == link::MessageType::kTelemetry) {
+      telemetry.push_back(m);
+    } else if (m.type == link::MessageType::kHeartbeat) {
+      heartbeats.push_back(m);
+    }
+  }
+  EXPECT_GE(telemetry.size(), 19u);
+  EXPECT_LE(telemetry.size(), 21u);
+  EXPECT_EQ(telemetry.back().telemetry.last_command_sequence, 1u);
   for (std::size_t i = 1; i < telemetry.size(); ++i) {
     EXPECT_EQ(telemetry[i].telemetry.sequence, telemetry[i - 1].telemetry.sequence + 1);
   }
+  ASSERT_EQ(heartbeats.size(), 2u);  // 5 Hz, the first with the counters (1 Hz)
+  EXPECT_TRUE(heartbeats.front().heartbeat.has_link);
+  EXPECT_EQ(heartbeats.front().heartbeat.link.frames_ok, 2u);
+  EXPECT_FALSE(heartbeats.back().heartbeat.has_link);
+}
+
+TEST_F(FirmwareTest, ReportsAHostThatFellSilent) {
+  Hello();
+  Run(500'000);
+  auto telemetry = ReceivedOf(link::MessageType::kTelemetry);
+  EXPECT_FALSE(telemetry.back().telemetry.faults & cyclops_link_Fault_FAULT_HOST_SILENT);
+  Run(600'000);
+  telemetry = ReceivedOf(link::MessageType::kTelemetry);
+  EXPECT_TRUE(telemetry.back().telemetry.faults & cyclops_link_Fault_FAULT_HOST_SILENT);
 }
 
 TEST_F(FirmwareTest, SetsAndReportsParameters) {

@@ -1,33 +1,41 @@
 #include "cyclops/framing/cobs.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 namespace cyclops::framing {
 
 std::size_t CobsEncode(std::span<const std::uint8_t> in, std::span<std::uint8_t> out) {
   if (out.size() < CobsMaxEncodedSize(in.size())) {
     return 0;
   }
-  std::size_t code_index = 0;
-  std::size_t write = 1;
-  std::uint8_t code = 1;
-  for (std::size_t read = 0; read < in.size(); ++read) {
-    const std::uint8_t byte = in[read];
-    if (byte == 0) {
-      out[code_index] = code;
-      code_index = write++;
-      code = 1;
-      continue;
-    }
-    out[write++] = byte;
-    ++code;
-    // A full block carries no implicit zero; start another only if input remains.
-    if (code == 0xFF && read + 1 < in.size()) {
-      out[code_index] = code;
-      code_index = write++;
-      code = 1;
+  if (in.empty()) {
+    out[0] = 1;
+    return 1;
+  }
+  // Block by block: each block is a run of up to 254 non-zero bytes, copied whole, behind a
+  // code byte that says where the next zero (or the end) is.
+  std::size_t read = 0;
+  std::size_t write = 0;
+  for (;;) {
+    const std::size_t limit = std::min<std::size_t>(254, in.size() - read);
+    const auto* zero = static_cast<const std::uint8_t*>(std::memchr(in.data() + read, 0, limit));
+    const std::size_t run =
+        zero != nullptr ? static_cast<std::size_t>(zero - (in.data() + read)) : limit;
+    out[write] = static_cast<std::uint8_t>(run + 1);
+    std::memcpy(out.data() + write + 1, in.data() + read, run);
+    write += run + 1;
+    read += run;
+    if (zero != nullptr) {
+      ++read;  // the zero is implied by the code byte
+      if (read == in.size()) {
+        out[write++] = 1;  // input ends in a zero: one last, empty block
+        return write;
+      }
+    } else if (read == in.size()) {
+      return write;  // a full block carries no implied zero, so none follows at the end
     }
   }
-  out[code_index] = code;
-  return write;
 }
 
 CobsResult CobsDecode(std::span<const std::uint8_t> in, std::span<std::uint8_t> out) {

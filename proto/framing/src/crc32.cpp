@@ -6,28 +6,44 @@ namespace cyclops::framing {
 namespace {
 
 constexpr std::uint32_t kReflectedPolynomial = 0xEDB88320u;
+using Table = std::array<std::uint32_t, 256>;
 
-constexpr std::array<std::uint32_t, 256> MakeTable() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t i = 0; i < table.size(); ++i) {
+// Slicing-by-4 (Intel's "slicing-by-N" CRC): four tables, four bytes per step. 4 KiB of flash
+// on the MCU for about a third of the byte-wise cost per byte.
+constexpr std::array<Table, 4> MakeTables() {
+  std::array<Table, 4> tables{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
     for (int bit = 0; bit < 8; ++bit) {
       c = (c & 1u) != 0 ? kReflectedPolynomial ^ (c >> 1) : c >> 1;
     }
-    table[i] = c;
+    tables[0][i] = c;
   }
-  return table;
+  for (std::size_t k = 1; k < tables.size(); ++k) {
+    for (std::size_t i = 0; i < 256; ++i) {
+      const std::uint32_t previous = tables[k - 1][i];
+      tables[k][i] = (previous >> 8) ^ tables[0][previous & 0xFFu];
+    }
+  }
+  return tables;
 }
 
-// 1 KiB of flash on the MCU; a byte-wise table keeps a 30-byte frame under ~200 instructions.
-constexpr std::array<std::uint32_t, 256> kTable = MakeTable();
+constexpr std::array<Table, 4> kTables = MakeTables();
 
 }  // namespace
 
 void Crc32::Update(std::span<const std::uint8_t> bytes) {
   std::uint32_t c = state_;
-  for (const std::uint8_t b : bytes) {
-    c = kTable[(c ^ b) & 0xFFu] ^ (c >> 8);
+  const std::uint8_t* p = bytes.data();
+  std::size_t n = bytes.size();
+  for (; n >= 4; n -= 4, p += 4) {
+    c ^= static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+    c = kTables[3][c & 0xFFu] ^ kTables[2][(c >> 8) & 0xFFu] ^ kTables[1][(c >> 16) & 0xFFu] ^
+        kTables[0][c >> 24];
+  }
+  for (; n > 0; --n, ++p) {
+    c = kTables[0][(c ^ *p) & 0xFFu] ^ (c >> 8);
   }
   state_ = c;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #include "cyclops/framing/crc32.hpp"
 
@@ -20,24 +21,30 @@ std::size_t EncodeFrame(const FrameHeader& header, std::span<const std::uint8_t>
   if (payload.size() > kMaxPayloadSize) {
     return 0;
   }
-  std::array<std::uint8_t, kMaxRawFrameSize> raw{};
+  std::array<std::uint8_t, kMaxRawFrameSize> raw;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  if (!payload.empty()) {
+    std::memcpy(raw.data() + kHeaderSize, payload.data(), payload.size());
+  }
+  return EncodeFrameInPlace(header, raw, payload.size(), out);
+}
+
+std::size_t EncodeFrameInPlace(const FrameHeader& header,
+                               std::span<std::uint8_t, kMaxRawFrameSize> raw,
+                               std::size_t payload_size, std::span<std::uint8_t> out) {
+  if (payload_size > kMaxPayloadSize || out.empty()) {
+    return 0;
+  }
   raw[0] = header.version;
   raw[1] = header.type;
   raw[2] = static_cast<std::uint8_t>(header.sequence & 0xFFu);
   raw[3] = static_cast<std::uint8_t>(header.sequence >> 8);
   raw[4] = header.flags;
-  std::size_t size = kHeaderSize;
-  for (const std::uint8_t b : payload) {
-    raw[size++] = b;
-  }
-  const std::uint32_t crc = ComputeCrc32(std::span(raw.data(), size));
+  std::size_t size = kHeaderSize + payload_size;
+  const std::uint32_t crc = ComputeCrc32(raw.first(size));
   for (int shift = 0; shift < 32; shift += 8) {
     raw[size++] = static_cast<std::uint8_t>(crc >> shift);
   }
-  if (out.empty()) {
-    return 0;
-  }
-  const std::size_t encoded = CobsEncode(std::span(raw.data(), size), out.first(out.size() - 1));
+  const std::size_t encoded = CobsEncode(raw.first(size), out.first(out.size() - 1));
   if (encoded == 0) {
     return 0;
   }

@@ -1,5 +1,7 @@
 #include "cyclops/framing/frame_decoder.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <span>
 
 namespace cyclops::framing {
@@ -32,6 +34,47 @@ FrameDecoder::Event FrameDecoder::Push(std::uint8_t byte) {
     return FailOversize();
   }
   --block_remaining_;
+  return Event::kNone;
+}
+
+FrameDecoder::Event FrameDecoder::Consume(std::span<const std::uint8_t>& bytes) {
+  while (!bytes.empty()) {
+    if (discarding_) {
+      const void* delimiter = std::memchr(bytes.data(), kDelimiter, bytes.size());
+      if (delimiter == nullptr) {
+        bytes = {};
+        return Event::kNone;
+      }
+      bytes = bytes.subspan(
+          static_cast<std::size_t>(static_cast<const std::uint8_t*>(delimiter) - bytes.data()));
+    } else if (block_remaining_ > 0) {
+      // The rest of a COBS block is plain data up to its end, or up to a delimiter that cuts it.
+      std::size_t run = std::min<std::size_t>(block_remaining_, bytes.size());
+      if (const void* delimiter = std::memchr(bytes.data(), kDelimiter, run)) {
+        run = static_cast<std::size_t>(static_cast<const std::uint8_t*>(delimiter) - bytes.data());
+      }
+      const std::size_t room = buffer_.size() - size_;
+      if (run > room) {
+        bytes = bytes.subspan(room + 1);  // the byte that does not fit is the one that fails
+        return FailOversize();
+      }
+      std::memcpy(buffer_.data() + size_, bytes.data(), run);
+      size_ += run;
+      block_remaining_ = static_cast<std::uint8_t>(block_remaining_ - run);
+      bytes = bytes.subspan(run);
+      if (run > 0) {
+        continue;
+      }
+    }
+    if (bytes.empty()) {
+      break;
+    }
+    const Event event = Push(bytes.front());
+    bytes = bytes.subspan(1);
+    if (event != Event::kNone) {
+      return event;
+    }
+  }
   return Event::kNone;
 }
 

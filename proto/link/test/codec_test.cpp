@@ -48,12 +48,41 @@ TEST(Codec, AFullTelemetryFitsOneFrame) {
       t.command_mps = t.steering_rad = -1.0f;
   t.esc_pulse_us = t.servo_pulse_us = t.last_command_sequence = t.last_command_age_us =
       t.loop_overruns = 0xFFFFFFFFu;
-  t.has_link = true;
-  std::memset(&t.link, 0xFF, sizeof t.link);
   std::array<std::uint8_t, framing::kMaxPayloadSize> buffer{};
   const auto size = EncodePayload(t, buffer);
   ASSERT_TRUE(size.has_value());
   EXPECT_LE(*size, static_cast<std::size_t>(cyclops_link_Telemetry_size));
+  cyclops_link_Heartbeat beat = cyclops_link_Heartbeat_init_zero;
+  beat.uptime_ms = 0xFFFFFFFFu;
+  beat.mode = cyclops_link_Mode_MODE_ESTOP;
+  beat.has_link = true;
+  std::memset(&beat.link, 0xFF, sizeof beat.link);
+  const auto beat_size = EncodePayload(beat, buffer);
+  ASSERT_TRUE(beat_size.has_value());
+  EXPECT_LE(*beat_size, static_cast<std::size_t>(cyclops_link_Heartbeat_size));
+}
+
+// DecodePayload resets a message by zeroing it, which is right only while every default in the
+// schema is zero: a zeroed message must encode exactly as the default one, to nothing.
+template <LinkMessage Message>
+bool DefaultIsZero(const Message& init_default) {
+  Message zeroed;
+  std::memset(&zeroed, 0, sizeof zeroed);
+  std::array<std::uint8_t, framing::kMaxPayloadSize> buffer{};
+  return EncodePayload(zeroed, buffer) == std::optional<std::size_t>(0) &&
+         EncodePayload(init_default, buffer) == std::optional<std::size_t>(0);
+}
+
+TEST(Codec, EveryDefaultIsZero) {
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_DriveCommand(cyclops_link_DriveCommand_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_Telemetry(cyclops_link_Telemetry_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_Heartbeat(cyclops_link_Heartbeat_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_Hello(cyclops_link_Hello_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_ParamSet(cyclops_link_ParamSet_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_ParamGet(cyclops_link_ParamGet_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_ParamValue(cyclops_link_ParamValue_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_ParamSave(cyclops_link_ParamSave_init_default)));
+  EXPECT_TRUE(DefaultIsZero(cyclops_link_Log(cyclops_link_Log_init_default)));
 }
 
 TEST(Codec, ATooLongBuildIdFailsToDecodeCleanly) {

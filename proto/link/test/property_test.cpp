@@ -68,6 +68,12 @@ class RandomMessages {
     m.last_command_sequence = U32();
     m.last_command_age_us = U32();
     m.loop_overruns = U32();
+    return m;
+  }
+  cyclops_link_Heartbeat Heartbeat() {
+    cyclops_link_Heartbeat m = cyclops_link_Heartbeat_init_zero;
+    m.uptime_ms = U32();
+    m.mode = static_cast<cyclops_link_Mode>(rng_() % 5);
     m.has_link = Bool();
     m.link.frames_ok = U32();
     m.link.crc_errors = U32();
@@ -140,11 +146,12 @@ TEST(LinkProperty, RandomMessagesOfEveryTypeRoundTrip) {
   for (int i = 0; i < 2000; ++i) {
     ExpectRoundTrip(random.Drive(), tx, rx);
     ExpectRoundTrip(random.Telemetry(), tx, rx);
+    ExpectRoundTrip(random.Heartbeat(), tx, rx);
     ExpectRoundTrip(random.Hello(), tx, rx);
     ExpectRoundTrip(random.ParamValue(), tx, rx);
     ExpectRoundTrip(random.Log(), tx, rx);
   }
-  EXPECT_EQ(rx.counters().frames_ok, 10000u);
+  EXPECT_EQ(rx.counters().frames_ok, 12000u);
   EXPECT_EQ(rx.counters().sequence_lost, 0u);
 }
 

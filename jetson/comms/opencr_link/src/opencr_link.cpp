@@ -102,6 +102,9 @@ void OpencrLink::OnMessage(const link::AnyMessage& message, TimePoint now) {
       logs_.push_back(message.log);
       return;
     case link::MessageType::kHeartbeat:
+      if (state_ == LinkState::kConnected && message.heartbeat.has_link) {
+        remote_counters_ = message.heartbeat.link;
+      }
       return;
     case link::MessageType::kDriveCommand:
     case link::MessageType::kParamSet:
@@ -272,13 +275,6 @@ void OpencrLink::EnterState(LinkState state, std::string message) {
   if (state != LinkState::kConnected) {
     arm_pending_ = false;
   }
-}
-
-std::optional<cyclops_link_LinkCounters> OpencrLink::remote_counters() const {
-  if (!telemetry_ || !telemetry_->message.has_link) {
-    return std::nullopt;
-  }
-  return telemetry_->message.link;
 }
 
 void OpencrLink::SetDriveSetpoint(float speed_mps, float steering_rad) {

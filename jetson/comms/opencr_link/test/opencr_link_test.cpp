@@ -296,7 +296,7 @@ TEST(OpencrLinkRejects, AFirmwareWithAnotherSchema) {
     heartbeats += m.type == link::MessageType::kHeartbeat ? 1 : 0;
   });
   EXPECT_EQ(commands, 0u);
-  EXPECT_GE(heartbeats, 9u);
+  EXPECT_GE(heartbeats, 4u);  // 5 Hz for a second
 }
 
 TEST(OpencrLinkRejects, AFirmwareOfAnotherTruck) {

@@ -20,7 +20,9 @@ namespace cyclops::fw {
 // Owns no hardware; everything comes in through hal::Board. No heap; one static instance.
 class Firmware {
  public:
-  static constexpr std::uint64_t kHeartbeatPeriodUs = 100'000;
+  static constexpr std::uint64_t kHeartbeatPeriodUs = 200'000;
+  // No byte from the host for this long is reported as FAULT_HOST_SILENT.
+  static constexpr std::uint64_t kHostSilentUs = 1'000'000;
 
   // Starts from `defaults`, replaced by the parameters in the board's store if it holds a valid
   // image (param_load() says which).
@@ -93,11 +95,13 @@ class Firmware {
   std::uint64_t next_telemetry_us_ = 0;
   std::uint64_t next_heartbeat_us_ = 0;
   std::uint32_t telemetry_sequence_ = 0;
+  std::uint32_t heartbeats_sent_ = 0;
   std::uint32_t loop_overruns_ = 0;
   std::uint32_t seen_mode_changes_ = 0;
   cyclops_link_Mode logged_mode_ = cyclops_link_Mode_MODE_DISARMED;
   std::uint64_t mode_since_us_ = 0;
   std::uint64_t last_telemetry_us_ = 0;
+  std::uint64_t last_host_frame_us_ = 0;
   std::uint32_t kicks_withheld_ = 0;
   std::uint16_t esc_pulse_us_ = 0;
   // A ParamGet(all) in progress: the next id to send, 0 when none.

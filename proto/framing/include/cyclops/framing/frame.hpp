@@ -52,6 +52,12 @@ struct Frame {
 std::size_t EncodeFrame(const FrameHeader& header, std::span<const std::uint8_t> payload,
                         std::span<std::uint8_t> out);
 
+// As EncodeFrame, for a payload already written at raw[kHeaderSize ..] (saves copying it):
+// `raw` is kMaxRawFrameSize bytes; the header and CRC are filled in around the payload.
+std::size_t EncodeFrameInPlace(const FrameHeader& header,
+                               std::span<std::uint8_t, kMaxRawFrameSize> raw,
+                               std::size_t payload_size, std::span<std::uint8_t> out);
+
 enum class FrameStatus : std::uint8_t {
   kOk,
   kRunt,  // shorter than header + CRC

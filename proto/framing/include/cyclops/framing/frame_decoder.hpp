@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "cyclops/framing/counters.hpp"
 #include "cyclops/framing/frame.hpp"
@@ -21,6 +22,11 @@ class FrameDecoder {
   };
 
   Event Push(std::uint8_t byte);
+
+  // The same as Push over `bytes`, block by block rather than byte by byte: consumes bytes from
+  // the front of `bytes` until a frame or an error completes (returned; `bytes` then holds the
+  // rest) or the bytes run out (kNone).
+  Event Consume(std::span<const std::uint8_t>& bytes);
 
   const Frame& frame() const { return frame_; }
   FrameStatus last_error() const { return last_error_; }

@@ -6,8 +6,10 @@
 #include <pb_decode.h>
 #include <pb_encode.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <span>
 
@@ -46,8 +48,12 @@ std::optional<std::size_t> EncodePayload(const Message& message, std::span<std::
 // Decodes a payload into `message` (reset to defaults first). False on malformed input.
 template <LinkMessage Message>
 bool DecodePayload(std::span<const std::uint8_t> payload, Message& message) {
+  // Every default in link.proto is zero, so zeroing the struct is the reset, and cheaper than
+  // nanopb's field-by-field one.
+  std::memset(&message, 0, sizeof message);
   pb_istream_t stream = pb_istream_from_buffer(payload.data(), payload.size());
-  return pb_decode(&stream, nanopb::MessageDescriptor<Message>::fields(), &message);
+  return pb_decode_ex(&stream, nanopb::MessageDescriptor<Message>::fields(), &message,
+                      PB_DECODE_NOINIT);
 }
 
 // Encodes `message` into a complete frame (delimiter included). Returns its size, or 0 if `out`
@@ -55,14 +61,16 @@ bool DecodePayload(std::span<const std::uint8_t> payload, Message& message) {
 template <LinkMessage Message>
 std::size_t EncodeMessageFrame(const Message& message, std::uint16_t sequence,
                                std::span<std::uint8_t> out) {
-  std::uint8_t payload[framing::kMaxPayloadSize];
-  const std::optional<std::size_t> size = EncodePayload(message, payload);
+  // The payload is encoded straight into the raw frame, between header and CRC.
+  std::array<std::uint8_t, framing::kMaxRawFrameSize> raw;  // NOLINT: written before read
+  const std::optional<std::size_t> size = EncodePayload(
+      message, std::span(raw).subspan(framing::kHeaderSize, framing::kMaxPayloadSize));
   if (!size) {
     return 0;
   }
   const framing::FrameHeader header{
       framing::kWireVersion, static_cast<std::uint8_t>(MessageTraits<Message>::kType), sequence, 0};
-  return framing::EncodeFrame(header, std::span<const std::uint8_t>(payload, *size), out);
+  return framing::EncodeFrameInPlace(header, raw, *size, out);
 }
 
 }  // namespace cyclops::link

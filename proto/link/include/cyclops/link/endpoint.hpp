@@ -70,8 +70,8 @@ class Endpoint {
   // framing checks, has a known type and decodes; everything else is counted and dropped.
   template <class OnMessage>
   void Receive(std::span<const std::uint8_t> bytes, OnMessage&& on_message) {
-    for (const std::uint8_t byte : bytes) {
-      if (decoder_.Push(byte) == framing::FrameDecoder::Event::kFrame && DecodeFrame()) {
+    while (!bytes.empty()) {
+      if (decoder_.Consume(bytes) == framing::FrameDecoder::Event::kFrame && DecodeFrame()) {
         on_message(static_cast<const AnyMessage&>(message_));
       }
     }

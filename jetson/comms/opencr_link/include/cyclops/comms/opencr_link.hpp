@@ -18,7 +18,7 @@ namespace cyclops::comms {
 struct OpencrLinkConfig {
   // DriveCommand rate while a fresh setpoint is set (50 Hz).
   std::chrono::milliseconds command_period{20};
-  std::chrono::milliseconds heartbeat_period{100};
+  std::chrono::milliseconds heartbeat_period{200};
   // No Telemetry for this long: the firmware is gone; stop driving.
   std::chrono::milliseconds telemetry_timeout{200};
   // How often a Hello is repeated until the firmware answers (a QEMU pty drops output for ~1 s
@@ -102,8 +102,10 @@ class OpencrLink {
   const std::optional<FirmwareInfo>& firmware() const { return firmware_; }
   const std::optional<TelemetrySample>& telemetry() const { return telemetry_; }
   LinkStatistics statistics() const;
-  // The firmware's receive counters, from its latest telemetry.
-  std::optional<cyclops_link_LinkCounters> remote_counters() const;
+  // The firmware's receive counters, from its latest heartbeat (5 Hz).
+  const std::optional<cyclops_link_LinkCounters>& remote_counters() const {
+    return remote_counters_;
+  }
   void set_telemetry_handler(TelemetryHandler handler) { on_telemetry_ = std::move(handler); }
 
   // The speed and steering to command, stamped now; resent each command period while fresh.
@@ -154,6 +156,7 @@ class OpencrLink {
   std::string status_message_;
   std::optional<FirmwareInfo> firmware_;
   std::optional<TelemetrySample> telemetry_;
+  std::optional<cyclops_link_LinkCounters> remote_counters_;
   TelemetryHandler on_telemetry_;
   LinkStatistics statistics_;
 

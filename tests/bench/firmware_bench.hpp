@@ -1,7 +1,8 @@
 #pragma once
 
 // The firmware core on the cheapest possible fake hardware, so that what a benchmark measures
-// is the core's own work: a channel that reads from a prepared frame and discards writes.
+// is the core's own work: a channel that reads from a prepared frame and discards writes, a
+// clock the benchmark sets, an encoder that turns at a steady 1 m/s.
 
 #include <cstring>
 #include <vector>
@@ -25,14 +26,20 @@ class SpanChannel final : public fw::hal::ByteChannel {
   std::span<const std::uint8_t> pending;
 };
 
-struct StillClock final : fw::hal::Clock {
-  std::uint64_t NowUs() const override { return 1'000'000; }
+struct SetClock final : fw::hal::Clock {
+  std::uint64_t NowUs() const override { return now_us; }
+  std::uint64_t now_us = 1'000'000;
 };
 struct NullPulse final : fw::hal::PulseOutput {
   void SetPulseUs(std::uint16_t) override {}
 };
-struct StillEncoder final : fw::hal::WheelEncoder {
-  fw::hal::EncoderReading Read() const override { return {}; }
+// 1 m/s on the default wheel: an edge every 4.45 ms.
+struct TurningEncoder final : fw::hal::WheelEncoder {
+  fw::hal::EncoderReading Read() const override {
+    const std::uint64_t edge_us = 4450;
+    return {static_cast<std::int32_t>(clock->now_us / edge_us), clock->now_us / edge_us * edge_us};
+  }
+  const SetClock* clock = nullptr;
 };
 struct NullWatchdog final : fw::hal::Watchdog {
   void Kick() override {}
@@ -50,10 +57,11 @@ class FirmwareOnSpans {
  public:
   static constexpr std::size_t kFrames = 4096;
 
-  FirmwareOnSpans()
-      : firmware_(fw::hal::Board{clock_, channel_, esc_, servo_, encoder_, watchdog_, store_,
+  explicit FirmwareOnSpans(const fw::Params& params = fw::Params::ForTruck(0))
+      : encoder_(MakeEncoder(clock_)),
+        firmware_(fw::hal::Board{clock_, channel_, esc_, servo_, encoder_, watchdog_, store_,
                                  cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
-                  fw::Params::ForTruck(0), "bench") {
+                  params, "bench") {
     link::Endpoint host;
     Feed(host.Encode(HostHello(1)));
     for (std::uint32_t i = 0; i < kFrames; ++i) {
@@ -76,9 +84,27 @@ class FirmwareOnSpans {
     Feed(frames_[next_++]);
   }
 
+  // One millisecond of a driving truck: a DriveCommand every 20 ms (the Jetson's rate), and
+  // whatever falls due (control tick, telemetry, heartbeat). As the boards' main loops do, the
+  // core is polled only when bytes arrived or its next deadline passed.
+  void RunOneMillisecond() {
+    clock_.now_us += 1000;
+    if (clock_.now_us % 20'000 == 0) {
+      FeedNextCommand();
+    } else if (clock_.now_us >= firmware_.next_deadline_us()) {
+      firmware_.Poll();
+    }
+  }
+
   const fw::Firmware& firmware() const { return firmware_; }
 
  private:
+  static TurningEncoder MakeEncoder(const SetClock& clock) {
+    TurningEncoder encoder;
+    encoder.clock = &clock;
+    return encoder;
+  }
+
   void Feed(std::span<const std::uint8_t> bytes) {
     channel_.pending = bytes;
     firmware_.Poll();
@@ -99,11 +125,11 @@ class FirmwareOnSpans {
     next_ = 0;
   }
 
-  StillClock clock_;
+  SetClock clock_;
   SpanChannel channel_;
   NullPulse esc_;
   NullPulse servo_;
-  StillEncoder encoder_;
+  TurningEncoder encoder_;
   NullWatchdog watchdog_;
   ErasedParamStore store_;
   fw::Firmware firmware_;
