@@ -1,6 +1,7 @@
 # Firmware for the OpenCR 1.0 (STM32F746). core/ is portable and builds for every target; each
 # bsp/ implements core/hal for one board and app/ composes them.
 add_subdirectory(core)
+add_subdirectory(bsp/sim)
 
 if(CMAKE_CROSSCOMPILING)
   # Everything the firmware image will link, checked for what bare metal must not have.
@@ -18,7 +19,9 @@ if(CMAKE_CROSSCOMPILING)
     VERBATIM)
 endif()
 
-if(NOT CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(app/qemu)
+else()
   add_subdirectory(bsp/host)
   add_subdirectory(app/host)
 endif()

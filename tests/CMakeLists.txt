@@ -112,3 +112,41 @@ add_test(NAME cli_contracts
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_errors.sh" "$<TARGET_FILE:cyclops-link>"
           "$<TARGET_FILE:cyclops-opencr-host>")
 set_tests_properties(cli_contracts PROPERTIES LABELS "unit")
+
+# Firmware in the loop: the cross-built images (opencr preset) on QEMU's mps2-an500. The host
+# build builds them first, through the opencr preset, so one `cmake --workflow --preset host`
+# runs these too.
+find_program(CYCLOPS_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+set(CYCLOPS_QEMU_IMAGES "${CMAKE_SOURCE_DIR}/build/opencr/firmware-opencr/app/qemu")
+add_custom_target(firmware-images ALL
+  COMMAND "${CMAKE_COMMAND}" --preset opencr
+  COMMAND "${CMAKE_COMMAND}" --build --preset opencr
+  WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
+  COMMENT "Cross-building the firmware images (opencr preset)"
+  USES_TERMINAL
+  VERBATIM)
+
+cyclops_add_gtest(fil_link_test
+  SOURCES fil/fil_link_test.cpp
+  LIBS cyclops_opencr_link cyclops_serial
+  LABELS fil protocol
+  ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+target_compile_definitions(fil_link_test PRIVATE
+  CYCLOPS_QEMU_SYSTEM_ARM="${CYCLOPS_QEMU_SYSTEM_ARM}"
+  CYCLOPS_FW_QEMU_IMAGE="${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu.elf")
+add_dependencies(fil_link_test firmware-images)
+set_tests_properties(fil_link_test PROPERTIES TIMEOUT 180)
+
+# The in-guest closed loop under -icount: deterministic emulated time.
+add_test(NAME fil_selftest
+  COMMAND "${CYCLOPS_QEMU_SYSTEM_ARM}" -M mps2-an500 -display none -monitor none -serial null
+          -semihosting-config enable=on,target=native -icount shift=3,sleep=off
+          -kernel "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-selftest.elf")
+set_tests_properties(fil_selftest PROPERTIES LABELS "fil" TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "selftest passed")
+
+# Instructions per 10 ms tick on the target build (Cortex-M7 code under QEMU -icount).
+add_test(NAME fil_tick_cost
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fil/tick_cost.sh" "${CYCLOPS_QEMU_SYSTEM_ARM}"
+          "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-tick-cost.elf" 2000 6500)
+set_tests_properties(fil_tick_cost PROPERTIES LABELS "fil;bench" TIMEOUT 60)

@@ -64,9 +64,9 @@ int Run(int argc, char** argv) {
     const Params params = Params::ForTruck(truck_id);
     const Params plant_map =
         Params::ForTruck(plant_truck < 0 ? truck_id : static_cast<unsigned>(plant_truck));
-    host::Plant plant({plant_map.motor_a_mps_per_us2, plant_map.motor_b_mps_per_us,
-                       plant_map.motor_c_mps, params.esc_neutral_us, plant_lag_s,
-                       params.encoder_counts_per_rev, params.wheel_diameter_m});
+    sim::Plant plant({plant_map.motor_a_mps_per_us2, plant_map.motor_b_mps_per_us,
+                      plant_map.motor_c_mps, params.esc_neutral_us, plant_lag_s,
+                      params.encoder_counts_per_rev, params.wheel_diameter_m});
     host::HostClock clock;
     host::ItimerWatchdog watchdog(500);
     host::FileParamStore store(params_path);

@@ -196,8 +196,9 @@ void Firmware::OnHostHello(const cyclops_link_Hello& hello, std::uint64_t now_us
   if (!session_open_) {
     static constexpr const char* kParts[] = {"host Hello refused: protocol or schema mismatch"};
     SendLog(cyclops_link_LogLevel_LOG_LEVEL_ERROR, now_us, kParts, 1);
-  } else if (param_load_ != ParamLoad::kLoaded) {
-    // Tell every new host where the parameters came from, as the boot log may have been lost.
+  } else if (param_load_ != ParamLoad::kLoaded && !param_load_reported_) {
+    // Tell the first host where the parameters came from: a log at boot would be lost.
+    param_load_reported_ = true;
     const char* parts[] = {"parameter store ", ToString(param_load_), ": build defaults in use"};
     SendLog(param_load_ == ParamLoad::kEmpty ? cyclops_link_LogLevel_LOG_LEVEL_INFO
                                              : cyclops_link_LogLevel_LOG_LEVEL_WARNING,

@@ -79,6 +79,7 @@ class Firmware {
   ParamLoad param_load_ = ParamLoad::kEmpty;
   Params params_;
   bool param_store_failed_ = false;
+  bool param_load_reported_ = false;
   const char* build_id_;
   link::Endpoint endpoint_;
   CommandGate gate_;

@@ -5,7 +5,7 @@
 #include "cyclops/fw/hal/pulse_output.hpp"
 #include "cyclops/fw/hal/wheel_encoder.hpp"
 
-namespace cyclops::fw::host {
+namespace cyclops::fw::sim {
 
 // A stand-in for the truck on the bench: the ESC pulse sets a steady speed through the truck's
 // motor map f(p) (zero in the dead band), reached with a first-order lag; the wheel turns the
@@ -32,6 +32,7 @@ class Plant final : public hal::WheelEncoder {
   hal::PulseOutput& esc() { return esc_; }
   hal::PulseOutput& servo() { return servo_; }
   float speed_mps() const { return speed_mps_; }
+  std::uint16_t esc_pulse_us() const { return esc_.pulse_us; }
   std::uint16_t servo_pulse_us() const { return servo_.pulse_us; }
 
  private:
@@ -52,4 +53,4 @@ class Plant final : public hal::WheelEncoder {
   hal::EncoderReading reading_{};
 };
 
-}  // namespace cyclops::fw::host
+}  // namespace cyclops::fw::sim

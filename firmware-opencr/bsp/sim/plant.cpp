@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace cyclops::fw::host {
+namespace cyclops::fw::sim {
 
 Plant::Plant(const Config& config)
     : config_(config),
@@ -45,4 +45,4 @@ void Plant::Advance(std::uint64_t now_us) {
   now_us_ = now_us;
 }
 
-}  // namespace cyclops::fw::host
+}  // namespace cyclops::fw::sim
