@@ -105,6 +105,7 @@ TEST_F(FirmwareInTheLoop, TheCommandWatchdogTripsWithin100MsOfEmulatedTime) {
   EXPECT_GE(first_failsafe->last_command_age_us, 100'000u);
   EXPECT_LE(first_failsafe->last_command_age_us, 100'000u + 10'000u + 20'000u);
   EXPECT_TRUE(first_failsafe->faults & cyclops_link_Fault_FAULT_COMMAND_TIMEOUT);
+  EXPECT_EQ(first_failsafe->esc_pulse_us, 1500u);  // the throttle is cut at the trip
   ASSERT_TRUE(PollUntil(milliseconds(1000), [] {
     return link_->telemetry()->message.mode == cyclops_link_Mode_MODE_DISARMED;
   }));

@@ -141,6 +141,9 @@ extern "C" [[noreturn]] void FirmwareMain() {
     b.Run(100);
     if (tripped_us == 0 && b.firmware.gate().mode() == cyclops_link_Mode_MODE_FAILSAFE) {
       tripped_us = b.clock.NowUs() - last_command_us;
+      if (b.plant.esc_pulse_us() != 1500) {
+        Fail(7, "the throttle was not cut when the watchdog tripped");
+      }
     }
     if (b.firmware.gate().mode() == cyclops_link_Mode_MODE_DISARMED) {
       break;

@@ -290,22 +290,28 @@ void Firmware::ControlTick(std::uint64_t now_us) {
   OnModeChange(now_us);
 
   const float target_mps = gate_.speed_target_mps();
-  if (gate_.outputs_live() && target_mps > 0.0f) {
+  if (gate_.mode() == cyclops_link_Mode_MODE_ARMED && target_mps > 0.0f) {
     const SpeedLoopTerms& terms = speed_loop_.Step(target_mps, speed_mps, dt_s);
     esc_pulse_us_ = motor_map_.PulseUs(terms.command_mps);
   } else {
-    // Stopped, disarmed or e-stopped: no integrator left over for the next start.
+    // Stopped, failing safe, disarmed or e-stopped: no throttle, and no integrator left over.
     speed_loop_.Reset();
-    esc_pulse_us_ = EscPulse(now_us);
+    esc_pulse_us_ = EscPulse(now_us, speed_mps);
   }
   board_.esc.SetPulseUs(esc_pulse_us_);
   board_.servo.SetPulseUs(steering_.Step(gate_.steering_target_rad(), dt_s));
 }
 
-std::uint16_t Firmware::EscPulse(std::uint64_t now_us) {
-  const bool braking = gate_.mode() == cyclops_link_Mode_MODE_ESTOP &&
-                       params_.esc_brake_us > 0.0f &&
-                       now_us - mode_since_us_ < MsToUs(params_.estop_brake_ms);
+std::uint16_t Firmware::EscPulse(std::uint64_t now_us, float speed_mps) const {
+  if (params_.esc_brake_us <= 0.0f) {
+    return motor_map_.PulseUs(0.0f);  // a forward-only ESC: neutral, the truck coasts
+  }
+  // With a braking ESC: after an e-stop, brake for its set time; when failing safe, brake
+  // while the truck is faster than the fail-safe ramp allows.
+  const bool braking =
+      (gate_.mode() == cyclops_link_Mode_MODE_ESTOP &&
+       now_us - mode_since_us_ < MsToUs(params_.estop_brake_ms)) ||
+      (gate_.mode() == cyclops_link_Mode_MODE_FAILSAFE && speed_mps > gate_.speed_target_mps());
   return braking ? static_cast<std::uint16_t>(params_.esc_brake_us) : motor_map_.PulseUs(0.0f);
 }
 

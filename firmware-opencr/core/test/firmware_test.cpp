@@ -47,6 +47,20 @@ class FirmwareTest : public ::testing::Test {
     firmware_.Poll();
   }
 
+  // As Run, with the wheel turning at `speed_mps` (the fake encoder's edges follow the clock).
+  void RunMoving(std::uint64_t us, float speed_mps) {
+    const double metres_per_count = 3.14159265358979 * 0.085 / 60.0;
+    const auto edge_us =
+        static_cast<std::uint64_t>(metres_per_count / static_cast<double>(speed_mps) * 1e6);
+    const std::uint64_t end = fake_.clock.now_us + us;
+    while (fake_.clock.now_us < end) {
+      fake_.encoder.reading.count = static_cast<std::int32_t>(fake_.clock.now_us / edge_us);
+      fake_.encoder.reading.last_edge_us = fake_.clock.now_us / edge_us * edge_us;
+      firmware_.Poll();
+      fake_.clock.now_us += 1000;
+    }
+  }
+
   // Everything the firmware sent since the last call, decoded by the host.
   std::vector<link::AnyMessage> Received() {
     std::vector<link::AnyMessage> out;
@@ -132,6 +146,8 @@ TEST_F(FirmwareTest, GoesNeutralWithinTheTimeoutPlusOnePeriodWhenTheHostFallsSil
   const std::uint64_t tripped_us = fake_.clock.now_us - last_command_us;
   EXPECT_LE(tripped_us, 100'000u + 10'000u + 1'000u);
   EXPECT_EQ(firmware_.gate().mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  // The throttle is cut in the tick that trips (the ESC is forward-only: the truck coasts).
+  EXPECT_EQ(fake_.esc.pulse_us, 1500);
   // The fail-safe ramp (2 m/s^2) reaches zero speed reference in 0.5 s; by the disarm timeout
   // the ESC is neutral and stays there.
   Run(400'000);
@@ -140,6 +156,24 @@ TEST_F(FirmwareTest, GoesNeutralWithinTheTimeoutPlusOnePeriodWhenTheHostFallsSil
   const auto telemetry = ReceivedOf(link::MessageType::kTelemetry);
   ASSERT_FALSE(telemetry.empty());
   EXPECT_TRUE(telemetry.back().telemetry.faults & cyclops_link_Fault_FAULT_WATCHDOG_TRIPPED);
+}
+
+TEST_F(FirmwareTest, WithABrakeItBrakesWhileFasterThanTheFailSafeRamp) {
+  Hello();
+  cyclops_link_ParamSet set = cyclops_link_ParamSet_init_zero;
+  set.id = cyclops_link_ParamId_PARAM_ESC_BRAKE_US;
+  set.value = 1300.0f;
+  SendToFirmware(host_.Encode(set));
+  Drive(1.0f, 0.0f, true);
+  RunMoving(115'000, 1.0f);
+  ASSERT_EQ(firmware_.gate().mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  // The ramp falls at 2 m/s^2 from 1 m/s while the wheel keeps turning at 1 m/s: brake.
+  RunMoving(50'000, 1.0f);
+  EXPECT_EQ(fake_.esc.pulse_us, 1300);
+  // Slower than the ramp: coast.
+  RunMoving(50'000, 0.3f);
+  EXPECT_LT(firmware_.speed_mps(), firmware_.gate().speed_target_mps());
+  EXPECT_EQ(fake_.esc.pulse_us, 1500);
 }
 
 TEST_F(FirmwareTest, EstopGoesNeutralAtOnceAndLatches) {

@@ -34,7 +34,8 @@ const char* ToString(ModeCause cause);
 // them. The firmware's only path from the link to the throttle; it never acts on a stale command:
 //  - DISARMED: neutral. A finite command with `arm` and a fresh sequence arms.
 //  - ARMED: the command's speed (clamped to [0, V^max]) and steering are the targets.
-//  - FAILSAFE: no valid command for the command timeout. The speed target ramps to zero at the
+//  - FAILSAFE: no valid command for the command timeout (the firmware cuts the throttle). The
+//    speed target ramps to zero at the
 //    fail-safe deceleration and steering to centre; a fresh command before the disarm timeout
 //    resumes, after it the gate disarms.
 //  - ESTOP: latched by `estop` until a command with `clear_estop` (then DISARMED).

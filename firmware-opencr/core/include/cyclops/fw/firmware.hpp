@@ -60,7 +60,7 @@ class Firmware {
                       cyclops_link_ParamStatus status);
   void ContinueParamDump();
   void OnModeChange(std::uint64_t now_us);
-  std::uint16_t EscPulse(std::uint64_t now_us);
+  std::uint16_t EscPulse(std::uint64_t now_us, float speed_mps) const;
   void SendLog(cyclops_link_LogLevel level, std::uint64_t now_us, const char* const* parts,
                std::size_t count);
   void ApplyParams();
