@@ -150,3 +150,8 @@ add_test(NAME fil_tick_cost
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fil/tick_cost.sh" "${CYCLOPS_QEMU_SYSTEM_ARM}"
           "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-tick-cost.elf" 2000 6500)
 set_tests_properties(fil_tick_cost PROPERTIES LABELS "fil;bench" TIMEOUT 60)
+
+cyclops_add_gtest(closed_loop_test
+  SOURCES firmware/closed_loop_test.cpp
+  LIBS cyclops_fw_core cyclops_fw_fakes cyclops_fw_plant
+  LABELS unit)
