@@ -20,6 +20,7 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(app/opencr)
   add_subdirectory(app/qemu)
 else()
   add_subdirectory(bsp/host)

@@ -11,7 +11,8 @@ function(cyclops_qemu_image name)
   target_link_libraries(${name} PRIVATE cyclops_fw_core cyclops_fw_plant cyclops_build_info)
   target_link_options(${name} PRIVATE "-T${CMAKE_CURRENT_SOURCE_DIR}/../../bsp/qemu/mps2_an500.ld"
     "-Wl,-Map=$<TARGET_FILE:${name}>.map")
-  set_target_properties(${name} PROPERTIES SUFFIX ".elf")
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf"
+    LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/../../bsp/qemu/mps2_an500.ld")
   cyclops_set_warnings(${name})
 endfunction()
 
