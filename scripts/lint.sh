@@ -11,8 +11,12 @@ mapfile -t sources < <(git ls-files '*.c' '*.cpp' '*.hpp' '*.h')
 clang-format --dry-run --Werror "${sources[@]}"
 echo "lint: ${#sources[@]} files formatted"
 
+# The product sources the host build compiles (the board-only ones build with -Werror in the
+# opencr preset, but clang-tidy has no host compile command for them).
 mapfile -t product < <(git ls-files 'proto/*.cpp' 'firmware-opencr/*.cpp' 'jetson/*.cpp' |
-  grep -v '/test/')
+  grep -v '/test/' | while read -r f; do
+    grep -q "\"file\": \"$repo/$f\"" "$build/compile_commands.json" && echo "$f"
+  done)
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 if ! clang-tidy --quiet --warnings-as-errors='*' -p "$build" "${product[@]}" >"$log" 2>&1; then

@@ -19,7 +19,7 @@ constexpr std::array<MotorMap3, 3> kTableII = {{
 
 #define CYCLOPS_PARAM(id, field, min, max, disarmed_only, integer)                    \
   ParamSpec {                                                                         \
-    cyclops_link_ParamId_PARAM_##id, &Params::field, min, max, disarmed_only, integer \
+    &Params::field, cyclops_link_ParamId_PARAM_##id, min, max, disarmed_only, integer \
   }
 
 // A plain array: GCC 12 places a deduced constexpr std::array in .data (RAM) rather than flash.

@@ -50,8 +50,8 @@ struct Params {
 };
 
 struct ParamSpec {
-  cyclops_link_ParamId id;
   float Params::*field;
+  cyclops_link_ParamId id;
   float min;
   float max;
   // Changes only while the outputs are neutral (not ARMED or FAILSAFE).
