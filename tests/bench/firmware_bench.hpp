@@ -63,7 +63,7 @@ class FirmwareOnSpans {
                                  cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                   params, "bench") {
     link::Endpoint host;
-    Feed(host.Encode(HostHello(1)));
+    Feed(host.Encode(link::HostHello(1)));
     for (std::uint32_t i = 0; i < kFrames; ++i) {
       cyclops_link_DriveCommand c = cyclops_link_DriveCommand_init_zero;
       c.sequence = i + 1;
@@ -110,18 +110,9 @@ class FirmwareOnSpans {
     firmware_.Poll();
   }
 
-  static cyclops_link_Hello HostHello(std::uint32_t session_id) {
-    cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-    hello.protocol_version = link::kProtocolVersion;
-    hello.schema_hash = link::kSchemaHash;
-    hello.role = cyclops_link_Role_ROLE_HOST;
-    hello.session_id = session_id;
-    return hello;
-  }
-
   void RestartSession() {
     link::Endpoint host;
-    Feed(host.Encode(HostHello(++sessions_)));
+    Feed(host.Encode(link::HostHello(++sessions_)));
     next_ = 0;
   }
 

@@ -38,11 +38,7 @@ class ClosedLoop {
                              fake_.watchdog, fake_.param_store,
                              cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                   params, "closed-loop") {
-    cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-    hello.protocol_version = link::kProtocolVersion;
-    hello.schema_hash = link::kSchemaHash;
-    hello.role = cyclops_link_Role_ROLE_HOST;
-    hello.session_id = 1;
+    const cyclops_link_Hello hello = link::HostHello(1);
     fake_.link.Inject(host_.Encode(hello));
   }
 

@@ -60,11 +60,8 @@ Bytes Cobs(const Bytes& raw) {
 }
 
 cyclops_link_Hello HostHello(std::uint32_t schema = link::kSchemaHash) {
-  cyclops_link_Hello h = cyclops_link_Hello_init_zero;
-  h.protocol_version = link::kProtocolVersion;
+  cyclops_link_Hello h = link::HostHello(0x11223344u);
   h.schema_hash = schema;
-  h.role = cyclops_link_Role_ROLE_HOST;
-  h.session_id = 0x11223344u;
   std::strcpy(h.build_id, "seed");
   return h;
 }

@@ -99,11 +99,7 @@ void Report(const char* name, unsigned long long value, const char* unit) {
 extern "C" [[noreturn]] void FirmwareMain() {
   static Bench b;
   b.Run(20'000);
-  cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-  hello.protocol_version = link::kProtocolVersion;
-  hello.schema_hash = link::kSchemaHash;
-  hello.role = cyclops_link_Role_ROLE_HOST;
-  hello.session_id = 0x5E1F7E57u;
+  const cyclops_link_Hello hello = link::HostHello(0x5E1F7E57u);
   b.Send(hello);
   b.Run(20'000);
   if (!b.session || !b.firmware.session_open()) {

@@ -50,11 +50,7 @@ unsigned long long Measure(const fw::Params& params, int ticks) {
                                        cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                         params, "tick-cost");
   link::Endpoint host;
-  cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-  hello.protocol_version = link::kProtocolVersion;
-  hello.schema_hash = link::kSchemaHash;
-  hello.role = cyclops_link_Role_ROLE_HOST;
-  hello.session_id = 1;
+  const cyclops_link_Hello hello = link::HostHello(1);
   channel.to_firmware.Push(host.Encode(hello));
   firmware.Poll();
 

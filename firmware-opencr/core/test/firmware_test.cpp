@@ -18,10 +18,8 @@ class FirmwareTest : public ::testing::Test {
   void SendToFirmware(std::span<const std::uint8_t> frame) { fake_.link.Inject(frame); }
 
   void Hello(std::uint32_t schema_hash = link::kSchemaHash) {
-    cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-    hello.protocol_version = link::kProtocolVersion;
+    cyclops_link_Hello hello = link::HostHello(1);
     hello.schema_hash = schema_hash;
-    hello.role = cyclops_link_Role_ROLE_HOST;
     SendToFirmware(host_.EncodeAfterDelimiter(hello));
   }
 

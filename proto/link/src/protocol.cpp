@@ -2,6 +2,15 @@
 
 namespace cyclops::link {
 
+cyclops_link_Hello HostHello(std::uint32_t session_id) {
+  cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
+  hello.protocol_version = kProtocolVersion;
+  hello.schema_hash = kSchemaHash;
+  hello.role = cyclops_link_Role_ROLE_HOST;
+  hello.session_id = session_id;
+  return hello;
+}
+
 bool IsKnownMessageType(std::uint8_t type) {
   return type >= static_cast<std::uint8_t>(MessageType::kDriveCommand) &&
          type <= static_cast<std::uint8_t>(MessageType::kParamSave);

@@ -225,18 +225,14 @@ void OpencrLink::MaybeSendHello(TimePoint now) {
 }
 
 void OpencrLink::SendHello(TimePoint now) {
-  cyclops_link_Hello hello = cyclops_link_Hello_init_zero;
-  hello.protocol_version = link::kProtocolVersion;
-  hello.schema_hash = link::kSchemaHash;
-  hello.role = cyclops_link_Role_ROLE_HOST;
-  hello.truck_id = config_.expected_truck_id.value_or(0);
-  hello.uptime_ms = static_cast<std::uint32_t>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count());
   // Unique within this link's life, and unlikely to repeat one of a previous process; never 0.
   session_id_ = static_cast<std::uint32_t>(now.time_since_epoch().count()) ^
                 (++sessions_opened_ * 0x9E3779B9u);
   session_id_ = session_id_ == 0 ? 1 : session_id_;
-  hello.session_id = session_id_;
+  cyclops_link_Hello hello = link::HostHello(session_id_);
+  hello.truck_id = config_.expected_truck_id.value_or(0);
+  hello.uptime_ms = static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count());
   // A new session at the firmware: numbering restarts on both sides.
   endpoint_.RestartSession();
   last_hello_sent_ = now;
@@ -316,16 +312,13 @@ std::uint32_t OpencrLink::RequestParam(cyclops_link_ParamId id) {
   cyclops_link_ParamGet get = cyclops_link_ParamGet_init_zero;
   get.request_id = next_request_id_++;
   get.id = id;
+  get.all = id == cyclops_link_ParamId_PARAM_UNSPECIFIED;
   Transmit(endpoint_.Encode(get));
   return get.request_id;
 }
 
 std::uint32_t OpencrLink::RequestAllParams() {
-  cyclops_link_ParamGet get = cyclops_link_ParamGet_init_zero;
-  get.request_id = next_request_id_++;
-  get.all = true;
-  Transmit(endpoint_.Encode(get));
-  return get.request_id;
+  return RequestParam(cyclops_link_ParamId_PARAM_UNSPECIFIED);
 }
 
 std::uint32_t OpencrLink::SetParam(cyclops_link_ParamId id, float value) {

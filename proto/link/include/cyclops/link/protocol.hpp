@@ -26,6 +26,10 @@ enum class MessageType : std::uint8_t {
 bool IsKnownMessageType(std::uint8_t type);
 const char* ToString(MessageType type);
 
+// The Hello a host sends to open session `session_id` (non-zero) with a firmware of this
+// build's protocol and schema.
+cyclops_link_Hello HostHello(std::uint32_t session_id);
+
 template <class Message>
 struct MessageTraits;
 
