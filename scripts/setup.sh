@@ -20,8 +20,8 @@ packages=(
   qemu-system-arm dfu-util
   # firmware link: nanopb generator and headers, protoc for the schema hash
   nanopb libnanopb-dev protobuf-compiler python3-protobuf
-  # Jetson side: serial ports, command line
-  libserialport-dev libcli11-dev
+  # Jetson side: serial ports, command line, configuration files
+  libserialport-dev libcli11-dev libyaml-cpp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev valgrind
 )

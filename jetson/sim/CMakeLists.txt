@@ -1,0 +1,2 @@
+# The proving-ground simulator: track, vehicles, actuators, sensors, the lock-step runner.
+add_subdirectory(track)
