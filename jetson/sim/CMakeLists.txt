@@ -1,2 +1,3 @@
 # The proving-ground simulator: track, vehicles, actuators, sensors, the lock-step runner.
 add_subdirectory(track)
+add_subdirectory(vehicle)

@@ -1,7 +1,7 @@
-// The firmware's speed loop closed on the bench plant (the truck's Table II motor map with a
-// 0.25 s lag, the 60-count encoder): the whole firmware core, commanded over the link by a
-// test host at 50 Hz, stepped in 1 ms of fake time. Reports step-response figures, and
-// compares anti-windup and loop periods as the paper's design choices.
+// The firmware's speed loop closed on the bench plant (the truck's Table II motor map, a
+// 0.25 s lag driven and 0.8 s coasting, the 60-count encoder): the whole firmware core, commanded
+// over the link by a test host at 50 Hz, stepped in 1 ms of fake time. Reports step-response
+// figures, and compares anti-windup and loop periods as the paper's design choices.
 
 #include <gtest/gtest.h>
 
@@ -31,9 +31,8 @@ struct StepResponse {
 class ClosedLoop {
  public:
   explicit ClosedLoop(const Params& params)
-      : plant_({params.motor_a_mps_per_us2, params.motor_b_mps_per_us, params.motor_c_mps,
-                params.esc_neutral_us, 0.25f, params.encoder_counts_per_rev,
-                params.wheel_diameter_m}),
+      : plant_(sim::Plant::Defaults(params.motor_a_mps_per_us2, params.motor_b_mps_per_us,
+                                    params.motor_c_mps)),
         firmware_(hal::Board{fake_.clock, fake_.link, plant_.esc(), plant_.servo(), plant_,
                              fake_.watchdog, fake_.param_store,
                              cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},

@@ -47,7 +47,7 @@ int Run(int argc, char** argv) {
   app.add_option("--plant-truck", plant_truck,
                  "Whose Table II motor map the bench plant follows (default: --truck-id)")
       ->check(CLI::Range(0, 2));
-  app.add_option("--plant-lag", plant_lag_s, "Plant speed lag time constant, s")
+  app.add_option("--plant-lag", plant_lag_s, "Plant speed lag while driven, s")
       ->check(CLI::Range(0.01f, 5.0f));
   app.add_option("--params", params_path,
                  "File standing in for the parameter flash sector (default: memory only)");
@@ -64,9 +64,10 @@ int Run(int argc, char** argv) {
     const Params params = Params::ForTruck(truck_id);
     const Params plant_map =
         Params::ForTruck(plant_truck < 0 ? truck_id : static_cast<unsigned>(plant_truck));
-    sim::Plant plant({plant_map.motor_a_mps_per_us2, plant_map.motor_b_mps_per_us,
-                      plant_map.motor_c_mps, params.esc_neutral_us, plant_lag_s,
-                      params.encoder_counts_per_rev, params.wheel_diameter_m});
+    sim::Plant::Config plant_config = sim::Plant::Defaults(
+        plant_map.motor_a_mps_per_us2, plant_map.motor_b_mps_per_us, plant_map.motor_c_mps);
+    plant_config.drive_lag_s = plant_lag_s;
+    sim::Plant plant(plant_config);
     host::HostClock clock;
     host::ItimerWatchdog watchdog(500);
     host::FileParamStore store(params_path);

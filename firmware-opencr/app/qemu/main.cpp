@@ -16,9 +16,8 @@ extern "C" [[noreturn]] void FirmwareMain() {
   const fw::Params params = fw::Params::ForTruck(0);
   static fw::qemu::TimerClock clock;
   static fw::qemu::UartChannel uart;
-  static fw::sim::Plant plant({params.motor_a_mps_per_us2, params.motor_b_mps_per_us,
-                               params.motor_c_mps, params.esc_neutral_us, 0.25f,
-                               params.encoder_counts_per_rev, params.wheel_diameter_m});
+  static fw::sim::Plant plant(fw::sim::Plant::Defaults(
+      params.motor_a_mps_per_us2, params.motor_b_mps_per_us, params.motor_c_mps));
   static fw::qemu::CmsdkWatchdogTimer watchdog(250);
   static fw::qemu::RamParamStore store;
   static fw::Firmware firmware(

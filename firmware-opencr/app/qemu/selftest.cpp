@@ -29,9 +29,8 @@ struct Bench {
   const fw::Params params = fw::Params::ForTruck(1);
   qemu::TimerClock clock;
   qemu::LoopbackChannel channel;
-  fw::sim::Plant plant{{params.motor_a_mps_per_us2, params.motor_b_mps_per_us, params.motor_c_mps,
-                        params.esc_neutral_us, 0.25f, params.encoder_counts_per_rev,
-                        params.wheel_diameter_m}};
+  fw::sim::Plant plant{fw::sim::Plant::Defaults(params.motor_a_mps_per_us2,
+                                                params.motor_b_mps_per_us, params.motor_c_mps)};
   NoWatchdog watchdog;
   qemu::RamParamStore store;
   fw::Firmware firmware{fw::hal::Board{clock, channel, plant.esc(), plant.servo(), plant, watchdog,

@@ -7,10 +7,17 @@
 
 namespace cyclops::fw::sim {
 
-// A stand-in for the truck on the bench: the ESC pulse sets a steady speed through the truck's
-// motor map f(p) (zero in the dead band), reached with a first-order lag; the wheel turns the
-// encoder, whose edges carry the exact time they would happen. The simulator replaces this
-// with its full vehicle model.
+// The truck's actuators and wheel encoder as the firmware sees them, for the simulator, the
+// host build and the QEMU images:
+//  - ESC -> speed: the pulse sets a steady speed through the truck's motor map f(p) (paper
+//    Table II), zero in the dead band (at or below neutral, or where f(p) <= 0); the speed follows
+//    with a first-order lag, a faster one while driven (the motor) than while coasting (only
+//    rolling drag slows the truck: the ESCs cannot brake).
+//  - servo -> steering angle: the pulse maps to an angle through the servo's own centre and
+//    scale (which the firmware's parameters may miscalibrate), followed with a lag and a rate
+//    limit, within the mechanical limit.
+//  - encoder: on the front wheel, which in a turn rolls 1/cos(steering) times the rear axle's
+//    distance; every edge carries the time it would happen.
 class Plant final : public hal::WheelEncoder {
  public:
   struct Config {
@@ -18,10 +25,19 @@ class Plant final : public hal::WheelEncoder {
     float motor_b_mps_per_us;
     float motor_c_mps;
     float esc_neutral_us;
-    float lag_s;
+    float drive_lag_s;
+    float coast_lag_s;
     float counts_per_rev;
     float wheel_diameter_m;
+    float servo_center_us;
+    float servo_us_per_rad;
+    float servo_lag_s;
+    float servo_rate_rad_per_s;
+    float steering_limit_rad;
   };
+
+  // The original trucks' servo (1480 us, 12 us/deg) and estimates for the drive train.
+  static Config Defaults(float motor_a_mps_per_us2, float motor_b_mps_per_us, float motor_c_mps);
 
   explicit Plant(const Config& config);
 
@@ -31,25 +47,32 @@ class Plant final : public hal::WheelEncoder {
 
   hal::PulseOutput& esc() { return esc_; }
   hal::PulseOutput& servo() { return servo_; }
+  // At the rear axle (the vehicle model's reference point).
   float speed_mps() const { return speed_mps_; }
+  float steering_rad() const { return steering_rad_; }
   std::uint16_t esc_pulse_us() const { return esc_.pulse_us; }
   std::uint16_t servo_pulse_us() const { return servo_.pulse_us; }
+  // f(p) for the current ESC pulse: the speed the truck settles at.
+  float SteadySpeedMps() const { return SteadySpeedMps(static_cast<float>(esc_.pulse_us)); }
+  float SteadySpeedMps(float pulse_us) const;
 
  private:
   struct Pulse final : hal::PulseOutput {
+    explicit Pulse(std::uint16_t initial) : pulse_us(initial) {}
     void SetPulseUs(std::uint16_t p) override { pulse_us = p; }
-    std::uint16_t pulse_us = 1500;
+    std::uint16_t pulse_us;
   };
 
-  float SteadySpeedMps(float pulse_us) const;
+  void AdvanceSteering(double dt_s);
 
   Config config_;
   Pulse esc_;
   Pulse servo_;
-  float metres_per_count_;
+  double metres_per_count_;
   std::uint64_t now_us_ = 0;
   float speed_mps_ = 0.0f;
-  double distance_m_ = 0.0;
+  float steering_rad_ = 0.0f;
+  double wheel_distance_m_ = 0.0;
   hal::EncoderReading reading_{};
 };
 
