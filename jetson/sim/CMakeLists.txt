@@ -1,3 +1,4 @@
 # The proving-ground simulator: track, vehicles, actuators, sensors, the lock-step runner.
 add_subdirectory(track)
 add_subdirectory(vehicle)
+add_subdirectory(sensors)

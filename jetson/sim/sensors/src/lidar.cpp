@@ -1,0 +1,76 @@
+#include "cyclops/sim/lidar.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace cyclops::sim {
+
+LidarSimulator::LidarSimulator(const LidarConfig& config, std::uint64_t seed)
+    : config_(config),
+      beams_(static_cast<std::size_t>(std::lround(360.0 / config.resolution_deg))),
+      beam_period_s_(1.0 / (config.rate_hz * static_cast<double>(beams_))),
+      rng_(seed),
+      noise_(config.range_bias_m, config.range_noise_m > 0.0 ? config.range_noise_m : 1e-12) {}
+
+double LidarSimulator::Cast(Vec2 origin, double heading_rad, std::span<const Segment2> world,
+                            double* incidence_cos) {
+  const Vec2 d = UnitVector(heading_rad);
+  double best = std::numeric_limits<double>::infinity();
+  for (const Segment2& s : world) {
+    const Vec2 e = s.b - s.a;
+    const double denom = d.Cross(e);
+    if (std::fabs(denom) < 1e-12) {
+      continue;  // parallel
+    }
+    const Vec2 w = s.a - origin;
+    const double t = w.Cross(e) / denom;  // along the beam
+    const double u = w.Cross(d) / denom;  // along the segment
+    if (t > 0.0 && u >= 0.0 && u <= 1.0 && t < best) {
+      best = t;
+      if (incidence_cos != nullptr) {
+        *incidence_cos = std::fabs(d.Cross(e)) / e.Norm();
+      }
+    }
+  }
+  return best;
+}
+
+std::vector<LidarScan> LidarSimulator::Step(double time_s, double dt_s, const Pose2& sensor,
+                                            std::span<const Segment2> world) {
+  std::vector<LidarScan> done;
+  const double step_rad = 2.0 * std::numbers::pi / static_cast<double>(beams_);
+  const double grazing_cos = std::cos(config_.grazing_limit_deg * std::numbers::pi / 180.0);
+  const auto nan = std::numeric_limits<float>::quiet_NaN();
+  // Beams fire at fixed times from t = 0: beam n at n * beam_period.
+  while (static_cast<double>(next_beam_) * beam_period_s_ < time_s + dt_s) {
+    const std::size_t index = next_beam_ % beams_;
+    if (index == 0) {
+      current_ = LidarScan{};
+      current_.start_time_s = static_cast<double>(next_beam_) * beam_period_s_;
+      current_.angle_step_rad = step_rad;
+      current_.ranges_m.assign(beams_, nan);
+      current_.true_ranges_m.assign(beams_, nan);
+    }
+    double incidence = 1.0;
+    const double t =
+        Cast(sensor.position, sensor.heading_rad + static_cast<double>(index) * step_rad, world,
+             &incidence);
+    if (t >= config_.min_range_m && t <= config_.max_range_m) {
+      current_.true_ranges_m[index] = static_cast<float>(t);
+      const bool grazing = incidence < grazing_cos && uniform_(rng_) >= config_.grazing_return;
+      const bool dropped = config_.dropout > 0.0 && uniform_(rng_) < config_.dropout;
+      const double measured = t + noise_(rng_);
+      if (!grazing && !dropped && measured >= config_.min_range_m) {
+        current_.ranges_m[index] = static_cast<float>(measured);
+      }
+    }
+    ++next_beam_;
+    if (next_beam_ % beams_ == 0) {
+      done.push_back(std::move(current_));
+    }
+  }
+  return done;
+}
+
+}  // namespace cyclops::sim
