@@ -2,3 +2,4 @@
 add_subdirectory(track)
 add_subdirectory(vehicle)
 add_subdirectory(sensors)
+add_subdirectory(world)

@@ -11,7 +11,7 @@ constexpr double kClosureToleranceM = 1e-6;
 
 }  // namespace
 
-Result<Road> Road::Create(std::string id, Pose2 start, std::vector<SegmentSpec> segments,
+Result<Road> Road::Create(std::string id, Pose2 start, const std::vector<SegmentSpec>& segments,
                           bool closed, std::vector<Lane> lanes, std::vector<Marking> markings) {
   if (segments.empty()) {
     return Status(StatusCode::kInvalidArgument, "road '" + id + "' has no segments");

@@ -7,9 +7,9 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-Road Build(std::string id, Pose2 start, std::vector<SegmentSpec> segments, bool closed) {
-  Result<Road> road = Road::Create(std::move(id), start, std::move(segments), closed, KTrackLanes(),
-                                   KTrackMarkings());
+Road Build(std::string id, Pose2 start, const std::vector<SegmentSpec>& segments, bool closed) {
+  Result<Road> road =
+      Road::Create(std::move(id), start, segments, closed, KTrackLanes(), KTrackMarkings());
   return std::move(road).value();  // the builders' numbers are valid by construction
 }
 

@@ -26,8 +26,9 @@ class ConfigNode {
   static Result<ConfigNode> Load(const std::string& path);
   static Result<ConfigNode> Parse(const std::string& text, const std::string& name);
 
-  ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
-      : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+  // YAML::Node is a shared handle: copying it is cheap and shares the document.
+  ConfigNode(const YAML::Node& node, std::shared_ptr<const std::string> file, std::string path)
+      : node_(node), file_(std::move(file)), path_(std::move(path)) {}
 
   const YAML::Node& node() const { return node_; }
   const std::string& file() const { return *file_; }

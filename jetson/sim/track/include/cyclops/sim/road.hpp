@@ -56,7 +56,7 @@ struct LanePoint {
 class Road {
  public:
   // Checks the pieces: positive lengths, and for a closed road an end pose that meets the start.
-  static Result<Road> Create(std::string id, Pose2 start, std::vector<SegmentSpec> segments,
+  static Result<Road> Create(std::string id, Pose2 start, const std::vector<SegmentSpec>& segments,
                              bool closed, std::vector<Lane> lanes, std::vector<Marking> markings);
 
   const std::string& id() const { return id_; }
@@ -80,9 +80,9 @@ class Road {
  private:
   struct Piece {
     Pose2 start;
-    double s0_m;
-    double length_m;
-    double curvature_per_m;
+    double s0_m = 0.0;
+    double length_m = 0.0;
+    double curvature_per_m = 0.0;
   };
 
   // The nearest point of one piece: arc length within it, signed offset, distance, heading.

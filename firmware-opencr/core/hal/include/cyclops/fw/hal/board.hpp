@@ -12,7 +12,7 @@ namespace cyclops::fw::hal {
 
 // Everything the core needs from a board; an app/ composition root fills it in.
 struct Board {
-  Clock& clock;
+  const Clock& clock;
   ByteChannel& link;
   PulseOutput& esc;
   PulseOutput& servo;

@@ -1,0 +1,77 @@
+#include "cyclops/sim/sim_truck.hpp"
+
+#include <algorithm>
+
+namespace cyclops::sim {
+
+TruckSpec TruckSpec::ForTruck(std::uint32_t id, std::string name) {
+  TruckSpec spec;
+  spec.name = std::move(name);
+  spec.firmware = fw::Params::ForTruck(id);
+  spec.plant =
+      fw::sim::Plant::Defaults(spec.firmware.motor_a_mps_per_us2, spec.firmware.motor_b_mps_per_us,
+                               spec.firmware.motor_c_mps);
+  return spec;
+}
+
+bool SimTruck::RamStore::Read(std::span<std::uint8_t> out) {
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = i < bytes.size() ? bytes[i] : 0xFF;
+  }
+  return true;
+}
+
+bool SimTruck::RamStore::Write(std::span<const std::uint8_t> image) {
+  bytes.assign(image.begin(), image.end());
+  return true;
+}
+
+SimTruck::SimTruck(const TruckSpec& spec, const SimClock& clock, std::uint64_t seed)
+    : spec_(spec),
+      clock_(clock),
+      plant_(spec.plant),
+      firmware_(std::make_unique<fw::Firmware>(
+          fw::hal::Board{clock, pipe_.firmware(), plant_.esc(), plant_.servo(), plant_, watchdog_,
+                         store_, cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
+          spec.firmware, "sim")),
+      body_(spec.geometry),
+      state_(spec.start),
+      lidar_(spec.lidar, seed) {}
+
+Pose2 SimTruck::LidarPose() const {
+  return {state_.rear_axle + spec_.lidar_forward_m * UnitVector(state_.tractor_heading_rad),
+          state_.tractor_heading_rad};
+}
+
+void SimTruck::Step(std::uint64_t dt_us, std::span<const Segment2> obstacles) {
+  const double t_s = clock_.seconds();
+  const double dt_s = static_cast<double>(dt_us) * 1e-6;
+  firmware_->Poll();
+  // The plant integrates to the end of the step; the body follows with the mean speed and the
+  // steering angle the plant reached, held over the step.
+  const std::uint64_t end_us = clock_.NowUs() + dt_us;
+  const double start_speed = plant_.speed_mps();
+  plant_.Advance(end_us);
+  const double speed = 0.5 * (start_speed + static_cast<double>(plant_.speed_mps()));
+  state_ = body_.Step(state_, speed, static_cast<double>(plant_.steering_rad()), dt_s);
+  for (LidarScan& scan : lidar_.Step(t_s, dt_s, LidarPose(), obstacles)) {
+    scans_.push_back(std::move(scan));
+  }
+}
+
+std::deque<LidarScan> SimTruck::TakeScans() {
+  std::deque<LidarScan> out;
+  out.swap(scans_);
+  return out;
+}
+
+void SimTruck::AppendOutline(std::vector<Segment2>& out) const {
+  for (const Box2& box : {body_.TractorBox(state_), body_.TrailerBox(state_)}) {
+    const auto c = box.Corners();
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      out.push_back({c[i], c[(i + 1) % c.size()]});
+    }
+  }
+}
+
+}  // namespace cyclops::sim
