@@ -102,8 +102,8 @@ TEST(Lidar, AMovingTruckSeesASkewedScan) {
   }
   ASSERT_EQ(scans.size(), 1u);
   // The forward beam fired at t = 0 from x = 0; the backward beam at t = 50 ms from x = 0.05.
-  const double r_forward = scans[0].ranges_m[0];
-  const double r_backward = scans[0].ranges_m[500];
+  const double r_forward = static_cast<double>(scans[0].ranges_m[0]);
+  const double r_backward = static_cast<double>(scans[0].ranges_m[500]);
   EXPECT_NEAR(r_forward, 5.0, 1e-6);
   EXPECT_NEAR(r_backward, 5.05, 1e-6);
 }
