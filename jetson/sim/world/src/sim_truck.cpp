@@ -50,7 +50,7 @@ void SimTruck::Step(std::uint64_t dt_us, std::span<const Segment2> obstacles) {
   // The plant integrates to the end of the step; the body follows with the mean speed and the
   // steering angle the plant reached, held over the step.
   const std::uint64_t end_us = clock_.NowUs() + dt_us;
-  const double start_speed = plant_.speed_mps();
+  const double start_speed = static_cast<double>(plant_.speed_mps());
   plant_.Advance(end_us);
   const double speed = 0.5 * (start_speed + static_cast<double>(plant_.speed_mps()));
   state_ = body_.Step(state_, speed, static_cast<double>(plant_.steering_rad()), dt_s);
