@@ -162,23 +162,70 @@ LanePoint Road::LocateInLane(const Pose2& pose, const Lane& lane) const {
   return out;
 }
 
+double Road::ExtendedArcLength(const RoadPoint& located, Vec2 point) const {
+  if (closed_ || (located.s_m > 0.0 && located.s_m < length_m_)) {
+    return located.s_m;
+  }
+  const Pose2 end = PoseAt(located.s_m);
+  return located.s_m + (point - end.position).Dot(UnitVector(end.heading_rad));
+}
+
+namespace {
+
+// The part of [x - w/2, x + w/2] inside [lo, hi], as a fraction of w.
+double BoxCoverage(double x, double lo, double hi, double w) {
+  return std::clamp((std::min(x + 0.5 * w, hi) - std::max(x - 0.5 * w, lo)) / w, 0.0, 1.0);
+}
+
+// Position within a dash period, in [0, period).
+double DashPhase(const Marking& m, double s_m) {
+  const double period = m.dash_m + m.gap_m;
+  const double phase = std::fmod(s_m - m.first_dash_m, period);
+  return phase < 0.0 ? phase + period : phase;
+}
+
+}  // namespace
+
 const Marking* Road::MarkingAt(Vec2 point) const {
   const RoadPoint p = Locate(point);
+  const double s = ExtendedArcLength(p, point);
+  if (!closed_ && (s < 0.0 || s > length_m_)) {
+    return nullptr;
+  }
   for (const Marking& m : markings_) {
     if (std::fabs(p.offset_m - m.offset_m) > 0.5 * m.width_m) {
       continue;
     }
-    if (m.dash_m <= 0.0) {
-      return &m;
-    }
-    const double period = m.dash_m + m.gap_m;
-    double phase = std::fmod(p.s_m - m.first_dash_m, period);
-    phase = phase < 0.0 ? phase + period : phase;
-    if (phase < m.dash_m) {
+    if (m.dash_m <= 0.0 || DashPhase(m, s) < m.dash_m) {
       return &m;
     }
   }
   return nullptr;
+}
+
+double Road::PaintCoverage(Vec2 point, double footprint_m) const {
+  const RoadPoint p = Locate(point);
+  const double s = ExtendedArcLength(p, point);
+  const double along_road = closed_ ? 1.0 : BoxCoverage(s, 0.0, length_m_, footprint_m);
+  double coverage = 0.0;
+  for (const Marking& m : markings_) {
+    const double across = BoxCoverage(p.offset_m, m.offset_m - 0.5 * m.width_m,
+                                      m.offset_m + 0.5 * m.width_m, footprint_m);
+    if (across <= 0.0) {
+      continue;
+    }
+    double along = 1.0;
+    if (m.dash_m > 0.0) {
+      // This period's dash and its neighbours on either side.
+      const double phase = DashPhase(m, s);
+      const double period = m.dash_m + m.gap_m;
+      along = BoxCoverage(phase, 0.0, m.dash_m, footprint_m) +
+              BoxCoverage(phase, period, period + m.dash_m, footprint_m) +
+              BoxCoverage(phase, -period, m.dash_m - period, footprint_m);
+    }
+    coverage = std::max(coverage, across * std::min(along, 1.0) * along_road);
+  }
+  return coverage;
 }
 
 }  // namespace cyclops::sim

@@ -113,6 +113,14 @@ bool Track::Painted(Vec2 point) const {
   return false;
 }
 
+double Track::PaintCoverage(Vec2 point, double footprint_m) const {
+  double coverage = 0.0;
+  for (const Road& road : roads_) {
+    coverage = std::max(coverage, road.PaintCoverage(point, footprint_m));
+  }
+  return coverage;
+}
+
 std::vector<Lane> KTrackLanes() {
   return {{"inner", 0.175, 0.35}, {"outer", -0.175, 0.35}};
 }

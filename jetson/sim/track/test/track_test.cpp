@@ -90,6 +90,41 @@ TEST(Markings, FollowTheDrawing) {
   EXPECT_EQ(oval.MarkingAt(oval.PointAt(0.30, 0.175)), nullptr);
 }
 
+TEST(Markings, CoverageIsTheFractionOfTheFootprintPainted) {
+  const Road road = StraightRoad(5.0);
+  constexpr double kFootprint = 0.004;
+  // Inside the 2 cm edge line, on its edge, just outside.
+  EXPECT_DOUBLE_EQ(road.PaintCoverage(road.PointAt(1.0, 0.35), kFootprint), 1.0);
+  EXPECT_NEAR(road.PaintCoverage(road.PointAt(1.0, 0.36), kFootprint), 0.5, 1e-9);
+  EXPECT_NEAR(road.PaintCoverage(road.PointAt(1.0, 0.361), kFootprint), 0.25, 1e-9);
+  EXPECT_DOUBLE_EQ(road.PaintCoverage(road.PointAt(1.0, 0.363), kFootprint), 0.0);
+  // The divider's dash ends 0.60 m in; the next begins at 0.85 m.
+  EXPECT_NEAR(road.PaintCoverage(road.PointAt(0.60, 0.0), kFootprint), 0.5, 1e-9);
+  EXPECT_NEAR(road.PaintCoverage(road.PointAt(0.85, 0.0), kFootprint), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(road.PaintCoverage(road.PointAt(0.70, 0.0), kFootprint), 0.0);
+  // A footprint wider than the gap sees both dashes (5 cm of each) and the whole line width.
+  EXPECT_NEAR(road.PaintCoverage(road.PointAt(0.725, 0.0), 0.35), (0.02 / 0.35) * (0.1 / 0.35),
+              1e-9);
+  // Lines stop at the ends of an open road, instead of running on.
+  EXPECT_NEAR(road.PaintCoverage(road.PointAt(4.9, 0.35), kFootprint), 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(road.PaintCoverage(Vec2{5.1, 0.35}, kFootprint), 0.0);
+  EXPECT_DOUBLE_EQ(road.PaintCoverage(Vec2{-0.1, 0.35}, kFootprint), 0.0);
+  EXPECT_EQ(road.MarkingAt(Vec2{5.1, 0.35}), nullptr);
+  EXPECT_NEAR(road.PaintCoverage(Vec2{5.0, 0.35}, kFootprint), 0.5, 1e-9);
+}
+
+TEST(Markings, CoverageAgreesWithThePointQuery) {
+  const Track track("oval", {KTrackOval()});
+  const Road& oval = track.roads().front();
+  for (double s = 0.0; s < oval.length_m(); s += 0.0731) {
+    for (double offset = -0.4; offset <= 0.4; offset += 0.0037) {
+      const Vec2 p = oval.PointAt(s, offset);
+      const double tiny = track.PaintCoverage(p, 1e-7);
+      ASSERT_EQ(tiny > 0.5, track.Painted(p)) << s << " " << offset;
+    }
+  }
+}
+
 TEST(TrackFile, TheShippedOvalMatchesTheBuiltOne) {
   const Result<Track> track = Track::Load(CYCLOPS_TRACK_DIR "/k_track_oval.yaml");
   ASSERT_TRUE(track.ok()) << track.status().message();

@@ -74,8 +74,11 @@ class Road {
 
   RoadPoint Locate(Vec2 point) const;
   LanePoint LocateInLane(const Pose2& pose, const Lane& lane) const;
-  // Whether a point of the floor is painted, and the marking (the renderer's query).
+  // Whether a point of the floor is painted, and the marking.
   const Marking* MarkingAt(Vec2 point) const;
+  // How much of a square of side `footprint_m` centred on a floor point is painted, 0 to 1:
+  // a box filter across and along each marking (the renderer's anti-aliased query).
+  double PaintCoverage(Vec2 point, double footprint_m) const;
 
  private:
   struct Piece {
@@ -94,6 +97,9 @@ class Road {
   };
 
   Road() = default;
+  // Arc length of a located point, continued past the ends of an open road (so that its
+  // markings stop there rather than being extended).
+  double ExtendedArcLength(const RoadPoint& located, Vec2 point) const;
   static Projection Project(const Piece& piece, Vec2 point);
   double Wrap(double s_m) const;
   const Piece& PieceAt(double s_m) const;

@@ -23,6 +23,8 @@ class Track {
   const Road* FindRoad(const std::string& id) const;
   // Whether a floor point is painted (on any road).
   bool Painted(Vec2 point) const;
+  // Road::PaintCoverage over every road.
+  double PaintCoverage(Vec2 point, double footprint_m) const;
 
  private:
   std::string name_;
