@@ -80,6 +80,9 @@ if(CYCLOPS_BENCHMARKS)
   target_link_libraries(bench_link PRIVATE cyclops_fw_core benchmark::benchmark)
   target_include_directories(bench_link PRIVATE bench)
   cyclops_set_warnings(bench_link)
+  add_executable(bench_sim_camera bench/bench_sim_camera.cpp)
+  target_link_libraries(bench_sim_camera PRIVATE cyclops_sim_sensors benchmark::benchmark)
+  cyclops_set_warnings(bench_sim_camera)
 
   # Instruction counts are deterministic, so their budgets are tests, not timings.
   foreach(cost IN ITEMS fw_frame_cost fw_tick_cost)

@@ -28,7 +28,8 @@ Result<Road> Road::Create(std::string id, Pose2 start, const std::vector<Segment
                     "road '" + road.id_ + "': segment " + std::to_string(road.pieces_.size()) +
                         " needs a positive length and a finite curvature");
     }
-    const Piece piece{pose, road.length_m_, spec.length_m, spec.curvature_per_m};
+    Piece piece{pose, road.length_m_, spec.length_m, spec.curvature_per_m, {}};
+    piece.middle = Advance(piece, 0.5 * spec.length_m).position;
     road.pieces_.push_back(piece);
     road.length_m_ += spec.length_m;
     pose = Advance(piece, spec.length_m);
@@ -124,6 +125,12 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
       turn -= 2.0 * std::numbers::pi;
     }
     ds = turn / k;
+    if (ds <= piece.length_m) {
+      // The foot lies on the ray from the centre: no need to walk the arc to it.
+      const double dist_centre = d.Norm();
+      const double offset = k > 0.0 ? r - dist_centre : dist_centre + r;
+      return {ds, offset, std::fabs(offset), h};
+    }
   }
   if (ds > piece.length_m) {
     // Beyond the end: the nearer end point (for an arc that may be the start).
@@ -139,9 +146,26 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
 RoadPoint Road::Locate(Vec2 point) const {
   RoadPoint best;
   double best_distance = std::numeric_limits<double>::infinity();
+  std::size_t best_index = 0;
+  // Start with the piece whose middle is nearest, then skip every piece that cannot be nearer.
+  std::size_t first = 0;
+  double first_bound = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < pieces_.size(); ++i) {
+    const double bound = (point - pieces_[i].middle).Norm() - 0.5 * pieces_[i].length_m;
+    if (bound < first_bound) {
+      first_bound = bound;
+      first = i;
+    }
+  }
+  for (std::size_t n = 0; n < pieces_.size(); ++n) {
+    const std::size_t i = n == 0 ? first : (n <= first ? n - 1 : n);
+    if (n > 0 && (point - pieces_[i].middle).Norm() - 0.5 * pieces_[i].length_m > best_distance) {
+      continue;
+    }
     const Projection proj = Project(pieces_[i], point);
-    if (proj.distance_m < best_distance) {
+    // Ties go to the earlier piece, whatever the visiting order.
+    if (proj.distance_m < best_distance || (proj.distance_m == best_distance && i < best_index)) {
+      best_index = i;
       best_distance = proj.distance_m;
       best = {pieces_[i].s0_m + proj.ds_m, proj.offset_m, WrapAngle(proj.heading_rad),
               pieces_[i].curvature_per_m, static_cast<int>(i)};

@@ -86,6 +86,9 @@ class Road {
     double s0_m = 0.0;
     double length_m = 0.0;
     double curvature_per_m = 0.0;
+    // Every point of the piece lies within half its length of its middle point: a cheap lower
+    // bound on the distance to it, so that Locate projects onto few pieces.
+    Vec2 middle;
   };
 
   // The nearest point of one piece: arc length within it, signed offset, distance, heading.

@@ -1,0 +1,113 @@
+#pragma once
+
+// The front camera: every pixel's ray, through the lens model, cast against the floor (its
+// mottled texture and the painted markings) and the vehicle bodies in view, shaded, exposed,
+// vignetted, noised and optionally blurred into an 8-bit grey frame. The camera rides a
+// vehicle on a flat floor, so each pixel's floor point in the vehicle frame is computed once;
+// a frame costs a planar transform and a texture lookup per pixel, and a box intersection
+// only for the pixels inside each box's outline.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <numbers>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "cyclops/common/camera_model.hpp"
+#include "cyclops/common/geometry.hpp"
+#include "cyclops/sim/paint_map.hpp"
+
+namespace cyclops::sim {
+
+// Where the camera sits on the tractor: metres from the rear axle's centre on the floor
+// (forward, left, up), and its attitude. The defaults are what the original trucks' bird's-eye
+// warp implies (shared/reference/original-implementation.md 2.2: its trapezoid spans
+// 0.26-1.24 m ahead of the lidar): 26 cm up, pitched 14 degrees down, 4 cm ahead of the lidar.
+struct CameraMount {
+  double forward_m = 0.34;
+  double left_m = 0.0;
+  double height_m = 0.26;
+  double pitch_down_rad = 14.0 * std::numbers::pi / 180.0;
+  double yaw_rad = 0.0;
+  double roll_rad = 0.0;
+};
+
+struct CameraConfig {
+  CameraIntrinsics intrinsics = CameraIntrinsics::WideLens();
+  CameraMount mount;
+  double rate_hz = 30.0;
+  // Scene levels (8-bit, at exposure 1) and the optics.
+  double exposure = 1.0;            // multiplies every level; the sensor clips at 255
+  double floor_level_dn = 85.0;     // the grey floor
+  double floor_mottle = 0.12;       // its texture, relative contrast
+  double paint_level_dn = 215.0;    // white markings
+  double backdrop_level_dn = 45.0;  // beyond the floor: walls and the hall
+  double floor_extent_m = 8.0;      // rays meeting the floor farther away see the backdrop
+  double vignetting = 0.3;          // relative loss of brightness in the frame's corners
+  double noise_dn = 2.0;            // sensor noise, one sigma
+  double blur_px = 0.0;             // defocus, Gaussian sigma; 0 for none
+};
+
+// A vehicle body as the camera sees it: an upright box.
+struct SceneBox {
+  Vec2 centre;
+  double heading_rad = 0.0;
+  double length_m = 0.0;
+  double width_m = 0.0;
+  double bottom_m = 0.0;
+  double top_m = 0.0;
+  double level_dn = 230.0;  // of its end faces; sides and top are shaded darker
+};
+
+class CameraRenderer {
+ public:
+  CameraRenderer(const CameraConfig& config, const PaintMap& paint, std::uint64_t seed);
+
+  const CameraConfig& config() const { return config_; }
+  const CameraModel& model() const { return model_; }
+
+  // The frame seen from a tractor whose rear axle is at `vehicle`, into `image` (CV_8UC1,
+  // reallocated if needed).
+  void Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image);
+
+  // Where a world point (metres, z up from the floor) images, seen from `vehicle`: ground
+  // truth for the perception tests.
+  std::optional<Eigen::Vector2d> Project(const Pose2& vehicle,
+                                         const Eigen::Vector3d& world_point) const;
+  // The camera's position and attitude (world from camera) for a vehicle pose.
+  Eigen::Vector3d CameraPosition(const Pose2& vehicle) const;
+  Eigen::Matrix3d WorldFromCamera(const Pose2& vehicle) const;
+
+ private:
+  float FloorLevel(double x_m, double y_m) const;
+  // The pixel rectangle [u0, u1) x [v0, v1) that can see a box; the whole frame when the box
+  // reaches behind the camera or out of the lens's valid field.
+  struct PixelRect {
+    int u0, v0, u1, v1;
+  };
+  PixelRect Outline(const Pose2& vehicle, const SceneBox& box) const;
+
+  CameraConfig config_;
+  CameraModel model_;
+  const PaintMap& paint_;
+  Eigen::Matrix3d vehicle_from_camera_;
+  // Per pixel: the unit ray in the vehicle frame (NaN where the lens model is invalid), the
+  // floor point it meets relative to the camera's foot in the vehicle frame (NaN for a ray
+  // that sees the backdrop), and the vignetting gain.
+  std::vector<float> ray_x_;
+  std::vector<float> ray_y_;
+  std::vector<float> ray_z_;
+  std::vector<float> floor_x_;
+  std::vector<float> floor_y_;
+  std::vector<float> gain_;
+  // The floor's mottle: two periodic octaves of value noise, drawn from the seed.
+  std::vector<float> mottle_fine_;
+  std::vector<float> mottle_coarse_;
+  // A run of Gaussian samples; each frame reads it from its own random start and stride.
+  std::vector<float> noise_;
+  std::uint64_t rng_state_;
+};
+
+}  // namespace cyclops::sim

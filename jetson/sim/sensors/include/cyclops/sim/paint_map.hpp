@@ -1,0 +1,52 @@
+#pragma once
+
+// The track's painted markings rasterised for the camera renderer: paint coverage on a fine
+// floor grid, built tile by tile when a camera first looks at a tile, so a run pays only for
+// the floor it sees. Tiles far from every marking are recognised as bare without rasterising.
+// One map serves every truck on the track.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cyclops/sim/track.hpp"
+
+namespace cyclops::sim {
+
+class PaintMap {
+ public:
+  // `texel_m`: grid spacing; 2 mm keeps a 2 cm line ten texels wide.
+  explicit PaintMap(const Track& track, double texel_m = 0.002);
+  PaintMap(const PaintMap&) = delete;
+  PaintMap& operator=(const PaintMap&) = delete;
+
+  // Paint coverage (0 bare floor, 1 paint) at a floor point, bilinear between texel centres.
+  float Sample(double x_m, double y_m) const;
+
+  double texel_m() const { return texel_m_; }
+  std::size_t tiles_rasterised() const { return tiles_rasterised_; }
+
+ private:
+  static constexpr int kTileTexels = 64;
+  using Tile = std::vector<std::uint8_t>;
+
+  // Coverage of one texel, as 0..255.
+  std::uint8_t Texel(std::int64_t ix, std::int64_t iy) const;
+  const Tile* TileAt(std::int64_t tx, std::int64_t ty) const;
+  bool MayBePainted(std::int64_t tx, std::int64_t ty) const;
+
+  const Track& track_;
+  double texel_m_;
+  double inv_texel_;
+  // The grid covers the track's painted extent; texel (0, 0) is centred on the origin.
+  double origin_x_m_ = 0.0;
+  double origin_y_m_ = 0.0;
+  std::int64_t tiles_x_ = 0;
+  std::int64_t tiles_y_ = 0;
+  enum class TileState : std::uint8_t { kUnknown, kBare, kRasterised };
+  mutable std::vector<TileState> state_;
+  mutable std::vector<std::unique_ptr<Tile>> tiles_;
+  mutable std::size_t tiles_rasterised_ = 0;
+};
+
+}  // namespace cyclops::sim

@@ -1,0 +1,148 @@
+#include "cyclops/sim/paint_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace cyclops::sim {
+
+PaintMap::PaintMap(const Track& track, double texel_m)
+    : track_(track), texel_m_(texel_m), inv_texel_(1.0 / texel_m) {
+  // The extent: every road's outermost markings, sampled along the road.
+  double min_x = std::numeric_limits<double>::infinity();
+  double min_y = min_x;
+  double max_x = -min_x;
+  double max_y = -min_x;
+  for (const Road& road : track.roads()) {
+    double reach = 0.0;
+    for (const Marking& m : road.markings()) {
+      reach = std::max(reach, std::fabs(m.offset_m) + m.width_m);
+    }
+    const auto samples = static_cast<int>(std::ceil(road.length_m() / 0.02));
+    for (int k = 0; k <= samples; ++k) {
+      const double s = road.length_m() * k / samples;
+      for (const double side : {-reach, reach}) {
+        const Vec2 p = road.PointAt(s, side);
+        min_x = std::min(min_x, p.x_m);
+        min_y = std::min(min_y, p.y_m);
+        max_x = std::max(max_x, p.x_m);
+        max_y = std::max(max_y, p.y_m);
+      }
+    }
+  }
+  if (!(min_x <= max_x)) {
+    return;  // no roads: bare floor everywhere
+  }
+  const double tile_m = kTileTexels * texel_m_;
+  origin_x_m_ = min_x - tile_m;
+  origin_y_m_ = min_y - tile_m;
+  tiles_x_ = static_cast<std::int64_t>(std::ceil((max_x - origin_x_m_) / tile_m)) + 1;
+  tiles_y_ = static_cast<std::int64_t>(std::ceil((max_y - origin_y_m_) / tile_m)) + 1;
+  const auto count = static_cast<std::size_t>(tiles_x_ * tiles_y_);
+  state_.assign(count, TileState::kUnknown);
+  tiles_.resize(count);
+}
+
+bool PaintMap::MayBePainted(std::int64_t tx, std::int64_t ty) const {
+  const double tile_m = kTileTexels * texel_m_;
+  const Vec2 centre{origin_x_m_ + (static_cast<double>(tx) + 0.5) * tile_m,
+                    origin_y_m_ + (static_cast<double>(ty) + 0.5) * tile_m};
+  // Half the tile's diagonal, and a texel for the anti-aliasing footprint.
+  const double reach = tile_m * std::numbers::sqrt2 * 0.5 + texel_m_;
+  for (const Road& road : track_.roads()) {
+    const RoadPoint p = road.Locate(centre);
+    for (const Marking& m : road.markings()) {
+      if (std::fabs(p.offset_m - m.offset_m) <= reach + 0.5 * m.width_m) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+const PaintMap::Tile* PaintMap::TileAt(std::int64_t tx, std::int64_t ty) const {
+  if (tx < 0 || ty < 0 || tx >= tiles_x_ || ty >= tiles_y_) {
+    return nullptr;
+  }
+  const auto index = static_cast<std::size_t>(ty * tiles_x_ + tx);
+  if (state_[index] == TileState::kUnknown) {
+    state_[index] = TileState::kBare;
+    if (MayBePainted(tx, ty)) {
+      auto tile = std::make_unique<Tile>(kTileTexels * kTileTexels);
+      bool any = false;
+      for (int j = 0; j < kTileTexels; ++j) {
+        for (int i = 0; i < kTileTexels; ++i) {
+          const Vec2 p{origin_x_m_ + (static_cast<double>(tx * kTileTexels + i) + 0.5) * texel_m_,
+                       origin_y_m_ + (static_cast<double>(ty * kTileTexels + j) + 0.5) * texel_m_};
+          const double c = track_.PaintCoverage(p, texel_m_);
+          const auto level = static_cast<std::uint8_t>(std::lround(255.0 * c));
+          (*tile)[static_cast<std::size_t>(j) * kTileTexels + static_cast<std::size_t>(i)] = level;
+          any = any || level != 0;
+        }
+      }
+      if (any) {
+        tiles_[index] = std::move(tile);
+        state_[index] = TileState::kRasterised;
+        ++tiles_rasterised_;
+      }
+    }
+  }
+  return tiles_[index].get();
+}
+
+std::uint8_t PaintMap::Texel(std::int64_t ix, std::int64_t iy) const {
+  const std::int64_t tx = ix >= 0 ? ix / kTileTexels : -1;
+  const std::int64_t ty = iy >= 0 ? iy / kTileTexels : -1;
+  const Tile* tile = TileAt(tx, ty);
+  if (tile == nullptr) {
+    return 0;
+  }
+  return (*tile)[static_cast<std::size_t>((iy % kTileTexels) * kTileTexels + ix % kTileTexels)];
+}
+
+float PaintMap::Sample(double x_m, double y_m) const {
+  if (tiles_x_ == 0) {
+    return 0.0f;
+  }
+  // Texel centres sit at half-texel offsets from the origin.
+  const double gx = (x_m - origin_x_m_) * inv_texel_ - 0.5;
+  const double gy = (y_m - origin_y_m_) * inv_texel_ - 0.5;
+  // floor() by hand: baseline x86-64 calls libm for std::floor, and this runs per pixel.
+  auto ix = static_cast<std::int64_t>(gx);
+  auto iy = static_cast<std::int64_t>(gy);
+  ix -= static_cast<double>(ix) > gx ? 1 : 0;
+  iy -= static_cast<double>(iy) > gy ? 1 : 0;
+  const auto ax = static_cast<float>(gx - static_cast<double>(ix));
+  const auto ay = static_cast<float>(gy - static_cast<double>(iy));
+  float t00 = 0.0f;
+  float t10 = 0.0f;
+  float t01 = 0.0f;
+  float t11 = 0.0f;
+  const std::int64_t tx = ix >= 0 ? ix / kTileTexels : -1;
+  const std::int64_t ty = iy >= 0 ? iy / kTileTexels : -1;
+  const std::int64_t lx = ix - tx * kTileTexels;
+  const std::int64_t ly = iy - ty * kTileTexels;
+  if (ix >= 0 && iy >= 0 && lx + 1 < kTileTexels && ly + 1 < kTileTexels) {
+    // All four texels in one tile: the common case.
+    const Tile* tile = TileAt(tx, ty);
+    if (tile == nullptr) {
+      return 0.0f;
+    }
+    const std::uint8_t* row = tile->data() + ly * kTileTexels + lx;
+    t00 = row[0];
+    t10 = row[1];
+    t01 = row[kTileTexels];
+    t11 = row[kTileTexels + 1];
+  } else {
+    t00 = Texel(ix, iy);
+    t10 = Texel(ix + 1, iy);
+    t01 = Texel(ix, iy + 1);
+    t11 = Texel(ix + 1, iy + 1);
+  }
+  const float top = t00 + ax * (t10 - t00);
+  const float bottom = t01 + ax * (t11 - t01);
+  return (top + ay * (bottom - top)) * (1.0f / 255.0f);
+}
+
+}  // namespace cyclops::sim

@@ -1,0 +1,232 @@
+#include "cyclops/sim/camera_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <optional>
+
+namespace cyclops::sim {
+namespace {
+
+// A clean camera: no mottle, vignetting, noise or blur, so that levels are exact.
+CameraConfig CleanCamera() {
+  CameraConfig c;
+  c.floor_mottle = 0.0;
+  c.vignetting = 0.0;
+  c.noise_dn = 0.0;
+  return c;
+}
+
+struct Scene {
+  Track track{"straight", {StraightRoad(12.0)}};
+  PaintMap paint{track};
+  const Road& road() const { return track.roads().front(); }
+};
+
+// Sub-pixel columns where a row's level crosses halfway between floor and paint, rising and
+// falling, searched in [u0, u1).
+std::vector<double> HalfwayCrossings(const cv::Mat& image, int v, int u0, int u1, double floor,
+                                     double paint) {
+  std::vector<double> crossings;
+  const double half = 0.5 * (floor + paint);
+  for (int u = u0; u + 1 < u1; ++u) {
+    const double a = image.at<std::uint8_t>(v, u);
+    const double b = image.at<std::uint8_t>(v, u + 1);
+    if ((a < half) != (b < half)) {
+      crossings.push_back(u + (half - a) / (b - a));
+    }
+  }
+  return crossings;
+}
+
+// The column where the floor line {y = offset} crosses image row v, by bisection along x;
+// nothing where the line leaves the lens's valid field before the row.
+std::optional<double> ProjectedColumn(const CameraRenderer& camera, const Pose2& pose,
+                                      double offset, double v) {
+  double near_x = pose.position.x_m + 0.36;
+  double far_x = pose.position.x_m + 6.0;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (near_x + far_x);
+    const auto p = camera.Project(pose, {mid, offset, 0.0});
+    // Points too near image outside the lens's valid field; far ones approach the horizon.
+    (!p || p->y() > v ? near_x : far_x) = mid;
+  }
+  const auto p = camera.Project(pose, {near_x, offset, 0.0});
+  if (!p || std::fabs(p->y() - v) > 1e-6) {
+    return std::nullopt;
+  }
+  return p->x();
+}
+
+TEST(CameraRenderer, LaneLinesLandWhereTheCameraModelProjectsThem) {
+  const Scene scene;
+  for (const CameraIntrinsics& lens :
+       {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(0)}) {
+    CameraConfig config = CleanCamera();
+    config.intrinsics = lens;
+    CameraRenderer camera(config, scene.paint, 1);
+    // In the outer lane, turned a little, so that lines cross the rows at an angle.
+    const Pose2 pose{{1.0, -0.19}, 0.05};
+    cv::Mat image;
+    camera.Render(pose, {}, image);
+    double worst_px = 0.0;
+    int edges = 0;
+    for (int v = 250; v < 475; v += 5) {
+      // The right edge line (centre -0.35) and the left one (+0.35).
+      for (const double centre : {-0.35, 0.35}) {
+        const auto left = ProjectedColumn(camera, pose, centre + 0.01, v);
+        const auto right = ProjectedColumn(camera, pose, centre - 0.01, v);
+        if (!left || !right) {
+          continue;
+        }
+        const double left_edge = *left;
+        const double right_edge = *right;
+        const int u0 = static_cast<int>(left_edge) - 6;
+        const int u1 = static_cast<int>(right_edge) + 7;
+        // Only where the lens model images the whole window (the Brown disk ends at 299 px).
+        if (u0 < 0 || u1 > image.cols || !camera.model().Unproject({u0, v}) ||
+            !camera.model().Unproject({u1, v})) {
+          continue;
+        }
+        const auto found =
+            HalfwayCrossings(image, v, u0, u1, config.floor_level_dn, config.paint_level_dn);
+        ASSERT_EQ(found.size(), 2u)
+            << "row " << v << " line " << centre << " lens " << static_cast<int>(lens.model);
+        worst_px =
+            std::max({worst_px, std::fabs(found[0] - left_edge), std::fabs(found[1] - right_edge)});
+        edges += 2;
+      }
+    }
+    EXPECT_GT(edges, 100);
+    EXPECT_LE(worst_px, 0.5);
+    std::printf("lane-line edges: %d, worst %.3f px off the projection\n", edges, worst_px);
+  }
+}
+
+TEST(CameraRenderer, ATrailerAheadHidesTheFloorBehindIt) {
+  const Scene scene;
+  CameraRenderer camera(CleanCamera(), scene.paint, 1);
+  const Pose2 pose{{1.0, -0.175}, 0.0};
+  // A white trailer body, 1.2 m ahead of the camera: rear face at x = 2.54.
+  const SceneBox trailer{{2.54 + 0.3, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0};
+  cv::Mat image;
+  camera.Render(pose, {&trailer, 1}, image);
+  const auto centre = camera.Project(pose, {2.54, -0.175, 0.18});
+  const auto bottom = camera.Project(pose, {2.54, -0.175, 0.06});
+  const auto left = camera.Project(pose, {2.54, -0.075, 0.18});
+  ASSERT_TRUE(centre && bottom && left);
+  const auto at = [&](double u, double v) {
+    return static_cast<int>(
+        image.at<std::uint8_t>(static_cast<int>(std::lround(v)), static_cast<int>(std::lround(u))));
+  };
+  EXPECT_EQ(at(centre->x(), centre->y()), 230);
+  EXPECT_EQ(at(centre->x(), bottom->y() - 1.5), 230);
+  EXPECT_EQ(at(centre->x(), bottom->y() + 1.5), 85);  // floor under the trailer's overhang
+  EXPECT_EQ(at(left->x() + 1.5, centre->y()), 230);
+  EXPECT_NE(at(left->x() - 1.5, centre->y()), 230);
+}
+
+// The renderer tests each box only inside its projected outline: a box seen obliquely through
+// the fisheye's periphery, where its straight edges bend most, must still be drawn whole.
+TEST(CameraRenderer, ABoxInThePeripheryIsDrawnWhole) {
+  const Scene scene;
+  CameraRenderer bare(CleanCamera(), scene.paint, 1);
+  CameraRenderer with_box(CleanCamera(), scene.paint, 1);
+  const Pose2 pose{{1.0, -0.175}, 0.0};
+  // A tall post off to the left, 0.3 m ahead of the camera.
+  const SceneBox post{{1.64, 0.32}, 0.4, 0.12, 0.12, 0.0, 0.5, 250.0};
+  cv::Mat floor_only;
+  cv::Mat image;
+  bare.Render(pose, {}, floor_only);
+  with_box.Render(pose, {&post, 1}, image);
+  cv::Mat changed;
+  cv::compare(image, floor_only, changed, cv::CMP_NE);
+  // Every visible point of the box's faces images onto a changed pixel.
+  const Vec2 along = 0.06 * UnitVector(post.heading_rad);
+  const Vec2 across = 0.06 * LeftNormal(post.heading_rad);
+  int seen = 0;
+  for (double a = -0.95; a <= 0.95; a += 0.05) {
+    for (double z = 0.02; z <= 0.48; z += 0.02) {
+      // The faces towards the camera: the rear end and the right side.
+      for (const Vec2 p : {post.centre - along + a * across, post.centre - across + a * along}) {
+        const auto pixel = with_box.Project(pose, {p.x_m, p.y_m, z});
+        if (!pixel || pixel->x() < 1 || pixel->y() < 1 || pixel->x() > 638 || pixel->y() > 478) {
+          continue;
+        }
+        ++seen;
+        EXPECT_NE(changed.at<std::uint8_t>(static_cast<int>(std::lround(pixel->y())),
+                                           static_cast<int>(std::lround(pixel->x()))),
+                  0)
+            << "at (" << pixel->x() << ", " << pixel->y() << ")";
+      }
+    }
+  }
+  EXPECT_GT(seen, 400);
+  // And the box changes a region of the expected size, not the whole frame.
+  EXPECT_GT(cv::countNonZero(changed), 2000);
+  EXPECT_LT(cv::countNonZero(changed), 640 * 480 / 4);
+}
+
+TEST(CameraRenderer, ExposureNoiseAndVignettingBehave) {
+  const Scene scene;
+  const Pose2 pose{{1.0, -0.175}, 0.0};
+  CameraConfig config = CleanCamera();
+  config.noise_dn = 3.0;
+  CameraRenderer camera(config, scene.paint, 5);
+  cv::Mat a;
+  cv::Mat b;
+  camera.Render(pose, {}, a);
+  camera.Render(pose, {}, b);
+  // Two frames of the same view differ only by noise: sigma of the difference sqrt(2) * 3.
+  cv::Mat diff;
+  cv::subtract(a, b, diff, cv::noArray(), CV_32F);
+  cv::Scalar mean;
+  cv::Scalar sigma;
+  cv::meanStdDev(diff(cv::Rect(100, 300, 440, 150)), mean, sigma);
+  EXPECT_NEAR(sigma[0], std::sqrt(2.0) * 3.0, 0.3);
+  EXPECT_NEAR(mean[0], 0.0, 0.1);
+
+  config = CleanCamera();
+  config.exposure = 1.5;
+  config.vignetting = 0.3;
+  CameraRenderer bright(config, scene.paint, 5);
+  cv::Mat c;
+  bright.Render(pose, {}, c);
+  // The floor straight ahead, at the principal point's row: 1.5 x 85; paint clips at 255.
+  const auto floor = bright.Project(pose, {2.0, -0.175, 0.0});
+  ASSERT_TRUE(floor);
+  const double rho = std::hypot(floor->x() - 320.0, floor->y() - 240.0) / std::hypot(320.0, 240.0);
+  EXPECT_NEAR(c.at<std::uint8_t>(static_cast<int>(std::lround(floor->y())),
+                                 static_cast<int>(std::lround(floor->x()))),
+              1.5 * 85.0 * (1.0 - 0.3 * rho * rho), 1.0);
+  double max_level = 0.0;
+  cv::minMaxLoc(c, nullptr, &max_level);
+  EXPECT_EQ(max_level, 255.0);
+}
+
+TEST(CameraRenderer, TheSameSeedRendersTheSameFrames) {
+  const Scene scene;
+  CameraConfig config;
+  config.blur_px = 0.8;
+  const Pose2 pose{{1.0, -0.175}, 0.02};
+  const auto frames = [&](std::uint64_t seed) {
+    CameraRenderer camera(config, scene.paint, seed);
+    std::vector<cv::Mat> out(3);
+    for (cv::Mat& m : out) {
+      camera.Render(pose, {}, m);
+    }
+    return out;
+  };
+  const auto first = frames(9);
+  const auto again = frames(9);
+  const auto other = frames(10);
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(cv::norm(first[i], again[i], cv::NORM_INF), 0.0);
+    EXPECT_GT(cv::norm(first[i], other[i], cv::NORM_L1), 0.0);
+  }
+  EXPECT_GT(cv::norm(first[0], first[1], cv::NORM_L1), 0.0);  // fresh noise every frame
+}
+
+}  // namespace
+}  // namespace cyclops::sim
