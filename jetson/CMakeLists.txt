@@ -1,5 +1,6 @@
 add_subdirectory(common)
 add_subdirectory(comms/opencr_link)
+add_subdirectory(control)
 add_subdirectory(drivers/serial)
 add_subdirectory(sim)
 add_subdirectory(apps/cyclops-link)

@@ -24,6 +24,8 @@ packages=(
   libserialport-dev libcli11-dev libyaml-cpp-dev
   # cameras, lane detection and the simulator's renderer; geometry
   libopencv-dev libeigen3-dev
+  # simulation reports (summary.json)
+  nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev valgrind
 )

@@ -1,0 +1,54 @@
+#pragma once
+
+// The followers' gap control, paper eq. (6)-(8): the predecessor's saturated speed reference
+// (from V2V) as feed-forward, plus PD on the gap error, saturated to [0, V_r^max]:
+//
+//   v_r,i = v̄_r,i-1 - K_GP·d̃ - K_GD·(d̃(k) - d̃(k-1))/T_s,   d̃ = d_r - d,   v̄_r,i = sat(v_r,i)
+//
+// Gap measurements arrive at the lidar's rate, so the derivative uses the time between them
+// and a first-order low-pass (a raw difference of 10 Hz lidar gaps is mostly noise). The
+// spacing policy is the paper's constant gap by default, or a constant time gap
+// d_r = d_0 + h·v when `time_gap_s` > 0.
+
+#include <optional>
+
+namespace cyclops::control {
+
+struct GapControllerParams {
+  double kp_per_s = 0.5;           // K_GP: (m/s) of reference per metre of gap error
+  double kd = 0.1;                 // K_GD: (m/s) per (m/s) of gap-error rate
+  double max_reference_mps = 1.4;  // V_r^max
+  double derivative_cutoff_hz = 2.0;
+  double time_gap_s = 0.0;  // h; 0 keeps the commanded gap constant
+};
+
+class GapController {
+ public:
+  explicit GapController(GapControllerParams params = {}) : params_(params) {}
+
+  // The gap reference for a commanded gap and the truck's speed (the spacing policy).
+  double GapReference(double commanded_gap_m, double speed_mps) const;
+
+  // A new gap measurement at time t; the derivative runs over the time since the last one.
+  void OnGap(double gap_m, double gap_reference_m, double t_s);
+  // The saturated reference v̄_r,i for the predecessor's v̄_r,i-1; 0 before the first gap.
+  double Reference(double predecessor_reference_mps) const;
+
+  // Forgets the error history (after the target was lost, or on a stop).
+  void Reset();
+
+  std::optional<double> gap_error_m() const { return error_m_; }
+  double gap_error_rate_mps() const { return error_rate_mps_; }
+  const GapControllerParams& params() const { return params_; }
+
+ private:
+  GapControllerParams params_;
+  std::optional<double> error_m_;  // d̃ = d_r - d
+  double last_t_s_ = 0.0;
+  double error_rate_mps_ = 0.0;
+};
+
+// sat_r of eq. (8).
+double SaturateReference(double reference_mps, double max_reference_mps);
+
+}  // namespace cyclops::control
