@@ -1,0 +1,13 @@
+# The truck stack: what cyclops-truck runs between perception and the firmware link, as a
+# library so that the on-truck program and the lock-step simulator run the same code.
+add_library(cyclops_truck_stack STATIC src/messages.cpp src/truck_stack.cpp)
+target_include_directories(cyclops_truck_stack PUBLIC include)
+target_link_libraries(cyclops_truck_stack PUBLIC cyclops_control cyclops_opencr_link cyclops_common)
+cyclops_set_warnings(cyclops_truck_stack)
+
+if(BUILD_TESTING)
+  cyclops_add_gtest(truck_stack_test
+    SOURCES test/truck_stack_test.cpp
+    LIBS cyclops_truck_stack cyclops_sim_world
+    LABELS unit)
+endif()

@@ -1,0 +1,42 @@
+#include "cyclops/truck/messages.hpp"
+
+#include <array>
+#include <utility>
+
+namespace cyclops::truck {
+
+const char* ToString(Mode mode) {
+  switch (mode) {
+    case Mode::kNormal:
+      return "NORMAL";
+    case Mode::kDegraded:
+      return "DEGRADED";
+    case Mode::kSafeStop:
+      return "SAFE_STOP";
+    case Mode::kEmergencyStop:
+      return "EMERGENCY_STOP";
+  }
+  return "?";
+}
+
+std::string FaultNames(std::uint32_t faults) {
+  static constexpr std::array<std::pair<std::uint32_t, const char*>, 7> kNames = {{
+      {kFaultLaneLost, "lane_lost"},
+      {kFaultTrailerLost, "trailer_lost"},
+      {kFaultPredecessorLost, "predecessor_lost"},
+      {kFaultFirmwareLink, "firmware_link"},
+      {kFaultCenterLost, "center_lost"},
+      {kFaultPlatoonStop, "platoon_stop"},
+      {kFaultEmergencyStop, "emergency_stop"},
+  }};
+  std::string out;
+  for (const auto& [bit, name] : kNames) {
+    if ((faults & bit) != 0) {
+      out += out.empty() ? "" : "|";
+      out += name;
+    }
+  }
+  return out;
+}
+
+}  // namespace cyclops::truck

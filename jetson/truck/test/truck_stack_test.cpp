@@ -1,0 +1,190 @@
+#include "cyclops/truck/truck_stack.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cyclops/sim/world.hpp"
+
+namespace cyclops::truck {
+namespace {
+
+using std::chrono::milliseconds;
+
+// One truck on a long straight, its real firmware in the simulator's world, and the stack on
+// its link: perfect lane estimates at 30 Hz unless a test withholds them.
+struct Rig {
+  explicit Rig(std::uint32_t id = 0, double x_m = 1.0)
+      : world(sim::Track("straight", {sim::StraightRoad(60.0)}), {Spec(id, x_m)}, 7),
+        stack(TruckStackConfig::ForTruck(id), world.truck(0).link(), world.clock()) {}
+
+  static sim::TruckSpec Spec(std::uint32_t id, double x_m) {
+    sim::TruckSpec spec = sim::TruckSpec::ForTruck(id, "truck");
+    spec.start.rear_axle = {x_m, -0.175};
+    return spec;
+  }
+
+  // Runs for `seconds`; `each_cycle` runs before every control cycle.
+  template <typename F>
+  void Run(double seconds, F&& each_cycle) {
+    const int steps = static_cast<int>(std::lround(seconds * 1000.0));
+    for (int ms = 0; ms < steps; ++ms) {
+      stack.Poll();
+      if (++since_cycle >= 33) {
+        since_cycle = 0;
+        each_cycle();
+        stack.ControlStep(0.033);
+      }
+      world.Step();
+    }
+  }
+  void Run(double seconds) {
+    Run(seconds, [this] { FeedLane(); });
+  }
+
+  void FeedLane() {
+    const auto& s = world.truck(0).state();
+    LaneEstimate lane;
+    lane.preview_error_m = s.rear_axle.y_m + 0.175 + 1.34 * std::tan(s.tractor_heading_rad);
+    lane.heading_error_rad = s.tractor_heading_rad;
+    lane.stamp = world.clock().Now();
+    stack.OnLane(lane);
+  }
+  void Command(double speed, double gap = 1.2, bool estop = false, bool clear = false) {
+    CenterCommand c;
+    c.sequence = ++center_sequence;
+    c.stamp = world.clock().Now();
+    c.target_speed_mps = speed;
+    c.target_gap_m = gap;
+    c.emergency_stop = estop;
+    c.clear_emergency_stop = clear;
+    stack.OnCenter(c);
+  }
+  double speed() const { return world.truck(0).plant().speed_mps(); }
+  cyclops_link_Mode firmware_mode() const { return world.truck(0).firmware().gate().mode(); }
+
+  sim::World world;
+  TruckStack stack;
+  int since_cycle = 0;
+  std::uint32_t center_sequence = 0;
+};
+
+TEST(TruckStack, TheLeaderDrivesTheCentresSpeedInItsLane) {
+  Rig rig;
+  rig.Run(8.0, [&] {
+    rig.FeedLane();
+    rig.Command(0.8);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kNormal) << FaultNames(rig.stack.state().faults);
+  EXPECT_EQ(rig.firmware_mode(), cyclops_link_Mode_MODE_ARMED);
+  EXPECT_NEAR(rig.speed(), 0.8, 0.03);
+  EXPECT_NEAR(rig.stack.state().reference_mps, 0.8, 1e-9);
+  EXPECT_NEAR(rig.world.truck(0).state().rear_axle.y_m, -0.175, 0.01);
+}
+
+TEST(TruckStack, WithoutTheCentreTheLeaderStaysStopped) {
+  Rig rig;
+  rig.Run(3.0);
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_NE(rig.stack.state().faults & kFaultCenterLost, 0u);
+  EXPECT_LT(rig.speed(), 0.01);
+}
+
+TEST(TruckStack, ALostLaneBringsAControlledStopAndAsksThePlatoonToStop) {
+  Rig rig;
+  rig.Run(7.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  ASSERT_NEAR(rig.speed(), 1.0, 0.03);
+  rig.Run(5.0, [&] { rig.Command(1.0); });  // lane estimates stop
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_NE(rig.stack.state().faults & kFaultLaneLost, 0u);
+  EXPECT_TRUE(rig.stack.state().stop_platoon);
+  EXPECT_LT(rig.speed(), 0.02);
+}
+
+TEST(TruckStack, TheSafeStopDeceleratesAtItsRate) {
+  Rig rig;
+  rig.Run(7.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  // Stopping from 1 m/s at 0.5 m/s^2 takes 2 s (plus the speed loop's lag): 1 s in, the
+  // reference is at 0.5 m/s.
+  rig.Run(0.25 + 1.0, [&] { rig.Command(1.0); });
+  EXPECT_NEAR(rig.stack.state().reference_mps, 0.5, 0.05);
+  EXPECT_GT(rig.speed(), 0.35);
+}
+
+TEST(TruckStack, TheCentresEmergencyStopLatchesInTheFirmwareUntilCleared) {
+  Rig rig;
+  rig.Run(5.0, [&] {
+    rig.FeedLane();
+    rig.Command(0.8);
+  });
+  rig.Command(0.8, 1.2, true);
+  rig.Run(4.0, [&] { rig.FeedLane(); });  // neutral: the truck coasts to a stop
+  EXPECT_EQ(rig.stack.mode(), Mode::kEmergencyStop);
+  EXPECT_EQ(rig.firmware_mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_LT(rig.speed(), 0.05);
+  rig.Command(0.8, 1.2, false, true);
+  rig.Run(6.0, [&] {
+    rig.FeedLane();
+    rig.Command(0.8);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kNormal);
+  EXPECT_NEAR(rig.speed(), 0.8, 0.05);
+}
+
+TEST(TruckStack, AFollowerWithoutItsPredecessorHoldsAWiderGapOnItsLidar) {
+  Rig rig(1);
+  double leader_x = 3.0;
+  rig.Run(10.0, [&] {
+    rig.FeedLane();
+    leader_x += 0.6 * 0.033;
+    TrailerEstimate t;
+    t.gap_m = leader_x - rig.world.truck(0).state().rear_axle.x_m;
+    t.stamp = rig.world.clock().Now();
+    rig.stack.OnTrailer(t);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
+  EXPECT_NE(rig.stack.state().faults & kFaultPredecessorLost, 0u);
+  EXPECT_DOUBLE_EQ(rig.stack.gap_reference_m(), 1.8);
+  // Sensor only, the P term alone holds the leader's 0.6 m/s: the gap settles 1.2 m wider.
+  EXPECT_NEAR(rig.stack.state().gap_m, 1.8 + 0.6 / 0.5, 0.1);
+}
+
+TEST(TruckStack, AFollowerFeedsItsPredecessorsReferenceForwardAndIgnoresStaleStates) {
+  Rig rig(1);
+  double leader_x = 2.2;
+  std::uint32_t sequence = 100;
+  rig.Run(10.0, [&] {
+    rig.FeedLane();
+    leader_x += 0.7 * 0.033;
+    TrailerEstimate t;
+    t.gap_m = leader_x - rig.world.truck(0).state().rear_axle.x_m;
+    t.stamp = rig.world.clock().Now();
+    rig.stack.OnTrailer(t);
+    PlatoonState lv;
+    lv.truck_id = 0;
+    lv.sequence = ++sequence;
+    lv.stamp = t.stamp;
+    lv.reference_mps = 0.7;
+    lv.target_speed_mps = 0.7;
+    lv.target_gap_m = 1.0;
+    rig.stack.OnPredecessor(lv);
+    PlatoonState late = lv;
+    late.sequence = sequence - 5;
+    late.reference_mps = 0.0;
+    late.stop_platoon = true;
+    rig.stack.OnPredecessor(late);  // reordered by the network: ignored
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kNormal) << FaultNames(rig.stack.state().faults);
+  EXPECT_NEAR(rig.stack.state().gap_m, 1.0, 0.02);
+  EXPECT_NEAR(rig.speed(), 0.7, 0.03);
+  EXPECT_DOUBLE_EQ(rig.stack.state().target_gap_m, 1.0);  // relayed to the next truck
+}
+
+}  // namespace
+}  // namespace cyclops::truck
