@@ -18,13 +18,17 @@ void GapController::OnGap(double gap_m, double gap_reference_m, double t_s) {
   const double error = gap_reference_m - gap_m;
   if (error_m_ && t_s > last_t_s_) {
     const double dt = t_s - last_t_s_;
-    const double raw_rate = (error - *error_m_) / dt;
+    // On the measurement only: a step in the reference (a new target, the wider sensor-only
+    // gap) must not kick the speed. For the ramps the centre sends, the difference from
+    // eq. (6) is K_GD times the ramp's rate (0.003 m/s for paper Scenario 2).
+    const double raw_rate = -(gap_m - last_gap_m_) / dt;
     // Exact discretisation of a first-order low-pass for this interval.
     const double alpha =
         1.0 - std::exp(-2.0 * std::numbers::pi * params_.derivative_cutoff_hz * dt);
     error_rate_mps_ += alpha * (raw_rate - error_rate_mps_);
   }
   error_m_ = error;
+  last_gap_m_ = gap_m;
   last_t_s_ = t_s;
 }
 

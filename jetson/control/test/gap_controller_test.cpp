@@ -54,6 +54,14 @@ TEST(GapController, TheDerivativeBrakesAClosingGapThroughItsFilter) {
   EXPECT_NEAR(gap.Reference(1.0), 1.0 - p_term - 0.1 * 0.5, 1e-6);
 }
 
+TEST(GapController, AStepInTheReferenceDoesNotKick) {
+  GapController gap;
+  gap.OnGap(1.2, 1.2, 0.0);
+  gap.OnGap(1.2, 1.8, 0.1);  // the reference widens at once; the gap has not moved
+  EXPECT_EQ(gap.gap_error_rate_mps(), 0.0);
+  EXPECT_NEAR(gap.Reference(1.0), 1.0 - 0.5 * 0.6, 1e-12);
+}
+
 TEST(GapController, AConstantTimeGapGrowsWithSpeed) {
   GapControllerParams p;
   p.time_gap_s = 0.5;

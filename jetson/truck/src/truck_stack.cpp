@@ -140,8 +140,9 @@ void TruckStack::ControlStep(double dt_s) {
                                         kFaultCenterLost | kFaultPlatoonStop;
   if ((faults & kStopFaults) != 0) {
     safe_stop_latched_ = true;
-  } else if (safe_stop_latched_ && speed < kStandstillMps) {
-    safe_stop_latched_ = false;  // stopped, and every input is back
+  } else if (safe_stop_latched_ && speed < kStandstillMps &&
+             (faults & kFaultPredecessorLost) == 0) {
+    safe_stop_latched_ = false;  // stopped, and every input is there
   }
   Mode mode = Mode::kNormal;
   if ((faults & kFaultEmergencyStop) != 0) {

@@ -137,16 +137,38 @@ TEST(TruckStack, TheCentresEmergencyStopLatchesInTheFirmwareUntilCleared) {
   EXPECT_NEAR(rig.speed(), 0.8, 0.05);
 }
 
-TEST(TruckStack, AFollowerWithoutItsPredecessorHoldsAWiderGapOnItsLidar) {
+TEST(TruckStack, AFollowerWaitsForItsPredecessorBeforeItStarts) {
   Rig rig(1);
-  double leader_x = 3.0;
-  rig.Run(10.0, [&] {
+  rig.Run(3.0, [&] {
+    rig.FeedLane();
+    TrailerEstimate t;
+    t.gap_m = 1.2;
+    t.stamp = rig.world.clock().Now();
+    rig.stack.OnTrailer(t);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_LT(rig.speed(), 0.01);
+}
+
+TEST(TruckStack, AFollowerThatLosesItsPredecessorHoldsAWiderGapOnItsLidar) {
+  Rig rig(1);
+  double leader_x = 2.5;
+  std::uint32_t sequence = 0;
+  rig.Run(12.0, [&] {
     rig.FeedLane();
     leader_x += 0.6 * 0.033;
     TrailerEstimate t;
     t.gap_m = leader_x - rig.world.truck(0).state().rear_axle.x_m;
     t.stamp = rig.world.clock().Now();
     rig.stack.OnTrailer(t);
+    if (rig.world.time_s() < 3.0) {  // V2V for the first 2 s only
+      PlatoonState lv;
+      lv.sequence = ++sequence;
+      lv.stamp = t.stamp;
+      lv.reference_mps = 0.6;
+      lv.target_gap_m = 1.2;
+      rig.stack.OnPredecessor(lv);
+    }
   });
   EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
   EXPECT_NE(rig.stack.state().faults & kFaultPredecessorLost, 0u);

@@ -6,7 +6,8 @@
 //   v_r,i = v̄_r,i-1 - K_GP·d̃ - K_GD·(d̃(k) - d̃(k-1))/T_s,   d̃ = d_r - d,   v̄_r,i = sat(v_r,i)
 //
 // Gap measurements arrive at the lidar's rate, so the derivative uses the time between them
-// and a first-order low-pass (a raw difference of 10 Hz lidar gaps is mostly noise). The
+// and a first-order low-pass (a raw difference of 10 Hz lidar gaps is mostly noise), and it
+// acts on the measured gap alone, so that a step in the reference does not kick. The
 // spacing policy is the paper's constant gap by default, or a constant time gap
 // d_r = d_0 + h·v when `time_gap_s` > 0.
 
@@ -44,6 +45,7 @@ class GapController {
  private:
   GapControllerParams params_;
   std::optional<double> error_m_;  // d̃ = d_r - d
+  double last_gap_m_ = 0.0;
   double last_t_s_ = 0.0;
   double error_rate_mps_ = 0.0;
 };

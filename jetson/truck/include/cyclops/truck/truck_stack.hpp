@@ -88,7 +88,9 @@ class TruckStack {
   bool trailer_pending_ = false;
   bool estop_latched_ = false;
   bool link_estopped_ = false;
-  bool safe_stop_latched_ = false;
+  // A truck boots stopped and leaves SAFE_STOP once every input it needs is there, its
+  // predecessor's V2V included; a wider sensor-only gap is for a truck already under way.
+  bool safe_stop_latched_ = true;
   double lateral_error_m_ = 0.0;
 
   double reference_mps_ = 0.0;

@@ -40,6 +40,7 @@ class SimTruck {
   SimTruck& operator=(const SimTruck&) = delete;
 
   const std::string& name() const { return spec_.name; }
+  const TruckSpec& spec() const { return spec_; }
   ByteStream& link() { return pipe_.host(); }
   LinkPipe& pipe() { return pipe_; }
 

@@ -1,0 +1,7 @@
+find_package(CLI11 REQUIRED)
+add_executable(cyclops-sim main.cpp progress.cpp)
+target_link_libraries(cyclops-sim PRIVATE cyclops_sim_runner CLI11::CLI11)
+# Where `cyclops-sim list` looks when not told: the scenarios shipped in this tree.
+target_compile_definitions(cyclops-sim PRIVATE
+  CYCLOPS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
+cyclops_set_warnings(cyclops-sim)

@@ -1,0 +1,177 @@
+// cyclops-sim: the proving-ground simulator. `run` plays a scenario in lock step (every
+// truck's real firmware core and truck stack) and writes its report; `list` shows the
+// scenarios shipped with Cyclops.
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cyclops/sim/report.hpp"
+#include "cyclops/sim/runner.hpp"
+#include "cyclops/sim/scenario.hpp"
+#include "progress.hpp"
+
+namespace {
+
+using cyclops::sim::RunRecord;
+using cyclops::sim::Scenario;
+
+std::string DefaultScenarioDir() {
+  const char* env = std::getenv("CYCLOPS_SCENARIO_DIR");
+  return env != nullptr ? env : CYCLOPS_SCENARIO_DIR;
+}
+
+void PrintReport(const RunRecord& r, const std::string& out_dir) {
+  std::printf("\nscenario %s, seed %llu: %.1f s simulated in %.2f s (%.1fx real time)\n",
+              r.scenario.c_str(), static_cast<unsigned long long>(r.seed), r.sim_time_s,
+              r.wall_time_s, r.real_time_factor());
+  std::printf("%-6s %12s %12s %12s %12s %10s %10s %10s %6s\n", "truck", "lat_rms_cm", "lat_max_cm",
+              "gap_rms_cm", "gap_max_cm", "min_gap_m", "departures", "collisions", "modes");
+  for (std::size_t i = 0; i < r.trucks.size(); ++i) {
+    const auto& m = r.trucks[i];
+    if (i == 0) {
+      std::printf("%-6s %12.2f %12.2f %12s %12s %10s %10zu %10zu %6zu\n", m.name.c_str(),
+                  100 * m.lateral_error_rms_m, 100 * m.lateral_error_max_m, "-", "-", "-",
+                  m.lane_departures_s.size(), m.collisions_s.size(), m.mode_changes.size());
+    } else {
+      std::printf("%-6s %12.2f %12.2f %12.2f %12.2f %10.3f %10zu %10zu %6zu\n", m.name.c_str(),
+                  100 * m.lateral_error_rms_m, 100 * m.lateral_error_max_m, 100 * m.gap_error_rms_m,
+                  100 * m.gap_error_max_m, m.min_gap_m, m.lane_departures_s.size(),
+                  m.collisions_s.size(), m.mode_changes.size());
+    }
+  }
+  for (std::size_t i = 0; i < r.string_stability_ratios.size(); ++i) {
+    std::printf("string stability %s/%s (peak gap error): %.3f\n", r.trucks[i + 2].name.c_str(),
+                r.trucks[i + 1].name.c_str(), r.string_stability_ratios[i]);
+  }
+  std::printf("V2V: %llu sent, %llu lost\n", static_cast<unsigned long long>(r.v2v_sent),
+              static_cast<unsigned long long>(r.v2v_lost));
+  if (!out_dir.empty()) {
+    std::printf("outputs in %s\n", out_dir.c_str());
+  }
+}
+
+int RunCommand(const std::string& path, const std::string& out_dir, const std::string& seed,
+               double duration_s, bool quiet) {
+  cyclops::Result<Scenario> scenario = Scenario::Load(path);
+  if (!scenario.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", scenario.status().message().c_str());
+    return 2;
+  }
+  if (!seed.empty()) {
+    scenario->seed = std::stoull(seed);
+  }
+  if (duration_s > 0.0) {
+    scenario->duration_s = duration_s;
+  }
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "cyclops-sim: %s: %s\n", out_dir.c_str(), ec.message().c_str());
+      return 2;
+    }
+  }
+  cyclops::tools::ProgressBar bar(stderr);
+  cyclops::sim::RunOptions options;
+  if (!quiet) {
+    options.progress = [&bar](double done, double total) { bar.Update(done, total); };
+  }
+  cyclops::Result<RunRecord> run = cyclops::sim::RunScenario(*scenario, options);
+  if (!quiet) {
+    bar.Finish();
+  }
+  if (!run.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", run.status().message().c_str());
+    return 2;
+  }
+  if (!out_dir.empty()) {
+    for (const cyclops::Status& s :
+         {scenario->write_csv ? cyclops::sim::WriteCsv(*run, out_dir) : cyclops::Status::Ok(),
+          scenario->write_json ? cyclops::sim::WriteSummary(*run, out_dir + "/summary.json")
+                               : cyclops::Status::Ok(),
+          scenario->write_png ? cyclops::sim::WriteFigures(*run, out_dir)
+                              : cyclops::Status::Ok()}) {
+      if (!s.ok()) {
+        std::fprintf(stderr, "cyclops-sim: %s\n", s.message().c_str());
+        return 1;
+      }
+    }
+  }
+  PrintReport(*run, out_dir);
+  return 0;
+}
+
+int ListCommand(const std::string& dir) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".yaml") {
+      files.push_back(entry.path());
+    }
+  }
+  if (ec) {
+    std::fprintf(stderr, "cyclops-sim: %s: %s\n", dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  std::sort(files.begin(), files.end());
+  int bad = 0;
+  for (const auto& file : files) {
+    const cyclops::Result<Scenario> s = Scenario::Load(file.string());
+    if (s.ok()) {
+      std::printf("%-28s %-22s %s\n", file.filename().string().c_str(), s->name.c_str(),
+                  s->description.c_str());
+    } else {
+      std::printf("%-28s INVALID: %s\n", file.filename().string().c_str(),
+                  s.status().message().c_str());
+      ++bad;
+    }
+  }
+  return bad == 0 ? 0 : 1;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"The Cyclops proving-ground simulator.", "cyclops-sim"};
+  app.require_subcommand(1);
+
+  std::string scenario;
+  std::string out_dir;
+  std::string seed;
+  double duration_s = 0.0;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "Run a scenario in lock step and write its report");
+  run->add_option("scenario", scenario, "Scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "Directory for the CSVs, summary.json and figures");
+  run->add_option("--seed", seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
+  run->add_option("--duration", duration_s, "Override the scenario's duration, s")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("--quiet", quiet, "No progress bar");
+
+  std::string dir = DefaultScenarioDir();
+  auto* list = app.add_subcommand("list", "List the shipped scenarios");
+  list->add_option("--dir", dir, "Scenario directory")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  if (run->parsed()) {
+    return RunCommand(scenario, out_dir, seed, duration_s, quiet);
+  }
+  return ListCommand(dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", e.what());
+    return 1;
+  }
+}

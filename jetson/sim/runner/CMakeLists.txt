@@ -1,0 +1,19 @@
+# Scenarios, the platoon network model, the lock-step runner and its reports.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+add_library(cyclops_sim_runner STATIC src/scenario.cpp src/platoon_network.cpp src/runner.cpp
+  src/report.cpp src/figures.cpp)
+target_include_directories(cyclops_sim_runner PUBLIC include)
+target_link_libraries(cyclops_sim_runner
+  PUBLIC cyclops_sim_world cyclops_truck_stack cyclops_common
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+cyclops_set_warnings(cyclops_sim_runner)
+
+if(BUILD_TESTING)
+  cyclops_add_gtest(sim_runner_test
+    SOURCES test/scenario_test.cpp test/platoon_network_test.cpp test/runner_test.cpp
+    LIBS cyclops_sim_runner
+    LABELS unit)
+  target_compile_definitions(sim_runner_test PRIVATE
+    CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,76 @@
+#pragma once
+
+// What a run produces: a time series per truck (the CSV's rows) and the run's metrics (the
+// JSON summary), filled by the runner and written by the report.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cyclops/truck/messages.hpp"
+
+namespace cyclops::sim {
+
+struct Sample {
+  double t_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double heading_rad = 0.0;
+  double trailer_heading_rad = 0.0;
+  double speed_mps = 0.0;                // the plant's (true) speed
+  double speed_ref_mps = 0.0;            // the stack's reference to the firmware
+  double gap_m = 0.0;                    // true lidar-to-trailer gap; NaN for the leader
+  double gap_ref_m = 0.0;                // the stack's gap reference; NaN for the leader
+  double lateral_error_m = 0.0;          // rear axle from the lane centre, left positive
+  double trailer_lateral_error_m = 0.0;  // trailer axle from the lane centre
+  double steer_cmd_rad = 0.0;            // the stack's command
+  double steer_rad = 0.0;                // the servo's angle
+  truck::Mode mode = truck::Mode::kNormal;
+  std::uint32_t faults = 0;
+  bool in_curve = false;
+};
+
+struct ModeChange {
+  double t_s = 0.0;
+  truck::Mode from = truck::Mode::kNormal;
+  truck::Mode to = truck::Mode::kNormal;
+  std::uint32_t faults = 0;
+};
+
+struct TruckMetrics {
+  std::string name;
+  std::uint32_t id = 0;
+  double lateral_error_rms_m = 0.0;
+  double lateral_error_max_m = 0.0;
+  double gap_error_rms_m = 0.0;  // followers only
+  double gap_error_max_m = 0.0;
+  double min_gap_m = 0.0;
+  double speed_max_mps = 0.0;
+  double decel_max_mps2 = 0.0;            // the hardest braking, from the true speed
+  std::vector<double> lane_departures_s;  // times the rear axle left its lane
+  std::vector<double> collisions_s;       // times its body started touching another's
+  std::vector<ModeChange> mode_changes;
+};
+
+struct RunRecord {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  // When every truck was first in NORMAL; tracking errors count from then. NaN: never.
+  double startup_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<TruckMetrics> trucks;
+  std::vector<std::vector<Sample>> samples;  // per truck
+  // Peak |gap error| of each follower over its predecessor's, FV2/FV1 onwards.
+  std::vector<double> string_stability_ratios;
+  // Arc-length intervals of the leader's lane that are curves, and the times the leader was
+  // in one (the paper's shaded segments).
+  std::vector<std::pair<double, double>> leader_curve_intervals_s;
+  std::uint64_t v2v_sent = 0;
+  std::uint64_t v2v_lost = 0;
+
+  double real_time_factor() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
+};
+
+}  // namespace cyclops::sim

@@ -1,0 +1,92 @@
+#pragma once
+
+// A simulation scenario, as read from YAML: the track and lane, the trucks and where they
+// start, the control centre's schedule of target speed and gap, the platoon network's
+// quality, faults injected at given times, the duration and the outputs. Every key is
+// checked; an error names the file, the key and the reason.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cyclops/common/status.hpp"
+
+namespace cyclops::sim {
+
+// One step of the centre's schedule: from `t_s` the targets move linearly to these values
+// over `ramp_s` (0: at once). A missing speed or gap keeps the previous one.
+struct ScheduleStep {
+  double t_s = 0.0;
+  std::optional<double> speed_mps;
+  std::optional<double> gap_m;
+  double ramp_s = 0.0;
+  bool emergency_stop = false;
+  bool clear_emergency_stop = false;
+};
+
+enum class FaultKind {
+  kV2vLoss,       // every V2V message to or from the truck is lost
+  kV2vDelay,      // ... delayed by `value` seconds more
+  kLinkLoss,      // the Jetson-OpenCR cable is cut
+  kJetsonCrash,   // the truck stack stops running (the firmware is on its own)
+  kLidarDropout,  // no scans reach perception
+  kLaneLoss,      // perception reports no lane
+};
+const char* ToString(FaultKind kind);
+
+struct FaultSpec {
+  FaultKind kind = FaultKind::kV2vLoss;
+  std::string truck;
+  double t_s = 0.0;
+  double duration_s = 0.0;  // 0: until the end
+  double value = 0.0;
+};
+
+struct NetworkSpec {
+  double delay_s = 0.005;
+  double jitter_s = 0.002;  // uniform in [0, jitter] on top of the delay
+  double loss = 0.0;        // probability per message
+};
+
+struct ScenarioTruck {
+  std::string name;
+  std::uint32_t id = 0;
+};
+
+struct Scenario {
+  std::string file;  // where it was read from
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  double duration_s = 60.0;
+  std::string track_file;  // resolved against the scenario's directory
+  std::string road;        // empty: the track's first road
+  std::string lane = "outer";
+  double start_s_m = 0.0;      // the leader's arc length at t = 0
+  double initial_gap_m = 1.2;  // each follower's lidar to its predecessor's trailer
+  std::vector<ScenarioTruck> trucks;
+  double center_period_s = 0.1;
+  std::vector<ScheduleStep> schedule;
+  NetworkSpec network;
+  std::vector<FaultSpec> faults;
+  double control_rate_hz = 30.0;  // one control cycle per camera frame
+  double sample_rate_hz = 20.0;   // rows in the CSV
+  bool write_csv = true;
+  bool write_json = true;
+  bool write_png = true;
+
+  static Result<Scenario> Load(const std::string& path);
+  static Result<Scenario> Parse(const std::string& text, const std::string& name,
+                                const std::string& directory);
+
+  // The centre's targets at time t (ramps interpolated), and its e-stop state.
+  struct Targets {
+    double speed_mps = 0.0;
+    double gap_m = 1.2;
+    bool emergency_stop = false;
+  };
+  Targets TargetsAt(double t_s) const;
+};
+
+}  // namespace cyclops::sim

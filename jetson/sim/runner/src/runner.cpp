@@ -1,0 +1,448 @@
+#include "cyclops/sim/runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "cyclops/sim/platoon_network.hpp"
+#include "cyclops/sim/world.hpp"
+#include "cyclops/truck/truck_stack.hpp"
+
+namespace cyclops::sim {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+// The preview point: 1.04 m ahead of the lidar in the original calibration
+// (shared/reference/original-implementation.md 2.6).
+constexpr double kPreviewAheadOfLidarM = 1.04;
+constexpr double kMetricsPeriodS = 0.01;
+
+// The scene as the lock-step loop sees it.
+class Run {
+ public:
+  Run(const Scenario& scenario, Track track, const Road& road, const Lane& lane)
+      : scenario_(scenario),
+        road_(road),
+        lane_(lane),
+        world_(std::move(track), Specs(scenario, road, lane), scenario.seed),
+        network_(scenario.network, scenario.trucks.size(), scenario.seed) {
+    const std::size_t n = scenario.trucks.size();
+    stacks_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      StartStack(i);
+    }
+    crashed_.assign(n, false);
+    record_.scenario = scenario.name;
+    record_.seed = scenario.seed;
+    record_.samples.resize(n);
+    record_.trucks.resize(n);
+    last_mode_.assign(n, truck::Mode::kNormal);
+    colliding_.assign(n, false);
+    departed_.assign(n, false);
+    sums_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      record_.trucks[i].name = scenario.trucks[i].name;
+      record_.trucks[i].id = scenario.trucks[i].id;
+      record_.trucks[i].min_gap_m = std::numeric_limits<double>::infinity();
+    }
+  }
+
+  RunRecord Execute(const RunOptions& options) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    const auto steps = static_cast<std::int64_t>(std::llround(scenario_.duration_s * 1000.0));
+    const auto control_period_ms =
+        std::max<std::int64_t>(1, std::llround(1000.0 / scenario_.control_rate_hz));
+    const auto center_period_ms =
+        std::max<std::int64_t>(1, std::llround(scenario_.center_period_s * 1000.0));
+    const auto sample_period_ms =
+        std::max<std::int64_t>(1, std::llround(1000.0 / scenario_.sample_rate_hz));
+    const auto metrics_period_ms = std::llround(kMetricsPeriodS * 1000.0);
+    for (std::int64_t ms = 0; ms < steps; ++ms) {
+      const double t = static_cast<double>(ms) * 1e-3;
+      ApplyFaults(t);
+      if (ms % center_period_ms == 0) {
+        SendCenterCommand(t);
+      }
+      Deliver(t);
+      for (std::size_t i = 0; i < stacks_.size(); ++i) {
+        if (stacks_[i] == nullptr) {
+          continue;
+        }
+        stacks_[i]->Poll();
+        // The trucks' cycles are not synchronised: each starts at its own phase.
+        const auto phase = static_cast<std::int64_t>(7 * i) % control_period_ms;
+        if (ms % control_period_ms == phase) {
+          FeedLane(i);
+          stacks_[i]->ControlStep(static_cast<double>(control_period_ms) * 1e-3);
+          network_.BroadcastState(i, stacks_[i]->state(), t);
+        }
+      }
+      world_.Step();
+      FeedTrailers();
+      if (ms % metrics_period_ms == 0) {
+        Measure(world_.time_s() - kStartS);
+      }
+      if (ms % sample_period_ms == 0) {
+        SampleAll(t);
+      }
+      if (options.progress && ms % 1000 == 999) {
+        options.progress(static_cast<double>(ms + 1) * 1e-3, scenario_.duration_s);
+      }
+    }
+    Finish();
+    record_.sim_time_s = static_cast<double>(steps) * 1e-3;
+    record_.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    record_.v2v_sent = network_.counters().sent;
+    record_.v2v_lost = network_.counters().lost + network_.counters().cut;
+    return std::move(record_);
+  }
+
+ private:
+  // The world clock starts at 1 s (see SimClock); scenario time starts at 0.
+  static constexpr double kStartS = 1.0;
+
+  static std::vector<TruckSpec> Specs(const Scenario& sc, const Road& road, const Lane& lane) {
+    std::vector<TruckSpec> specs;
+    double s = sc.start_s_m;
+    for (std::size_t i = 0; i < sc.trucks.size(); ++i) {
+      TruckSpec spec = TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name);
+      if (i > 0) {
+        // Behind the predecessor: its rear axle to its trailer's rear face, the gap, and this
+        // truck's lidar ahead of its rear axle (straight-line lengths along the lane).
+        const TractorTrailerGeometry& g = specs.back().geometry;
+        const double rear_overhang = g.trailer_length_m + g.hitch_offset_m + g.trailer_rear_m;
+        s -= rear_overhang + sc.initial_gap_m + spec.lidar_forward_m;
+      }
+      const Pose2 centre = road.PoseAt(s);
+      spec.start.rear_axle = road.PointAt(s, lane.offset_m);
+      spec.start.tractor_heading_rad = centre.heading_rad;
+      const double trailer_s = s - (spec.geometry.trailer_length_m + spec.geometry.hitch_offset_m);
+      spec.start.trailer_heading_rad = road.PoseAt(trailer_s).heading_rad;
+      specs.push_back(spec);
+    }
+    return specs;
+  }
+
+  void StartStack(std::size_t i) {
+    stacks_[i] = std::make_unique<truck::TruckStack>(
+        truck::TruckStackConfig::ForTruck(scenario_.trucks[i].id), world_.truck(i).link(),
+        world_.clock());
+  }
+
+  bool Active(const FaultSpec& f, double t) const {
+    return t >= f.t_s && (f.duration_s <= 0.0 || t < f.t_s + f.duration_s);
+  }
+
+  std::size_t IndexOf(const std::string& name) const {
+    for (std::size_t i = 0; i < scenario_.trucks.size(); ++i) {
+      if (scenario_.trucks[i].name == name) {
+        return i;
+      }
+    }
+    return 0;  // the loader checked the name
+  }
+
+  void ApplyFaults(double t) {
+    const std::size_t n = scenario_.trucks.size();
+    std::vector<bool> isolated(n, false);
+    std::vector<double> delay(n, 0.0);
+    std::vector<bool> link_cut(n, false);
+    std::vector<bool> crashed(n, false);
+    lidar_out_.assign(n, false);
+    lane_out_.assign(n, false);
+    for (const FaultSpec& f : scenario_.faults) {
+      if (!Active(f, t)) {
+        continue;
+      }
+      const std::size_t i = IndexOf(f.truck);
+      switch (f.kind) {
+        case FaultKind::kV2vLoss:
+          isolated[i] = true;
+          break;
+        case FaultKind::kV2vDelay:
+          delay[i] += f.value;
+          break;
+        case FaultKind::kLinkLoss:
+          link_cut[i] = true;
+          break;
+        case FaultKind::kJetsonCrash:
+          crashed[i] = true;
+          break;
+        case FaultKind::kLidarDropout:
+          lidar_out_[i] = true;
+          break;
+        case FaultKind::kLaneLoss:
+          lane_out_[i] = true;
+          break;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      network_.SetIsolated(i, isolated[i]);
+      network_.SetExtraDelay(i, delay[i]);
+      world_.truck(i).pipe().set_connected(!link_cut[i]);
+      if (crashed[i] && !crashed_[i]) {
+        stacks_[i].reset();  // the process is gone, with everything it knew
+      } else if (!crashed[i] && crashed_[i]) {
+        StartStack(i);  // restarted: a fresh process, handshaking with the firmware again
+      }
+      crashed_[i] = crashed[i];
+    }
+  }
+
+  void SendCenterCommand(double t) {
+    const Scenario::Targets targets = scenario_.TargetsAt(t);
+    truck::CenterCommand c;
+    c.sequence = ++center_sequence_;
+    c.stamp = world_.clock().Now();
+    c.target_speed_mps = targets.speed_mps;
+    c.target_gap_m = targets.gap_m;
+    c.emergency_stop = targets.emergency_stop;
+    ever_stopped_ = ever_stopped_ || targets.emergency_stop;
+    c.clear_emergency_stop = ever_stopped_ && !targets.emergency_stop;
+    network_.SendCommand(c, t);
+  }
+
+  void Deliver(double t) {
+    for (const PlatoonNetwork::Delivery& d : network_.TakeDue(t)) {
+      truck::TruckStack* stack = stacks_[d.to].get();
+      if (stack == nullptr) {
+        continue;  // a crashed truck hears nothing
+      }
+      if (const auto* command = std::get_if<truck::CenterCommand>(&d.message)) {
+        stack->OnCenter(*command);
+      } else {
+        const auto& state = std::get<truck::PlatoonState>(d.message);
+        // A follower listens to the truck ahead of it.
+        if (d.to > 0 && state.truck_id == scenario_.trucks[d.to - 1].id) {
+          stack->OnPredecessor(state);
+        }
+      }
+    }
+  }
+
+  Pose2 PreviewPoint(std::size_t i) const {
+    const SimTruck& t = world_.truck(i);
+    const double ahead = t.spec().lidar_forward_m + kPreviewAheadOfLidarM;
+    const auto& s = t.state();
+    return {s.rear_axle + ahead * UnitVector(s.tractor_heading_rad), s.tractor_heading_rad};
+  }
+
+  void FeedLane(std::size_t i) {
+    if (lane_out_[i]) {
+      return;
+    }
+    const LanePoint p = road_.LocateInLane(PreviewPoint(i), lane_);
+    truck::LaneEstimate lane;
+    lane.preview_error_m = p.lateral_error_m;
+    lane.heading_error_rad = p.heading_error_rad;
+    lane.curvature_per_m = p.curvature_per_m;
+    lane.stamp = world_.clock().Now();
+    stacks_[i]->OnLane(lane);
+  }
+
+  // The gap a perfect tracker reports: the preceding trailer's rear-face centre, ahead of
+  // this truck's lidar along its heading.
+  double TrueGap(std::size_t i) const {
+    const SimTruck& me = world_.truck(i);
+    const SimTruck& ahead = world_.truck(i - 1);
+    const Vec2 face = ahead.body().TrailerRearFaceCentre(ahead.state());
+    const Pose2 lidar = me.LidarPose();
+    return (face - lidar.position).Dot(UnitVector(lidar.heading_rad));
+  }
+
+  void FeedTrailers() {
+    for (std::size_t i = 0; i < stacks_.size(); ++i) {
+      // Every truck's scans are drained, so that a dropout discards rather than delays them.
+      const std::size_t scans = world_.truck(i).TakeScans().size();
+      if (i == 0 || scans == 0 || lidar_out_[i] || stacks_[i] == nullptr) {
+        continue;
+      }
+      const SimTruck& me = world_.truck(i);
+      const SimTruck& ahead = world_.truck(i - 1);
+      const Pose2 lidar = me.LidarPose();
+      const Vec2 face = ahead.body().TrailerRearFaceCentre(ahead.state()) - lidar.position;
+      truck::TrailerEstimate est;
+      est.gap_m = face.Dot(UnitVector(lidar.heading_rad));
+      est.lateral_m = face.Dot(LeftNormal(lidar.heading_rad));
+      est.stamp = world_.clock().Now();
+      stacks_[i]->OnTrailer(est);
+    }
+  }
+
+  double LateralError(Vec2 p) const { return road_.LocateInLane({p, 0.0}, lane_).lateral_error_m; }
+
+  void Measure(double t) {
+    const auto collisions = world_.Collisions();
+    std::vector<bool> touching(stacks_.size(), false);
+    for (const auto& [a, b] : collisions) {
+      touching[a] = touching[b] = true;
+    }
+    // Tracking errors count from the moment the whole platoon is first up (every stack in
+    // NORMAL): before that the trucks stand, waiting for their inputs.
+    if (!ready_) {
+      ready_ = std::all_of(stacks_.begin(), stacks_.end(), [](const auto& s) {
+        return s != nullptr && s->mode() == truck::Mode::kNormal;
+      });
+      if (ready_) {
+        record_.startup_s = t;
+      }
+    }
+    for (std::size_t i = 0; i < stacks_.size(); ++i) {
+      TruckMetrics& m = record_.trucks[i];
+      Sums& sum = sums_[i];
+      const SimTruck& tr = world_.truck(i);
+      const double lateral = LateralError(tr.state().rear_axle);
+      sum.n += 1;
+      if (ready_) {
+        sum.lateral_sq += lateral * lateral;
+        sum.lateral_n += 1;
+        m.lateral_error_max_m = std::max(m.lateral_error_max_m, std::fabs(lateral));
+      }
+      const bool departed = std::fabs(lateral) > 0.5 * lane_.width_m;
+      if (departed && !departed_[i]) {
+        m.lane_departures_s.push_back(t);
+      }
+      departed_[i] = departed;
+      if (touching[i] && !colliding_[i]) {
+        m.collisions_s.push_back(t);
+      }
+      colliding_[i] = touching[i];
+      const double speed = static_cast<double>(tr.plant().speed_mps());
+      m.speed_max_mps = std::max(m.speed_max_mps, speed);
+      if (sum.n > 1) {
+        m.decel_max_mps2 = std::max(m.decel_max_mps2, (sum.last_speed - speed) / kMetricsPeriodS);
+      }
+      sum.last_speed = speed;
+      const truck::TruckStack* stack = stacks_[i].get();
+      if (i > 0) {
+        const double gap = TrueGap(i);
+        m.min_gap_m = std::min(m.min_gap_m, gap);
+        if (ready_ && stack != nullptr) {
+          const double error = gap - stack->gap_reference_m();
+          sum.gap_sq += error * error;
+          sum.gap_n += 1;
+          m.gap_error_max_m = std::max(m.gap_error_max_m, std::fabs(error));
+        }
+      }
+      const truck::Mode mode = stack != nullptr ? stack->mode() : truck::Mode::kSafeStop;
+      if (sum.n == 1) {
+        last_mode_[i] = mode;  // where it starts is not a change
+      } else if (mode != last_mode_[i]) {
+        m.mode_changes.push_back(
+            {t, last_mode_[i], mode, stack != nullptr ? stack->state().faults : 0u});
+        last_mode_[i] = mode;
+      }
+    }
+  }
+
+  void SampleAll(double t) {
+    for (std::size_t i = 0; i < stacks_.size(); ++i) {
+      const SimTruck& tr = world_.truck(i);
+      const truck::TruckStack* stack = stacks_[i].get();
+      Sample s;
+      s.t_s = t;
+      s.x_m = tr.state().rear_axle.x_m;
+      s.y_m = tr.state().rear_axle.y_m;
+      s.heading_rad = tr.state().tractor_heading_rad;
+      s.trailer_heading_rad = tr.state().trailer_heading_rad;
+      s.speed_mps = static_cast<double>(tr.plant().speed_mps());
+      s.speed_ref_mps = stack != nullptr ? stack->state().reference_mps : 0.0;
+      s.gap_m = i > 0 ? TrueGap(i) : kNan;
+      s.gap_ref_m = i > 0 && stack != nullptr && stack->gap_reference_m() > 0.0
+                        ? stack->gap_reference_m()
+                        : kNan;
+      s.lateral_error_m = LateralError(tr.state().rear_axle);
+      s.trailer_lateral_error_m = LateralError(tr.body().TrailerAxle(tr.state()));
+      s.steer_cmd_rad = stack != nullptr ? stack->steer_rad() : 0.0;
+      s.steer_rad = static_cast<double>(tr.plant().steering_rad());
+      s.mode = stack != nullptr ? stack->mode() : truck::Mode::kSafeStop;
+      s.faults = stack != nullptr ? stack->state().faults : 0u;
+      s.in_curve = road_.LocateInLane({tr.state().rear_axle, 0.0}, lane_).in_curve;
+      record_.samples[i].push_back(s);
+    }
+  }
+
+  void Finish() {
+    for (std::size_t i = 0; i < stacks_.size(); ++i) {
+      TruckMetrics& m = record_.trucks[i];
+      const Sums& sum = sums_[i];
+      m.lateral_error_rms_m = sum.lateral_n > 0 ? std::sqrt(sum.lateral_sq / sum.lateral_n) : 0.0;
+      m.gap_error_rms_m = sum.gap_n > 0 ? std::sqrt(sum.gap_sq / sum.gap_n) : 0.0;
+      if (i == 0) {
+        m.min_gap_m = 0.0;
+      }
+    }
+    for (std::size_t i = 2; i < stacks_.size(); ++i) {
+      const double ahead = record_.trucks[i - 1].gap_error_max_m;
+      record_.string_stability_ratios.push_back(
+          ahead > 0.0 ? record_.trucks[i].gap_error_max_m / ahead : 0.0);
+    }
+    // The leader's curve intervals in time, from its samples.
+    const auto& lv = record_.samples.front();
+    for (std::size_t k = 0; k < lv.size(); ++k) {
+      if (lv[k].in_curve && (k == 0 || !lv[k - 1].in_curve)) {
+        record_.leader_curve_intervals_s.emplace_back(lv[k].t_s, lv.back().t_s);
+      } else if (!lv[k].in_curve && k > 0 && lv[k - 1].in_curve) {
+        record_.leader_curve_intervals_s.back().second = lv[k].t_s;
+      }
+    }
+  }
+
+  struct Sums {
+    double lateral_sq = 0.0;
+    double gap_sq = 0.0;
+    double n = 0.0;
+    double lateral_n = 0.0;
+    double gap_n = 0.0;
+    double last_speed = 0.0;
+  };
+
+  const Scenario& scenario_;
+  const Road& road_;
+  const Lane& lane_;
+  World world_;
+  PlatoonNetwork network_;
+  std::vector<std::unique_ptr<truck::TruckStack>> stacks_;
+  std::vector<bool> crashed_;
+  std::vector<bool> lidar_out_;
+  std::vector<bool> lane_out_;
+  std::uint32_t center_sequence_ = 0;
+  bool ever_stopped_ = false;
+  bool ready_ = false;
+  RunRecord record_;
+  std::vector<truck::Mode> last_mode_;
+  std::vector<bool> colliding_;
+  std::vector<bool> departed_;
+  std::vector<Sums> sums_;
+};
+
+}  // namespace
+
+Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& options) {
+  Result<Track> track = Track::Load(scenario.track_file);
+  if (!track.ok()) {
+    return track.status();
+  }
+  // The road and lane live in the world's copy of the track; find them there once it exists.
+  const std::string road_id = scenario.road.empty() ? track->roads().front().id() : scenario.road;
+  const Road* road = track->FindRoad(road_id);
+  if (road == nullptr) {
+    return Status(StatusCode::kInvalidArgument,
+                  scenario.file + ": road: the track has no road '" + road_id + "'");
+  }
+  const Lane* lane = road->FindLane(scenario.lane);
+  if (lane == nullptr) {
+    return Status(StatusCode::kInvalidArgument, scenario.file + ": lane: road '" + road_id +
+                                                    "' has no lane '" + scenario.lane + "'");
+  }
+  // Copies: the world takes the track by value.
+  const Road road_copy = *road;
+  const Lane lane_copy = *lane;
+  Run run(scenario, std::move(track).value(), road_copy, lane_copy);
+  return run.Execute(options);
+}
+
+}  // namespace cyclops::sim

@@ -1,0 +1,238 @@
+#include "cyclops/sim/scenario.hpp"
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <set>
+#include <utility>
+
+#include "cyclops/common/config.hpp"
+
+namespace cyclops::sim {
+namespace {
+
+constexpr std::array<std::pair<FaultKind, const char*>, 6> kFaultNames = {{
+    {FaultKind::kV2vLoss, "v2v_loss"},
+    {FaultKind::kV2vDelay, "v2v_delay"},
+    {FaultKind::kLinkLoss, "link_loss"},
+    {FaultKind::kJetsonCrash, "jetson_crash"},
+    {FaultKind::kLidarDropout, "lidar_dropout"},
+    {FaultKind::kLaneLoss, "lane_loss"},
+}};
+
+// Faults that act on the camera image, which needs the lane detector (perception issue).
+constexpr std::array<const char*, 3> kCameraFaults = {"camera_freeze", "camera_black",
+                                                      "camera_noise"};
+
+ScheduleStep ReadStep(ConfigReader& r) {
+  ScheduleStep s;
+  s.t_s = r.Number("t_s", 0.0, 1e6);
+  s.speed_mps = r.OptionalNumber("speed_mps", 0.0, 3.0);
+  s.gap_m = r.OptionalNumber("gap_m", 0.2, 20.0);
+  s.ramp_s = r.NumberOr("ramp_s", 0.0, 0.0, 1e6);
+  s.emergency_stop = r.BoolOr("emergency_stop", false);
+  s.clear_emergency_stop = r.BoolOr("clear_emergency_stop", false);
+  if (s.emergency_stop && s.clear_emergency_stop) {
+    r.Fail("clear_emergency_stop", "a step cannot both stop and clear");
+  }
+  return s;
+}
+
+FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks) {
+  FaultSpec f;
+  const std::string kind = r.String("kind");
+  const auto it = std::find_if(kFaultNames.begin(), kFaultNames.end(),
+                               [&](const auto& p) { return kind == p.second; });
+  if (it != kFaultNames.end()) {
+    f.kind = it->first;
+  } else if (std::find(kCameraFaults.begin(), kCameraFaults.end(), kind) != kCameraFaults.end()) {
+    r.Fail("kind", "'" + kind +
+                       "' acts on camera images, which need the camera lane detector; this "
+                       "simulator build feeds ground-truth lane estimates (use lane_loss)");
+  } else {
+    std::string known;
+    for (const auto& [k, name] : kFaultNames) {
+      known += (known.empty() ? "" : ", ") + std::string(name);
+    }
+    r.Fail("kind", "unknown fault '" + kind + "' (known: " + known + ")");
+  }
+  f.truck = r.String("truck");
+  if (r.ok() && trucks.count(f.truck) == 0) {
+    r.Fail("truck", "no truck named '" + f.truck + "' in this scenario");
+  }
+  f.t_s = r.Number("t_s", 0.0, 1e6);
+  f.duration_s = r.NumberOr("duration_s", 0.0, 0.0, 1e6);
+  if (f.kind == FaultKind::kV2vDelay) {
+    f.value = r.Number("delay_s", 0.0, 10.0);
+  }
+  return f;
+}
+
+}  // namespace
+
+const char* ToString(FaultKind kind) {
+  for (const auto& [k, name] : kFaultNames) {
+    if (k == kind) {
+      return name;
+    }
+  }
+  return "?";
+}
+
+namespace {
+
+Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory) {
+  Scenario sc;
+  sc.file = root.file();
+  ConfigReader r(root);
+  sc.name = r.String("name");
+  sc.description = r.OptionalString("description").value_or("");
+  sc.seed = static_cast<std::uint64_t>(r.NumberOr("seed", 1.0, 0.0, 4294967295.0));
+  sc.duration_s = r.Number("duration_s", 0.1, 86400.0);
+  const std::string track = r.String("track");
+  sc.track_file = std::filesystem::path(track).is_absolute()
+                      ? track
+                      : (std::filesystem::path(directory) / track).lexically_normal().string();
+  sc.road = r.OptionalString("road").value_or("");
+  sc.lane = r.OptionalString("lane").value_or("outer");
+  sc.start_s_m = r.NumberOr("start_s_m", 0.0, 0.0, 1e5);
+  sc.initial_gap_m = r.NumberOr("initial_gap_m", 1.2, 0.2, 20.0);
+  sc.control_rate_hz = r.NumberOr("control_rate_hz", 30.0, 5.0, 200.0);
+
+  std::set<std::string> names;
+  std::set<std::uint32_t> ids;
+  for (const ConfigNode& node : r.Sequence("trucks", true)) {
+    ConfigReader t(node);
+    ScenarioTruck truck;
+    truck.name = t.String("name");
+    truck.id = static_cast<std::uint32_t>(t.Number("id", 0.0, 255.0));
+    if (t.ok() && !names.insert(truck.name).second) {
+      t.Fail("name", "two trucks are named '" + truck.name + "'");
+    }
+    if (t.ok() && !ids.insert(truck.id).second) {
+      t.Fail("id", "two trucks have id " + std::to_string(truck.id));
+    }
+    r.Absorb(t.Finish());
+    sc.trucks.push_back(truck);
+  }
+  if (r.ok() && sc.trucks.empty()) {
+    r.Fail("trucks", "a scenario needs at least one truck");
+  }
+  if (r.ok() && sc.trucks.front().id != 0) {
+    r.Fail("trucks", "the first truck leads the platoon and must have id 0");
+  }
+
+  if (const auto center = r.Child("center", true)) {
+    ConfigReader c(*center);
+    sc.center_period_s = c.NumberOr("period_s", 0.1, 0.01, 10.0);
+    double last_t = -1.0;
+    for (const ConfigNode& node : c.Sequence("schedule", true)) {
+      ConfigReader st(node);
+      ScheduleStep step = ReadStep(st);
+      if (st.ok() && !(step.t_s > last_t)) {
+        st.Fail("t_s", "schedule steps must be in increasing time");
+      }
+      last_t = step.t_s;
+      c.Absorb(st.Finish());
+      sc.schedule.push_back(step);
+    }
+    if (c.ok() && (sc.schedule.empty() || sc.schedule.front().t_s != 0.0 ||
+                   !sc.schedule.front().speed_mps || !sc.schedule.front().gap_m)) {
+      c.Fail("schedule", "the first step must be at t_s 0 and give both speed_mps and gap_m");
+    }
+    r.Absorb(c.Finish());
+  }
+
+  if (const auto network = r.Child("network", false)) {
+    ConfigReader n(*network);
+    sc.network.delay_s = n.NumberOr("delay_ms", 5.0, 0.0, 10000.0) * 1e-3;
+    sc.network.jitter_s = n.NumberOr("jitter_ms", 2.0, 0.0, 10000.0) * 1e-3;
+    sc.network.loss = n.NumberOr("loss", 0.0, 0.0, 1.0);
+    r.Absorb(n.Finish());
+  }
+
+  for (const ConfigNode& node : r.Sequence("faults", false)) {
+    ConfigReader f(node);
+    sc.faults.push_back(ReadFault(f, names));
+    r.Absorb(f.Finish());
+  }
+
+  if (const auto outputs = r.Child("outputs", false)) {
+    ConfigReader o(*outputs);
+    sc.sample_rate_hz = o.NumberOr("sample_rate_hz", 20.0, 1.0, 1000.0);
+    sc.write_csv = o.BoolOr("csv", true);
+    sc.write_json = o.BoolOr("json", true);
+    sc.write_png = o.BoolOr("png", true);
+    r.Absorb(o.Finish());
+  }
+  if (const Status s = r.Finish(); !s.ok()) {
+    return s;
+  }
+  return sc;
+}
+
+}  // namespace
+
+Result<Scenario> Scenario::Load(const std::string& path) {
+  Result<ConfigNode> root = ConfigNode::Load(path);
+  if (!root.ok()) {
+    return root.status();
+  }
+  return FromConfig(*root, std::filesystem::path(path).parent_path().string());
+}
+
+Result<Scenario> Scenario::Parse(const std::string& text, const std::string& name,
+                                 const std::string& directory) {
+  Result<ConfigNode> root = ConfigNode::Parse(text, name);
+  if (!root.ok()) {
+    return root.status();
+  }
+  return FromConfig(*root, directory);
+}
+
+namespace {
+
+// One target through the schedule: each step ramps from the value in force when it starts to
+// its own, and a later step for the same target takes over from wherever the ramp had got to.
+double Evaluate(const std::vector<ScheduleStep>& schedule, double t_s,
+                std::optional<double> ScheduleStep::*target) {
+  double value = 0.0;
+  for (std::size_t i = 0; i < schedule.size() && schedule[i].t_s <= t_s; ++i) {
+    const ScheduleStep& step = schedule[i];
+    if (!(step.*target)) {
+      continue;
+    }
+    double until = t_s;
+    for (std::size_t j = i + 1; j < schedule.size() && schedule[j].t_s <= t_s; ++j) {
+      if (schedule[j].*target) {
+        until = schedule[j].t_s;
+        break;
+      }
+    }
+    const double f =
+        step.ramp_s > 0.0 ? std::clamp((until - step.t_s) / step.ramp_s, 0.0, 1.0) : 1.0;
+    value += f * (*(step.*target) - value);
+  }
+  return value;
+}
+
+}  // namespace
+
+Scenario::Targets Scenario::TargetsAt(double t_s) const {
+  Targets out;
+  out.speed_mps = Evaluate(schedule, t_s, &ScheduleStep::speed_mps);
+  out.gap_m = Evaluate(schedule, t_s, &ScheduleStep::gap_m);
+  for (const ScheduleStep& step : schedule) {
+    if (step.t_s > t_s) {
+      break;
+    }
+    if (step.emergency_stop) {
+      out.emergency_stop = true;
+    } else if (step.clear_emergency_stop) {
+      out.emergency_stop = false;
+    }
+  }
+  return out;
+}
+
+}  // namespace cyclops::sim

@@ -1,0 +1,119 @@
+#include "cyclops/sim/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cyclops/sim/report.hpp"
+
+namespace cyclops::sim {
+namespace {
+
+Scenario Short(double duration_s, const std::string& extra = "") {
+  const std::string text = R"(
+name: short
+seed: 5
+duration_s: )" + std::to_string(duration_s) +
+                           R"(
+track: k_track_oval.yaml
+start_s_m: 7.0
+trucks: [{name: LV, id: 0}, {name: FV1, id: 1}, {name: FV2, id: 2}]
+center:
+  schedule:
+    - {t_s: 0, speed_mps: 0.8, gap_m: 1.2}
+)" + extra;
+  Result<Scenario> s =
+      Scenario::Parse(text, "short.yaml", std::string(CYCLOPS_SOURCE_DIR) + "/config/tracks");
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return *s;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Runner, ThreeTrucksPlatoonOnTheOval) {
+  const Result<RunRecord> run = RunScenario(Short(20.0));
+  ASSERT_TRUE(run.ok()) << run.status().message();
+  ASSERT_EQ(run->trucks.size(), 3u);
+  for (const TruckMetrics& m : run->trucks) {
+    EXPECT_TRUE(m.collisions_s.empty()) << m.name;
+    EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
+    EXPECT_LT(m.lateral_error_max_m, 0.1) << m.name;
+  }
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_GT(run->trucks[i].min_gap_m, 0.9);
+    EXPECT_LT(run->trucks[i].gap_error_rms_m, 0.1);
+  }
+  // The platoon is at speed at the end, the followers in their places.
+  const Sample& lv = run->samples[0].back();
+  EXPECT_NEAR(lv.speed_mps, 0.8, 0.05);
+  const Sample& fv2 = run->samples[2].back();
+  EXPECT_NEAR(fv2.gap_m, 1.2, 0.05);
+  EXPECT_EQ(fv2.mode, truck::Mode::kNormal);
+  EXPECT_EQ(run->string_stability_ratios.size(), 1u);
+}
+
+TEST(Runner, TheSameSeedWritesTheSameCsv) {
+  const auto dir = std::filesystem::temp_directory_path() / "cyclops_runner_test";
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  const Scenario sc = Short(6.0, "network: {delay_ms: 5, jitter_ms: 10, loss: 0.1}\n");
+  for (const char* sub : {"a", "b"}) {
+    const Result<RunRecord> run = RunScenario(sc);
+    ASSERT_TRUE(run.ok());
+    ASSERT_TRUE(WriteCsv(*run, (dir / sub).string()).ok());
+  }
+  for (const char* truck : {"LV.csv", "FV1.csv", "FV2.csv"}) {
+    const std::string a = ReadAll((dir / "a" / truck).string());
+    EXPECT_GT(a.size(), 1000u);
+    EXPECT_EQ(a, ReadAll((dir / "b" / truck).string())) << truck;
+  }
+}
+
+TEST(Runner, ALaneLossOnAFollowerStopsItAndTheTruckBehind) {
+  const Result<RunRecord> run =
+      RunScenario(Short(20.0, "faults: [{kind: lane_loss, truck: FV1, t_s: 8}]\n"));
+  ASSERT_TRUE(run.ok());
+  EXPECT_LT(run->samples[1].back().speed_mps, 0.02);
+  EXPECT_LT(run->samples[2].back().speed_mps, 0.02);
+  EXPECT_EQ(run->samples[1].back().mode, truck::Mode::kSafeStop);
+  EXPECT_EQ(run->samples[2].back().mode, truck::Mode::kSafeStop);
+  EXPECT_TRUE(run->trucks[2].collisions_s.empty());
+  EXPECT_GT(run->trucks[2].min_gap_m, 0.5);
+  ASSERT_FALSE(run->trucks[1].mode_changes.empty());
+  EXPECT_NEAR(run->trucks[1].mode_changes.back().t_s, 8.25, 0.05);  // the 250 ms lane timeout
+}
+
+TEST(Runner, AJetsonCrashLeavesTheFirmwareToStopTheTruck) {
+  const Result<RunRecord> run =
+      RunScenario(Short(16.0, "faults: [{kind: jetson_crash, truck: LV, t_s: 8}]\n"));
+  ASSERT_TRUE(run.ok());
+  // The firmware's watchdog ramps the LV down; the followers see it slow and keep their gaps.
+  EXPECT_LT(run->samples[0].back().speed_mps, 0.02);
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_TRUE(run->trucks[i].collisions_s.empty());
+    EXPECT_GT(run->trucks[i].min_gap_m, 0.5);
+  }
+}
+
+TEST(Runner, TheSummaryHoldsTheDocumentedKeys) {
+  const Result<RunRecord> run = RunScenario(Short(3.0));
+  ASSERT_TRUE(run.ok());
+  const std::string json = SummaryJson(*run);
+  for (const char* key :
+       {"\"lateral_error_rms_m\"", "\"lateral_error_max_m\"", "\"gap_error_rms_m\"",
+        "\"gap_error_max_m\"", "\"min_gap_m\"", "\"lane_departures\"", "\"collisions\"",
+        "\"mode_changes\"", "\"sim_time_s\"", "\"wall_time_s\"", "\"real_time_factor\"", "\"seed\"",
+        "\"string_stability_ratios\"", "\"FV2\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+}
+
+}  // namespace
+}  // namespace cyclops::sim
