@@ -1,19 +1,27 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and run a live exchange between the Jetson's link (cyclops-link,
-# through libserialport) and the firmware core's host build (cyclops-opencr-host) over a pty:
-# the Hello, the parameters, a drive at 0.8 m/s with its telemetry, an e-stop and its clear,
-# and the firmware's watchdog stopping the truck once the Jetson falls silent.
+# The main job: set up, build, and run paper Scenario 1 in the lock-step simulator (three
+# trucks on the K-Track oval, each its real firmware core and truck stack) with its report:
+# CSVs, summary.json and the paper's figures in out/paper-scenario-1 (or SCENARIO and OUT).
 #
-# Until the simulator lands this is the demo; a later issue makes it the platoon scenario.
+# Then a live exchange between the Jetson's link (cyclops-link, through libserialport) and the
+# firmware core's host build (cyclops-opencr-host) over a pty: the Hello, the parameters, a
+# drive at 0.8 m/s with its telemetry, an e-stop and its clear, and the firmware's watchdog
+# stopping the truck once the Jetson falls silent.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 
 bash scripts/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target cyclops-opencr-host cyclops-link cyclops_pty_shim
+cmake --build --preset release --target cyclops-sim cyclops-opencr-host cyclops-link \
+  cyclops_pty_shim
 
 bin=build/release
+scenario=${SCENARIO:-config/scenarios/paper_scenario1.yaml}
+out=${OUT:-out/$(basename "$scenario" .yaml | tr _ -)}
+printf '\n== cyclops-sim run %s --out %s\n' "$scenario" "$out"
+"$bin/jetson/apps/cyclops-sim/cyclops-sim" run "$scenario" --out "$out"
+
 link="${TMPDIR:-/tmp}/cyclops-opencr-$$"
 # Debian's libserialport cannot open a pty by itself; the test shim makes it (tests/support).
 export LD_PRELOAD="$repo/$bin/tests/libcyclops_pty_shim.so"
@@ -26,6 +34,7 @@ for _ in $(seq 100); do [ -e "$link" ] && break; sleep 0.02; done
 cyclops_link() { "$bin/jetson/apps/cyclops-link/cyclops-link" --port "$link" --truck 1 "$@"; }
 step() { printf '\n== %s\n' "$*"; }
 
+step "the firmware link, live: cyclops-link and the virtual OpenCR on a pty"
 step "cyclops-link info: the firmware's Hello and the link counters"
 cyclops_link info
 step "cyclops-link param list: the firmware's parameter table"

@@ -113,7 +113,7 @@ set_tests_properties(fuzz_seeds_current PROPERTIES LABELS "fuzz;protocol")
 
 add_test(NAME cli_contracts
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_errors.sh" "$<TARGET_FILE:cyclops-link>"
-          "$<TARGET_FILE:cyclops-opencr-host>")
+          "$<TARGET_FILE:cyclops-opencr-host>" "$<TARGET_FILE:cyclops-sim>")
 set_tests_properties(cli_contracts PROPERTIES LABELS "unit")
 
 # Firmware in the loop: the cross-built images (opencr preset) on QEMU's mps2-an500. The host
@@ -153,6 +153,14 @@ add_test(NAME fil_tick_cost
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fil/tick_cost.sh" "${CYCLOPS_QEMU_SYSTEM_ARM}"
           "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-tick-cost.elf" 2000 6500)
 set_tests_properties(fil_tick_cost PROPERTIES LABELS "fil;bench" TIMEOUT 60)
+
+# The shipped simulation scenarios, run in lock step.
+cyclops_add_gtest(shipped_scenarios_test
+  SOURCES scenario/shipped_scenarios_test.cpp
+  LIBS cyclops_sim_runner
+  LABELS scenario)
+target_compile_definitions(shipped_scenarios_test PRIVATE
+  CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cyclops_add_gtest(closed_loop_test
   SOURCES firmware/closed_loop_test.cpp

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The programs' command-line contracts: --help works, and a missing port is one line on stderr
 # naming the port and the cause, with a non-zero exit.
-#   usage: cli_errors.sh <cyclops-link> <cyclops-opencr-host>
+# A bad scenario is refused naming the file, the key and the reason.
+#   usage: cli_errors.sh <cyclops-link> <cyclops-opencr-host> <cyclops-sim>
 set -uo pipefail
 link=$1
 host=$2
+sim=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$link" --help >/dev/null || fail "cyclops-link --help"
@@ -19,4 +21,16 @@ rc=$?
 err=$("$link" --port /dev/null info 2>&1 >/dev/null)
 [ $? -ne 0 ] || fail "cyclops-link --port /dev/null exited 0"
 case "$err" in *"/dev/null: not a serial port"*) ;; *) fail "unexpected message: $err" ;; esac
+
+"$sim" --help >/dev/null || fail "cyclops-sim --help"
+"$sim" run --help >/dev/null || fail "cyclops-sim run --help"
+listing=$("$sim" list) || fail "cyclops-sim list: a shipped scenario is invalid: $listing"
+case "$listing" in *paper-scenario-1*) ;; *) fail "cyclops-sim list misses paper-scenario-1" ;; esac
+bad="${TMPDIR:-/tmp}/cyclops-bad-scenario-$$.yaml"
+trap 'rm -f "$bad"' EXIT
+printf 'name: bad\nduration_s: 5\ntrack: t.yaml\ntrucks: [{name: LV, id: 0}]\ncenter:\n  schedule: [{t_s: 0, speed_mps: 9, gap_m: 1}]\n' >"$bad"
+err=$("$sim" run "$bad" 2>&1 >/dev/null)
+rc=$?
+[ "$rc" -eq 2 ] || fail "cyclops-sim run <bad scenario> exited $rc"
+case "$err" in *"$bad: center.schedule[0].speed_mps"*) ;; *) fail "unexpected message: $err" ;; esac
 echo "ok"
