@@ -83,6 +83,10 @@ if(CYCLOPS_BENCHMARKS)
   add_executable(bench_sim_camera bench/bench_sim_camera.cpp)
   target_link_libraries(bench_sim_camera PRIVATE cyclops_sim_sensors benchmark::benchmark)
   cyclops_set_warnings(bench_sim_camera)
+  add_executable(bench_sim_rtf bench/bench_sim_rtf.cpp)
+  target_link_libraries(bench_sim_rtf PRIVATE cyclops_sim_runner)
+  target_compile_definitions(bench_sim_rtf PRIVATE CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  cyclops_set_warnings(bench_sim_rtf)
 
   # Instruction counts are deterministic, so their budgets are tests, not timings.
   foreach(cost IN ITEMS fw_frame_cost fw_tick_cost)

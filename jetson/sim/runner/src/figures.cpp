@@ -157,6 +157,15 @@ std::vector<cv::Point2d> Column(const std::vector<Sample>& samples,
 }  // namespace
 
 Status WriteFigures(const RunRecord& record, const std::string& dir) {
+  for (const CameraSnapshot& shot : record.snapshots) {
+    char name[96];
+    std::snprintf(name, sizeof name, "/camera_%s_%07.3fs.png", shot.truck.c_str(), shot.t_s);
+    const cv::Mat frame(shot.height_px, shot.width_px, CV_8UC1,
+                        const_cast<std::uint8_t*>(shot.pixels.data()));  // NOLINT: read only
+    if (!cv::imwrite(dir + name, frame)) {
+      return Status(StatusCode::kUnavailable, dir + name + ": cannot write the snapshot");
+    }
+  }
   const double t_end = std::max(record.sim_time_s, 1e-3);
   std::vector<Series> speed;
   std::vector<Series> gap;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 
+#include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/platoon_network.hpp"
 #include "cyclops/sim/world.hpp"
 #include "cyclops/truck/truck_stack.hpp"
@@ -32,6 +33,23 @@ class Run {
     stacks_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       StartStack(i);
+    }
+    if (scenario.camera.render) {
+      paint_ = std::make_unique<PaintMap>(world_.track());
+      CameraConfig config;
+      config.noise_dn = scenario.camera.noise_dn;
+      config.exposure = scenario.camera.exposure;
+      config.blur_px = scenario.camera.blur_px;
+      for (std::size_t i = 0; i < n; ++i) {
+        // Each truck its own calibration of the original lens (the three were fitted apart).
+        config.intrinsics = scenario.camera.lens == "original"
+                                ? CameraIntrinsics::OriginalTruck(
+                                      static_cast<int>(std::min(scenario.trucks[i].id, 2u)))
+                                : CameraIntrinsics::WideLens();
+        cameras_.push_back(
+            std::make_unique<CameraRenderer>(config, *paint_, scenario.seed * 1000003u + i));
+      }
+      frames_.resize(n);
     }
     crashed_.assign(n, false);
     record_.scenario = scenario.name;
@@ -74,6 +92,7 @@ class Run {
         // The trucks' cycles are not synchronised: each starts at its own phase.
         const auto phase = static_cast<std::int64_t>(7 * i) % control_period_ms;
         if (ms % control_period_ms == phase) {
+          RenderCamera(i, t, static_cast<double>(control_period_ms) * 1e-3);
           FeedLane(i);
           stacks_[i]->ControlStep(static_cast<double>(control_period_ms) * 1e-3);
           network_.BroadcastState(i, stacks_[i]->state(), t);
@@ -228,6 +247,32 @@ class Run {
     const double ahead = t.spec().lidar_forward_m + kPreviewAheadOfLidarM;
     const auto& s = t.state();
     return {s.rear_axle + ahead * UnitVector(s.tractor_heading_rad), s.tractor_heading_rad};
+  }
+
+  // The frame the truck's camera takes now; perception does not read it yet (ground-truth lane
+  // estimates), but its cost is the simulator's and snapshots go in the report.
+  void RenderCamera(std::size_t i, double t, double period_s) {
+    if (cameras_.empty()) {
+      return;
+    }
+    boxes_.clear();
+    const Vec2 me = world_.truck(i).state().rear_axle;
+    for (std::size_t j = 0; j < world_.size(); ++j) {
+      // Beyond the floor's rendered extent nothing is drawn anyway.
+      if (j != i && (world_.truck(j).state().rear_axle - me).Norm() < 10.0) {
+        world_.truck(j).AppendSceneBoxes(boxes_);
+      }
+    }
+    const auto& s = world_.truck(i).state();
+    cameras_[i]->Render({s.rear_axle, s.tractor_heading_rad}, boxes_, frames_[i]);
+    ++record_.camera_frames;
+    for (const double at : scenario_.camera.snapshots_s) {
+      if (at <= t && at > t - period_s) {
+        const cv::Mat& f = frames_[i];
+        record_.snapshots.push_back({scenario_.trucks[i].name, t, f.cols, f.rows,
+                                     std::vector<std::uint8_t>(f.datastart, f.dataend)});
+      }
+    }
   }
 
   void FeedLane(std::size_t i) {
@@ -406,6 +451,10 @@ class Run {
   World world_;
   PlatoonNetwork network_;
   std::vector<std::unique_ptr<truck::TruckStack>> stacks_;
+  std::unique_ptr<PaintMap> paint_;
+  std::vector<std::unique_ptr<CameraRenderer>> cameras_;
+  std::vector<cv::Mat> frames_;
+  std::vector<SceneBox> boxes_;
   std::vector<bool> crashed_;
   std::vector<bool> lidar_out_;
   std::vector<bool> lane_out_;

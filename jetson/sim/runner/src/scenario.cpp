@@ -157,6 +157,28 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
     r.Absorb(f.Finish());
   }
 
+  if (const auto camera = r.Child("camera", false)) {
+    ConfigReader c(*camera);
+    sc.camera.render = c.BoolOr("render", false);
+    sc.camera.lens = c.OptionalString("lens").value_or("wide");
+    if (c.ok() && sc.camera.lens != "wide" && sc.camera.lens != "original") {
+      c.Fail("lens", "'" + sc.camera.lens + "' is not a lens (wide or original)");
+    }
+    sc.camera.noise_dn = c.NumberOr("noise_dn", 2.0, 0.0, 100.0);
+    sc.camera.exposure = c.NumberOr("exposure", 1.0, 0.01, 100.0);
+    sc.camera.blur_px = c.NumberOr("blur_px", 0.0, 0.0, 20.0);
+    if (c.Has("snapshots_s")) {
+      for (const ConfigNode& node : c.Sequence("snapshots_s", true)) {
+        try {
+          sc.camera.snapshots_s.push_back(node.node().as<double>());
+        } catch (const YAML::Exception&) {
+          c.Fail("snapshots_s", "expected times in seconds");
+        }
+      }
+    }
+    r.Absorb(c.Finish());
+  }
+
   if (const auto outputs = r.Child("outputs", false)) {
     ConfigReader o(*outputs);
     sc.sample_rate_hz = o.NumberOr("sample_rate_hz", 20.0, 1.0, 1000.0);

@@ -92,6 +92,7 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const PaintMap& paint
       const float nan = std::numeric_limits<float>::quiet_NaN();
       ray_x_[i] = ray_y_[i] = ray_z_[i] = floor_x_[i] = floor_y_[i] = nan;
       if (ray) {
+        forward_only_ = forward_only_ && ray->z() > 0.0;
         const Eigen::Vector3d d = vehicle_from_camera_ * *ray;
         ray_x_[i] = static_cast<float>(d.x());
         ray_y_[i] = static_cast<float>(d.y());
@@ -215,6 +216,8 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
   double v_min = u_min;
   double u_max = -u_min;
   double v_max = -u_min;
+  int behind = 0;
+  int samples = 0;
   const auto corner = [&](int i) {
     const double a = (i & 1) != 0 ? 1.0 : -1.0;
     const double b = (i & 2) != 0 ? 1.0 : -1.0;
@@ -231,7 +234,12 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
       for (int k = 0; k <= kSteps; ++k) {
         const Eigen::Vector3d p = p0 + (p1 - p0) * (static_cast<double>(k) / kSteps);
         const Eigen::Vector3d in_camera = camera_from_world * (p - camera);
-        const auto pixel = in_camera.z() > 1e-3 ? model_.Project(in_camera) : std::nullopt;
+        ++samples;
+        if (in_camera.z() <= 0.0) {
+          ++behind;
+          continue;
+        }
+        const auto pixel = model_.Project(in_camera);
         if (!pixel) {
           return whole;
         }
@@ -241,6 +249,12 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
         v_max = std::max(v_max, pixel->y());
       }
     }
+  }
+  if (behind == samples && forward_only_) {
+    return {0, 0, 0, 0};  // wholly behind the image plane, where no pixel's ray goes
+  }
+  if (behind > 0) {
+    return whole;
   }
   // Two pixels of margin for the bending between samples.
   const auto clamp_to = [](double x, int hi) {

@@ -65,6 +65,18 @@ std::deque<LidarScan> SimTruck::TakeScans() {
   return out;
 }
 
+void SimTruck::AppendSceneBoxes(std::vector<SceneBox>& out) const {
+  const TractorTrailerGeometry& g = body_.geometry();
+  // The trailer's body rides above its wheels; the cab is lower and darker (painted).
+  constexpr double kTrailerFloorM = 0.06;
+  constexpr double kCabTopM = 0.2;
+  const Box2 trailer = body_.TrailerBox(state_);
+  out.push_back({trailer.centre, trailer.heading_rad, trailer.length_m, trailer.width_m,
+                 kTrailerFloorM, kTrailerFloorM + g.trailer_height_m, 230.0});
+  const Box2 cab = body_.TractorBox(state_);
+  out.push_back({cab.centre, cab.heading_rad, cab.length_m, cab.width_m, 0.02, kCabTopM, 120.0});
+}
+
 void SimTruck::AppendOutline(std::vector<Segment2>& out) const {
   for (const Box2& box : {body_.TractorBox(state_), body_.TrailerBox(state_)}) {
     const auto c = box.Corners();

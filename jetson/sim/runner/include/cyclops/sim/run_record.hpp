@@ -53,6 +53,15 @@ struct TruckMetrics {
   std::vector<ModeChange> mode_changes;
 };
 
+// A camera frame kept for the report (8-bit grey, row-major).
+struct CameraSnapshot {
+  std::string truck;
+  double t_s = 0.0;
+  int width_px = 0;
+  int height_px = 0;
+  std::vector<std::uint8_t> pixels;
+};
+
 struct RunRecord {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -67,6 +76,8 @@ struct RunRecord {
   // Arc-length intervals of the leader's lane that are curves, and the times the leader was
   // in one (the paper's shaded segments).
   std::vector<std::pair<double, double>> leader_curve_intervals_s;
+  std::vector<CameraSnapshot> snapshots;
+  std::uint64_t camera_frames = 0;
   std::uint64_t v2v_sent = 0;
   std::uint64_t v2v_lost = 0;
 

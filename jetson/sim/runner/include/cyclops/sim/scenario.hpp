@@ -54,6 +54,17 @@ struct ScenarioTruck {
   std::uint32_t id = 0;
 };
 
+// Each truck's front camera. Rendering is optional until the lane detector consumes the
+// frames (perception issue); snapshots save the frames at given times as PNG.
+struct CameraSpec {
+  bool render = false;
+  std::string lens = "wide";  // "wide" (Kannala-Brandt) or "original" (the trucks' Brown fit)
+  double noise_dn = 2.0;
+  double exposure = 1.0;
+  double blur_px = 0.0;
+  std::vector<double> snapshots_s;
+};
+
 struct Scenario {
   std::string file;  // where it was read from
   std::string name;
@@ -70,6 +81,7 @@ struct Scenario {
   std::vector<ScheduleStep> schedule;
   NetworkSpec network;
   std::vector<FaultSpec> faults;
+  CameraSpec camera;
   double control_rate_hz = 30.0;  // one control cycle per camera frame
   double sample_rate_hz = 20.0;   // rows in the CSV
   bool write_csv = true;

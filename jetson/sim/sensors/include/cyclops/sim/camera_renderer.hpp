@@ -83,7 +83,7 @@ class CameraRenderer {
  private:
   float FloorLevel(double x_m, double y_m) const;
   // The pixel rectangle [u0, u1) x [v0, v1) that can see a box; the whole frame when the box
-  // reaches behind the camera or out of the lens's valid field.
+  // reaches behind the camera or out of the lens's valid field; empty when it is wholly behind.
   struct PixelRect {
     int u0, v0, u1, v1;
   };
@@ -102,6 +102,8 @@ class CameraRenderer {
   std::vector<float> floor_x_;
   std::vector<float> floor_y_;
   std::vector<float> gain_;
+  // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).
+  bool forward_only_ = true;
   // The floor's mottle: two periodic octaves of value noise, drawn from the seed.
   std::vector<float> mottle_fine_;
   std::vector<float> mottle_coarse_;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cyclops/fw/firmware.hpp"
+#include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/lidar.hpp"
 #include "cyclops/sim/link_pipe.hpp"
 #include "cyclops/sim/sim_clock.hpp"
@@ -57,6 +58,8 @@ class SimTruck {
   std::deque<LidarScan> TakeScans();
   // The truck's outline as segments (tractor and trailer), for the others' lidars.
   void AppendOutline(std::vector<Segment2>& out) const;
+  // Its bodies as the others' cameras see them: the white trailer box and the cab.
+  void AppendSceneBoxes(std::vector<SceneBox>& out) const;
 
  private:
   struct NoWatchdog final : fw::hal::Watchdog {

@@ -1,0 +1,63 @@
+// The simulator's speed: the real-time factor of paper Scenario 1 (three trucks, each its real
+// firmware core at 1 kHz and its truck stack at 30 Hz) with ground-truth perception and with
+// every camera frame rendered, and the wall time each added truck costs, up to 10 trucks.
+// Prints one line per figure: BENCH <name> <value> <unit>. One core: the runner is serial.
+//
+//   usage: bench_sim_rtf [config/scenarios/paper_scenario1.yaml]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "cyclops/sim/runner.hpp"
+
+namespace {
+
+using cyclops::sim::RunRecord;
+using cyclops::sim::Scenario;
+
+double Rtf(const Scenario& scenario) {
+  const cyclops::Result<RunRecord> run = cyclops::sim::RunScenario(scenario);
+  if (!run.ok()) {
+    std::fprintf(stderr, "bench_sim_rtf: %s\n", run.status().message().c_str());
+    std::exit(1);
+  }
+  return run->real_time_factor();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path =
+      argc > 1 ? argv[1]
+               : std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/paper_scenario1.yaml";
+  cyclops::Result<Scenario> loaded = Scenario::Load(path);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "bench_sim_rtf: %s\n", loaded.status().message().c_str());
+    return 1;
+  }
+  Scenario scenario = *loaded;
+  std::printf("BENCH sim_rtf_scenario1_ground_truth %.1f x\n", Rtf(scenario));
+  Scenario with_camera = scenario;
+  with_camera.camera.render = true;
+  with_camera.duration_s = 20.0;
+  std::printf("BENCH sim_rtf_scenario1_camera %.2f x\n", Rtf(with_camera));
+
+  // Trucks in a line on the oval, 20 s at 0.8 m/s: wall seconds per simulated second.
+  double previous = 0.0;
+  for (std::uint32_t n = 1; n <= 10; ++n) {
+    Scenario s = scenario;
+    s.duration_s = 20.0;
+    s.trucks.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      s.trucks.push_back({i == 0 ? "LV" : "FV" + std::to_string(i), i});
+    }
+    s.schedule = {{0.0, 0.8, 1.2, 0.0, false, false}};
+    const double cost = 1.0 / Rtf(s);
+    std::printf("BENCH sim_wall_per_sim_s_%02u_trucks %.2f ms\n", n, cost * 1e3);
+    if (n > 1) {
+      std::printf("BENCH sim_cost_of_truck_%02u %.2f ms\n", n, (cost - previous) * 1e3);
+    }
+    previous = cost;
+  }
+  return 0;
+}
