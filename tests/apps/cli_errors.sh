@@ -33,4 +33,10 @@ err=$("$sim" run "$bad" 2>&1 >/dev/null)
 rc=$?
 [ "$rc" -eq 2 ] || fail "cyclops-sim run <bad scenario> exited $rc"
 case "$err" in *"$bad: center.schedule[0].speed_mps"*) ;; *) fail "unexpected message: $err" ;; esac
+
+sweep_file="$(dirname "$0")/../../config/sweeps/smallest_gap.yaml"
+jobs=$("$sim" sweep "$sweep_file" --out /nonexistent --emit parallel) || fail "sweep --emit parallel"
+[ "$(printf '%s\n' "$jobs" | wc -l)" -eq 20 ] || fail "expected 20 sweep jobs, got: $jobs"
+"$sim" sweep "$sweep_file" --out /nonexistent --emit slurm | grep -q -- '--array=0-19' ||
+  fail "sweep --emit slurm has no 0-19 array"
 echo "ok"

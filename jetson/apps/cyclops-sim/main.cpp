@@ -15,6 +15,7 @@
 #include "cyclops/sim/runner.hpp"
 #include "cyclops/sim/scenario.hpp"
 #include "progress.hpp"
+#include "sweep_command.hpp"
 
 namespace {
 
@@ -158,9 +159,34 @@ int Main(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "List the shipped scenarios");
   list->add_option("--dir", dir, "Scenario directory")->capture_default_str();
 
+  cyclops::tools::SweepOptions sweep_options;
+  sweep_options.self = argv[0];
+  std::size_t only = 0;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a grid or Monte Carlo sweep over a scenario, on every core or a cluster");
+  sweep->add_option("sweep", sweep_options.sweep_file, "Sweep file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--out", sweep_options.out_dir, "Directory for runs/ and sweep.csv")
+      ->required();
+  sweep->add_option("--jobs", sweep_options.jobs, "Parallel runs (default: every core)");
+  auto* only_option =
+      sweep->add_option("--only", only, "Run this one point (a cluster job) and stop");
+  sweep->add_flag("--merge", sweep_options.merge, "Merge the finished points into sweep.csv");
+  sweep
+      ->add_option("--emit", sweep_options.emit,
+                   "Print the job list for GNU parallel, or a Slurm array script")
+      ->check(CLI::IsMember({"parallel", "slurm"}));
+
   CLI11_PARSE(app, argc, argv);
   if (run->parsed()) {
     return RunCommand(scenario, out_dir, seed, duration_s, quiet);
+  }
+  if (sweep->parsed()) {
+    if (only_option->count() > 0) {
+      sweep_options.only = only;
+    }
+    return cyclops::tools::SweepCommand(sweep_options);
   }
   return ListCommand(dir);
 }

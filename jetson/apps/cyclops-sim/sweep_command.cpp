@@ -1,0 +1,152 @@
+#include "sweep_command.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "cyclops/sim/report.hpp"
+#include "cyclops/sim/runner.hpp"
+#include "cyclops/sim/sweep.hpp"
+
+namespace cyclops::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using sim::Sweep;
+
+std::string RunDir(const std::string& out, std::size_t k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "runs/%06zu", k);
+  return (fs::path(out) / name).string();
+}
+
+// One point: its summary.json and its row of the table, in its own directory.
+Status RunPoint(const Sweep& sweep, std::size_t k, const std::string& out) {
+  Result<sim::Scenario> scenario = sweep.ScenarioAt(k);
+  if (!scenario.ok()) {
+    return scenario.status();
+  }
+  Result<sim::RunRecord> run = sim::RunScenario(*scenario);
+  if (!run.ok()) {
+    return run.status();
+  }
+  const std::string dir = RunDir(out, k);
+  fs::create_directories(dir);
+  if (Status s = sim::WriteSummary(*run, dir + "/summary.json"); !s.ok()) {
+    return s;
+  }
+  std::ofstream(dir + "/row.csv") << Sweep::TableRow(k, sweep.PointAt(k), *run) << "\n";
+  return Status::Ok();
+}
+
+int Merge(const Sweep& sweep, const std::string& out) {
+  std::string table = sweep.TableHeader() + "\n";
+  std::size_t missing = 0;
+  for (std::size_t k = 0; k < sweep.size(); ++k) {
+    std::ifstream in(RunDir(out, k) + "/row.csv");
+    std::string row;
+    if (!std::getline(in, row)) {
+      ++missing;
+      continue;
+    }
+    table += row + "\n";
+  }
+  const std::string path = (fs::path(out) / "sweep.csv").string();
+  std::ofstream(path) << table;
+  std::printf("%s: %zu of %zu runs%s\n", path.c_str(), sweep.size() - missing, sweep.size(),
+              missing == 0 ? "" : " (the others have not finished or failed)");
+  return missing == 0 ? 0 : 1;
+}
+
+int Emit(const Sweep& sweep, const SweepOptions& o) {
+  const std::string run_one = o.self + " sweep " + o.sweep_file + " --out " + o.out_dir + " --only";
+  if (o.emit == "parallel") {
+    // One command per line: `parallel --sshlogin HOSTS < jobs.txt`, then `--merge`.
+    for (std::size_t k = 0; k < sweep.size(); ++k) {
+      std::printf("%s %zu\n", run_one.c_str(), k);
+    }
+    return 0;
+  }
+  std::printf(
+      "#!/bin/bash\n"
+      "# sbatch this; when every task has finished: %s sweep %s --out %s --merge\n"
+      "#SBATCH --job-name=cyclops-sweep\n"
+      "#SBATCH --array=0-%zu\n"
+      "#SBATCH --cpus-per-task=1\n"
+      "%s \"$SLURM_ARRAY_TASK_ID\"\n",
+      o.self.c_str(), o.sweep_file.c_str(), o.out_dir.c_str(), sweep.size() - 1, run_one.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int SweepCommand(const SweepOptions& o) {
+  Result<Sweep> sweep = Sweep::Load(o.sweep_file);
+  if (!sweep.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", sweep.status().message().c_str());
+    return 2;
+  }
+  if (!o.emit.empty()) {
+    return Emit(*sweep, o);
+  }
+  if (o.merge) {
+    return Merge(*sweep, o.out_dir);
+  }
+  if (o.only) {
+    if (*o.only >= sweep->size()) {
+      std::fprintf(stderr, "cyclops-sim: --only %zu: the sweep has runs 0 to %zu\n", *o.only,
+                   sweep->size() - 1);
+      return 2;
+    }
+    const Status s = RunPoint(*sweep, *o.only, o.out_dir);
+    if (!s.ok()) {
+      std::fprintf(stderr, "cyclops-sim: run %zu: %s\n", *o.only, s.message().c_str());
+      return 1;
+    }
+    return 0;
+  }
+  // Every point on the local cores: the runs are independent and each is deterministic, so
+  // the order they finish in changes nothing.
+  const unsigned jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::mutex console;
+  std::vector<std::thread> workers;
+  int failures = 0;
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  for (unsigned w = 0; w < jobs; ++w) {
+    workers.emplace_back([&] {
+      for (std::size_t k = next++; k < sweep->size(); k = next++) {
+        const Status s = RunPoint(*sweep, k, o.out_dir);
+        const std::lock_guard<std::mutex> lock(console);
+        ++done;
+        if (!s.ok()) {
+          ++failures;
+          std::fprintf(stderr, "cyclops-sim: run %zu: %s\n", k, s.message().c_str());
+        }
+        if (terminal) {
+          std::fprintf(stderr, "\rsweep: %zu/%zu runs", done.load(), sweep->size());
+        } else if (done * 10 / sweep->size() != (done - 1) * 10 / sweep->size()) {
+          std::fprintf(stderr, "sweep: %zu/%zu runs\n", done.load(), sweep->size());
+        }
+      }
+    });
+  }
+  for (std::thread& t : workers) {
+    t.join();
+  }
+  if (terminal) {
+    std::fprintf(stderr, "\n");
+  }
+  const int merged = Merge(*sweep, o.out_dir);
+  return failures > 0 ? 1 : merged;
+}
+
+}  // namespace cyclops::tools

@@ -1,0 +1,24 @@
+#pragma once
+
+// `cyclops-sim sweep`: every point of a sweep on the local cores, one point (--only, for a
+// cluster's job), the merge of finished points into one table, or the job list for GNU
+// parallel or a Slurm array.
+
+#include <optional>
+#include <string>
+
+namespace cyclops::tools {
+
+struct SweepOptions {
+  std::string sweep_file;
+  std::string out_dir;
+  unsigned jobs = 0;  // 0: every core
+  std::optional<std::size_t> only;
+  bool merge = false;
+  std::string emit;  // "", "parallel" or "slurm"
+  std::string self;  // this program's path, for the emitted commands
+};
+
+int SweepCommand(const SweepOptions& options);
+
+}  // namespace cyclops::tools
