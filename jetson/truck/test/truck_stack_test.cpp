@@ -60,7 +60,7 @@ struct Rig {
     c.clear_emergency_stop = clear;
     stack.OnCenter(c);
   }
-  double speed() const { return world.truck(0).plant().speed_mps(); }
+  double speed() const { return static_cast<double>(world.truck(0).plant().speed_mps()); }
   cyclops_link_Mode firmware_mode() const { return world.truck(0).firmware().gate().mode(); }
 
   sim::World world;

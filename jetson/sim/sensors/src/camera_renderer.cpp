@@ -329,8 +329,8 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
         }
       }
       if (level < 0.0f) {
-        const double fxd = fx;
-        const double fyd = floor_y_[i];
+        const auto fxd = static_cast<double>(fx);
+        const auto fyd = static_cast<double>(floor_y_[i]);
         level = FloorLevel(c.x() + cos_h * fxd - sin_h * fyd, c.y() + sin_h * fxd + cos_h * fyd);
       }
       const float value = level * gain_[i] + noise_[noise_index];
