@@ -50,6 +50,23 @@ struct Rig {
     lane.stamp = world.clock().Now();
     stack.OnLane(lane);
   }
+  // The gap to a virtual leader whose trailer face is at `face_x_m` on the straight.
+  void FeedGap(double face_x_m) {
+    TrailerEstimate t;
+    t.gap_m = face_x_m - world.truck(0).state().rear_axle.x_m;
+    t.stamp = world.clock().Now();
+    stack.OnTrailer(t);
+  }
+  // The virtual leader's V2V state.
+  PlatoonState Leader(double reference_mps, double target_gap_m) {
+    PlatoonState lv;
+    lv.sequence = ++leader_sequence;
+    lv.stamp = world.clock().Now();
+    lv.reference_mps = reference_mps;
+    lv.target_speed_mps = reference_mps;
+    lv.target_gap_m = target_gap_m;
+    return lv;
+  }
   void Command(double speed, double gap = 1.2, bool estop = false, bool clear = false) {
     CenterCommand c;
     c.sequence = ++center_sequence;
@@ -67,6 +84,7 @@ struct Rig {
   TruckStack stack;
   int since_cycle = 0;
   std::uint32_t center_sequence = 0;
+  std::uint32_t leader_sequence = 100;
 };
 
 TEST(TruckStack, TheLeaderDrivesTheCentresSpeedInItsLane) {
@@ -139,12 +157,10 @@ TEST(TruckStack, TheCentresEmergencyStopLatchesInTheFirmwareUntilCleared) {
 
 TEST(TruckStack, AFollowerWaitsForItsPredecessorBeforeItStarts) {
   Rig rig(1);
+  const double face_x = rig.world.truck(0).state().rear_axle.x_m + 1.2;
   rig.Run(3.0, [&] {
     rig.FeedLane();
-    TrailerEstimate t;
-    t.gap_m = 1.2;
-    t.stamp = rig.world.clock().Now();
-    rig.stack.OnTrailer(t);
+    rig.FeedGap(face_x);
   });
   EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
   EXPECT_LT(rig.speed(), 0.01);
@@ -153,21 +169,12 @@ TEST(TruckStack, AFollowerWaitsForItsPredecessorBeforeItStarts) {
 TEST(TruckStack, AFollowerThatLosesItsPredecessorHoldsAWiderGapOnItsLidar) {
   Rig rig(1);
   double leader_x = 2.5;
-  std::uint32_t sequence = 0;
   rig.Run(12.0, [&] {
     rig.FeedLane();
     leader_x += 0.6 * 0.033;
-    TrailerEstimate t;
-    t.gap_m = leader_x - rig.world.truck(0).state().rear_axle.x_m;
-    t.stamp = rig.world.clock().Now();
-    rig.stack.OnTrailer(t);
+    rig.FeedGap(leader_x);
     if (rig.world.time_s() < 3.0) {  // V2V for the first 2 s only
-      PlatoonState lv;
-      lv.sequence = ++sequence;
-      lv.stamp = t.stamp;
-      lv.reference_mps = 0.6;
-      lv.target_gap_m = 1.2;
-      rig.stack.OnPredecessor(lv);
+      rig.stack.OnPredecessor(rig.Leader(0.6, 1.2));
     }
   });
   EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
@@ -180,24 +187,14 @@ TEST(TruckStack, AFollowerThatLosesItsPredecessorHoldsAWiderGapOnItsLidar) {
 TEST(TruckStack, AFollowerFeedsItsPredecessorsReferenceForwardAndIgnoresStaleStates) {
   Rig rig(1);
   double leader_x = 2.2;
-  std::uint32_t sequence = 100;
   rig.Run(10.0, [&] {
     rig.FeedLane();
     leader_x += 0.7 * 0.033;
-    TrailerEstimate t;
-    t.gap_m = leader_x - rig.world.truck(0).state().rear_axle.x_m;
-    t.stamp = rig.world.clock().Now();
-    rig.stack.OnTrailer(t);
-    PlatoonState lv;
-    lv.truck_id = 0;
-    lv.sequence = ++sequence;
-    lv.stamp = t.stamp;
-    lv.reference_mps = 0.7;
-    lv.target_speed_mps = 0.7;
-    lv.target_gap_m = 1.0;
+    rig.FeedGap(leader_x);
+    const PlatoonState lv = rig.Leader(0.7, 1.0);
     rig.stack.OnPredecessor(lv);
     PlatoonState late = lv;
-    late.sequence = sequence - 5;
+    late.sequence = lv.sequence - 5;
     late.reference_mps = 0.0;
     late.stop_platoon = true;
     rig.stack.OnPredecessor(late);  // reordered by the network: ignored
