@@ -21,6 +21,14 @@ namespace {
 namespace fs = std::filesystem;
 using sim::Sweep;
 
+// Writes a whole file, or says why it could not.
+Status WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  return out ? Status::Ok() : Status(StatusCode::kUnavailable, path + ": cannot write the file");
+}
+
 std::string RunDir(const std::string& out, std::size_t k) {
   char name[32];
   std::snprintf(name, sizeof name, "runs/%06zu", k);
@@ -38,12 +46,15 @@ Status RunPoint(const Sweep& sweep, std::size_t k, const std::string& out) {
     return run.status();
   }
   const std::string dir = RunDir(out, k);
-  fs::create_directories(dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    return Status(StatusCode::kUnavailable, dir + ": " + ec.message());
+  }
   if (Status s = sim::WriteSummary(*run, dir + "/summary.json"); !s.ok()) {
     return s;
   }
-  std::ofstream(dir + "/row.csv") << Sweep::TableRow(k, sweep.PointAt(k), *run) << "\n";
-  return Status::Ok();
+  return WriteText(dir + "/row.csv", Sweep::TableRow(k, sweep.PointAt(k), *run) + "\n");
 }
 
 int Merge(const Sweep& sweep, const std::string& out) {
@@ -59,7 +70,10 @@ int Merge(const Sweep& sweep, const std::string& out) {
     table += row + "\n";
   }
   const std::string path = (fs::path(out) / "sweep.csv").string();
-  std::ofstream(path) << table;
+  if (const Status s = WriteText(path, table); !s.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", s.message().c_str());
+    return 1;
+  }
   std::printf("%s: %zu of %zu runs%s\n", path.c_str(), sweep.size() - missing, sweep.size(),
               missing == 0 ? "" : " (the others have not finished or failed)");
   return missing == 0 ? 0 : 1;
