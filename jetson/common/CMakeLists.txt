@@ -7,7 +7,7 @@ cyclops_set_warnings(cyclops_common)
 
 # Lens models: Eigen only, so that control-free code (renderer, lane detector, tools) shares them.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-add_library(cyclops_camera_model STATIC src/camera_model.cpp)
+add_library(cyclops_camera_model STATIC src/camera_model.cpp src/camera_config.cpp)
 target_include_directories(cyclops_camera_model PUBLIC include)
 target_link_libraries(cyclops_camera_model PUBLIC cyclops_common Eigen3::Eigen)
 cyclops_set_warnings(cyclops_camera_model)
@@ -20,7 +20,7 @@ if(BUILD_TESTING)
   # Checked against OpenCV's own projection of the same models.
   find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
   cyclops_add_gtest(camera_model_test
-    SOURCES test/camera_model_test.cpp
+    SOURCES test/camera_model_test.cpp test/camera_config_test.cpp
     LIBS cyclops_camera_model opencv_core opencv_calib3d
     LABELS unit)
 endif()

@@ -1,0 +1,278 @@
+// cyclops-calibrate: calibration tools for a truck. `camera` fits the front camera's
+// intrinsics (Brown or Kannala-Brandt) to photos of a chessboard and writes them as the YAML a
+// truck's configuration embeds.
+//
+// Exit codes: 0 done, 1 the work failed (unreadable image, too few boards, solver, output),
+// 2 bad usage (options, paths that match nothing).
+
+#include <glob.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cyclops/perception/calibration.hpp"
+#include "cyclops/common/camera_config.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cyclops::LensModel;
+using cyclops::perception::CalibrationResult;
+
+struct CameraOptions {
+  std::vector<std::string> images;
+  int cols = 9;
+  int rows = 6;
+  double square_m = 0.025;
+  std::string model = "brown";
+  std::string out;
+  std::string undistorted_dir;
+  int detect_width_px = 0;
+};
+
+// "calibration2" before "calibration10": digit runs compare as numbers.
+bool NaturalLess(const std::string& a, const std::string& b) {
+  const auto is_digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+  std::size_t i = 0;
+  std::size_t j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (!is_digit(a[i]) || !is_digit(b[j])) {
+      if (a[i] != b[j]) {
+        return a[i] < b[j];
+      }
+      ++i;
+      ++j;
+      continue;
+    }
+    // Without leading zeros, the longer run is the larger number.
+    while (i + 1 < a.size() && a[i] == '0' && is_digit(a[i + 1])) {
+      ++i;
+    }
+    while (j + 1 < b.size() && b[j] == '0' && is_digit(b[j + 1])) {
+      ++j;
+    }
+    std::size_t ie = i;
+    std::size_t je = j;
+    while (ie < a.size() && is_digit(a[ie])) {
+      ++ie;
+    }
+    while (je < b.size() && is_digit(b[je])) {
+      ++je;
+    }
+    if (ie - i != je - j) {
+      return ie - i < je - j;
+    }
+    if (const int c = a.compare(i, ie - i, b, j, je - j); c != 0) {
+      return c < 0;
+    }
+    i = ie;
+    j = je;
+  }
+  return a.size() - i < b.size() - j;
+}
+
+bool IsImageFile(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".bmp" || ext == ".pgm" ||
+         ext == ".ppm" || ext == ".tif" || ext == ".tiff";
+}
+
+// Each argument is a directory (its image files), a file, or a glob pattern. An argument that
+// names nothing is a usage error, reported with the argument.
+bool ExpandImagePaths(const std::vector<std::string>& args, std::vector<std::string>& paths) {
+  for (const std::string& arg : args) {
+    std::vector<std::string> found;
+    std::error_code ec;
+    if (fs::is_directory(arg, ec)) {
+      for (const auto& entry : fs::directory_iterator(arg, ec)) {
+        if (entry.is_regular_file() && IsImageFile(entry.path())) {
+          found.push_back(entry.path().string());
+        }
+      }
+      if (ec) {
+        std::fprintf(stderr, "cyclops-calibrate: %s: %s\n", arg.c_str(), ec.message().c_str());
+        return false;
+      }
+      if (found.empty()) {
+        std::fprintf(stderr, "cyclops-calibrate: %s: no image files in the directory\n",
+                     arg.c_str());
+        return false;
+      }
+    } else if (fs::exists(arg, ec)) {
+      found.push_back(arg);
+    } else {
+      glob_t matches{};
+      if (glob(arg.c_str(), 0, nullptr, &matches) == 0) {
+        for (std::size_t i = 0; i < matches.gl_pathc; ++i) {
+          found.emplace_back(matches.gl_pathv[i]);
+        }
+      }
+      globfree(&matches);
+      if (found.empty()) {
+        std::fprintf(stderr, "cyclops-calibrate: %s: no such file or directory\n", arg.c_str());
+        return false;
+      }
+    }
+    std::sort(found.begin(), found.end(), NaturalLess);
+    paths.insert(paths.end(), found.begin(), found.end());
+  }
+  return true;
+}
+
+void PrintReport(const std::vector<std::string>& paths, const CalibrationResult& r,
+                 LensModel model) {
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (r.views[i].found) {
+      std::printf("%-40s found      rms %.3f px\n", paths[i].c_str(), r.views[i].rms_px);
+    } else {
+      std::printf("%-40s not found\n", paths[i].c_str());
+    }
+  }
+  const cyclops::CameraIntrinsics& in = r.intrinsics;
+  std::printf("\nboard found on %d of %zu images\n", r.views_used, paths.size());
+  std::printf("model %s, %d x %d px\n", cyclops::ToString(model), in.width_px,
+              in.height_px);
+  std::printf("fx %.3f  fy %.3f  cx %.3f  cy %.3f px\n", in.fx_px, in.fy_px, in.cx_px, in.cy_px);
+  if (model == LensModel::kBrown) {
+    std::printf("k1 %.6f  k2 %.6f  k3 %.6f  p1 %.6f  p2 %.6f\n", in.k[0], in.k[1], in.k[2], in.p1,
+                in.p2);
+  } else {
+    std::printf("k1 %.6f  k2 %.6f  k3 %.6f  k4 %.6f\n", in.k[0], in.k[1], in.k[2], in.k[3]);
+  }
+  std::printf("reprojection rms %.3f px\n", r.rms_px);
+}
+
+bool WriteUndistorted(const std::vector<std::string>& paths, const std::vector<cv::Mat>& images,
+                      const cyclops::CameraIntrinsics& intrinsics, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "cyclops-calibrate: %s: %s\n", dir.c_str(), ec.message().c_str());
+    return false;
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const fs::path out = fs::path(dir) / fs::path(paths[i]).filename();
+    bool written = false;
+    try {
+      written = cv::imwrite(out.string(), cyclops::perception::Undistort(images[i], intrinsics));
+    } catch (const cv::Exception& e) {
+      std::fprintf(stderr, "cyclops-calibrate: %s: %s\n", out.c_str(), e.what());
+    }
+    if (!written) {
+      std::fprintf(stderr, "cyclops-calibrate: %s: cannot write the image\n", out.c_str());
+      return false;
+    }
+  }
+  std::printf("undistorted copies in %s\n", dir.c_str());
+  return true;
+}
+
+int CameraCommand(const CameraOptions& o) {
+  std::vector<std::string> paths;
+  if (!ExpandImagePaths(o.images, paths)) {
+    return 2;
+  }
+  std::vector<cv::Mat> images;
+  images.reserve(paths.size());
+  for (const std::string& path : paths) {
+    images.push_back(cv::imread(path, cv::IMREAD_COLOR));
+    if (images.back().empty()) {
+      std::fprintf(stderr, "cyclops-calibrate: %s: cannot read the image\n", path.c_str());
+      return 1;
+    }
+  }
+
+  const LensModel model = o.model == "brown" ? LensModel::kBrown : LensModel::kKannalaBrandt;
+  cyclops::perception::CalibrationOptions options;
+  options.detect_max_width_px = o.detect_width_px;
+  const cyclops::Result<CalibrationResult> r = cyclops::perception::CalibrateChessboard(
+      images, {.cols = o.cols, .rows = o.rows, .square_m = o.square_m}, model, options);
+  if (!r.ok()) {
+    std::fprintf(stderr, "cyclops-calibrate: %s\n", r.status().message().c_str());
+    return r.status().code() == cyclops::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  PrintReport(paths, *r, model);
+
+  const std::string comment = "cyclops-calibrate camera: " + std::to_string(o.cols) + "x" +
+                              std::to_string(o.rows) + " board, " + std::to_string(r->views_used) +
+                              " of " + std::to_string(paths.size()) + " views";
+  std::ofstream out(o.out);
+  out << cyclops::FormatCameraIntrinsics(r->intrinsics, r->rms_px, comment);
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "cyclops-calibrate: %s: cannot write the file\n", o.out.c_str());
+    return 1;
+  }
+  std::printf("wrote %s\n", o.out.c_str());
+
+  if (!o.undistorted_dir.empty() &&
+      !WriteUndistorted(paths, images, r->intrinsics, o.undistorted_dir)) {
+    return 1;
+  }
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"Calibration tools for a Cyclops truck.", "cyclops-calibrate"};
+  app.require_subcommand(1);
+
+  CameraOptions o;
+  auto* camera = app.add_subcommand(
+      "camera", "Fit the camera's intrinsics to chessboard photos and write them as YAML");
+  camera
+      ->add_option("--images", o.images,
+                   "Directories, image files or glob patterns (quote the pattern)")
+      ->required()
+      ->expected(1, -1);
+  camera->add_option("--cols", o.cols, "Inner corners along the board's rows")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 100));
+  camera->add_option("--rows", o.rows, "Inner corners along the board's columns")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 100));
+  camera->add_option("--square-m", o.square_m, "Side of one square, m")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  camera->add_option("--model", o.model, "Lens model: brown, or fisheye (Kannala-Brandt)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"brown", "fisheye"}));
+  camera->add_option("--out", o.out, "Output file (YAML)")->required();
+  camera->add_option("--report-undistorted", o.undistorted_dir,
+                     "Write undistorted copies of the images to this directory");
+  camera
+      ->add_option("--detect-width", o.detect_width_px,
+                   "Find the board on a copy shrunk to this width, then refine the corners at "
+                   "full size (0: full size)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own codes run from 100 up; usage errors here are 2, as the header says.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return CameraCommand(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cyclops-calibrate: %s\n", e.what());
+    return 1;
+  }
+}

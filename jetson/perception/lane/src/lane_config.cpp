@@ -1,0 +1,191 @@
+// Calibration and detector parameters from YAML, with errors that name the file and key.
+
+#include <cmath>
+#include <numbers>
+
+#include "cyclops/common/camera_config.hpp"
+#include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/lane_detector.hpp"
+
+namespace cyclops::perception {
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+// A [a, b] pair of numbers.
+std::optional<cv::Point2d> ReadPair(const ConfigNode& node) {
+  const YAML::Node& n = node.node();
+  if (!n.IsSequence() || n.size() != 2) {
+    return std::nullopt;
+  }
+  try {
+    return cv::Point2d(n[0].as<double>(), n[1].as<double>());
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+}
+
+std::array<cv::Point2d, 4> ReadQuad(ConfigReader& r, const std::string& key) {
+  std::array<cv::Point2d, 4> out{};
+  const std::vector<ConfigNode> points = r.Sequence(key, true);
+  if (r.ok() && points.size() != 4) {
+    r.Fail(key, "expected 4 points");
+    return out;
+  }
+  for (std::size_t i = 0; i < points.size() && i < 4; ++i) {
+    const auto p = ReadPair(points[i]);
+    if (!p) {
+      r.Fail(key, "point " + std::to_string(i) + " is not a pair of numbers");
+      return out;
+    }
+    out[i] = *p;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<BirdsEyeCalibration> ParseBirdsEyeCalibration(const ConfigNode& root) {
+  ConfigReader r(root);
+  BirdsEyeCalibration c;
+  if (const auto camera = r.Child("camera", true)) {
+    Result<CameraIntrinsics> in = ParseCameraIntrinsics(*camera);
+    if (in.ok()) {
+      c.intrinsics = *in;
+    } else {
+      r.Absorb(in.status());
+    }
+  }
+  // The pose is needed for kMount and, for the dynamic ROI's wedge, in both.
+  if (const auto mount = r.Child("mount", false)) {
+    ConfigReader m(*mount);
+    c.pose.forward_m = m.NumberOr("forward_m", c.pose.forward_m, -5.0, 50.0);
+    c.pose.left_m = m.NumberOr("left_m", c.pose.left_m, -5.0, 5.0);
+    c.pose.height_m = m.NumberOr("height_m", c.pose.height_m, 0.01, 10.0);
+    c.pose.pitch_down_rad = m.NumberOr("pitch_down_deg", 0.0, -90.0, 90.0) * kRadPerDeg;
+    c.pose.yaw_rad = m.NumberOr("yaw_deg", 0.0, -180.0, 180.0) * kRadPerDeg;
+    c.pose.roll_rad = m.NumberOr("roll_deg", 0.0, -180.0, 180.0) * kRadPerDeg;
+    r.Absorb(m.Finish());
+  }
+  if (const auto warp = r.Child("homography", false)) {
+    ConfigReader h(*warp);
+    HomographyWarp w;
+    w.image_px = ReadQuad(h, "image_px");
+    w.floor_m = ReadQuad(h, "floor_m");
+    r.Absorb(h.Finish());
+    c.warp = w;
+    c.kind = BirdsEyeCalibration::Kind::kHomography;
+  } else if (!r.Has("mount")) {
+    r.Fail("mount", "either mount (the camera's pose) or homography is required");
+  }
+  if (const auto view = r.Child("view", true)) {
+    ConfigReader v(*view);
+    c.near_m = v.Number("near_m", -10.0, 100.0);
+    c.far_m = v.Number("far_m", -10.0, 200.0);
+    c.half_width_m = v.Number("half_width_m", 0.01, 50.0);
+    const double scale = v.NumberOr("px_per_m", 0.0, 0.0, 5000.0);
+    c.px_per_m_forward = v.NumberOr("px_per_m_forward", scale, 0.1, 5000.0);
+    c.px_per_m_lateral = v.NumberOr("px_per_m_lateral", scale, 0.1, 5000.0);
+    c.lidar_forward_m = v.NumberOr("lidar_forward_m", c.lidar_forward_m, -5.0, 5.0);
+    if (v.ok() && (c.px_per_m_forward <= 0.0 || c.px_per_m_lateral <= 0.0)) {
+      v.Fail("px_per_m", "required (or px_per_m_forward and px_per_m_lateral)");
+    }
+    r.Absorb(v.Finish());
+  }
+  (void)r.Child("lane", false);  // the detector's parameters, read by ParseLaneDetectorParams
+  if (Status s = r.Finish(); !s.ok()) {
+    return s;
+  }
+  if (Status s = c.Validate(); !s.ok()) {
+    return Status(s.code(), root.file() + ": " + s.message());
+  }
+  return c;
+}
+
+Status LaneDetectorParams::Validate() const {
+  if (blur_kernel_px < 1 || blur_kernel_px % 2 == 0) {
+    return {StatusCode::kInvalidArgument, "blur_kernel_px must be odd and positive"};
+  }
+  if (base_inner >= base_outer) {
+    return {StatusCode::kInvalidArgument, "base_inner must be below base_outer"};
+  }
+  if (min_span_m > curve_span_m) {
+    return {StatusCode::kInvalidArgument, "min_span_m must not exceed curve_span_m"};
+  }
+  return Status::Ok();
+}
+
+Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node) {
+  ConfigReader r(node);
+  LaneDetectorParams p;
+  p.lane_width_m = r.NumberOr("lane_width_m", p.lane_width_m, 0.05, 10.0);
+  p.line_width_m = r.NumberOr("line_width_m", p.line_width_m, 0.001, 1.0);
+  if (r.Has("colour_weights_bgr")) {
+    const std::vector<ConfigNode> k = r.Sequence("colour_weights_bgr", true);
+    if (k.size() != 3) {
+      r.Fail("colour_weights_bgr", "expected 3 weights (blue, green, red)");
+    }
+    for (std::size_t i = 0; i < k.size() && i < 3; ++i) {
+      try {
+        p.colour_weights_bgr[i] = k[i].node().as<double>();
+      } catch (const YAML::Exception&) {
+        r.Fail("colour_weights_bgr", "element " + std::to_string(i) + " is not a number");
+      }
+    }
+  }
+  p.blur_kernel_px = static_cast<int>(r.NumberOr("blur_kernel_px", p.blur_kernel_px, 1, 31));
+  if (const auto b = r.OptionalString("binarisation")) {
+    if (*b == "global") {
+      p.binarisation = Binarisation::kGlobal;
+    } else if (*b == "adaptive") {
+      p.binarisation = Binarisation::kAdaptive;
+    } else {
+      r.Fail("binarisation", "'" + *b + "' is not global or adaptive");
+    }
+  }
+  p.global_threshold_dn = r.NumberOr("global_threshold_dn", p.global_threshold_dn, 0, 255);
+  p.adaptive_box_m = r.NumberOr("adaptive_box_m", p.adaptive_box_m, 0.001, 10.0);
+  p.adaptive_offset_dn = r.NumberOr("adaptive_offset_dn", p.adaptive_offset_dn, 0, 255);
+  p.histogram_fraction = r.NumberOr("histogram_fraction", p.histogram_fraction, 0.05, 1.0);
+  p.base_inner = r.NumberOr("base_inner", p.base_inner, 0.0, 3.0);
+  p.base_outer = r.NumberOr("base_outer", p.base_outer, 0.0, 3.0);
+  p.base_min_fill = r.NumberOr("base_min_fill", p.base_min_fill, 0.0, 1.0);
+  p.windows = static_cast<int>(r.NumberOr("windows", p.windows, 1, 100));
+  p.window_margin_m = r.NumberOr("window_margin_m", p.window_margin_m, 0.001, 10.0);
+  p.window_min_px = static_cast<int>(r.NumberOr("window_min_px", p.window_min_px, 1, 1e6));
+  p.prior_margin_m = r.NumberOr("prior_margin_m", p.prior_margin_m, 0.001, 10.0);
+  p.min_samples = static_cast<int>(r.NumberOr("min_samples", p.min_samples, 3, 1e5));
+  p.min_span_m = r.NumberOr("min_span_m", p.min_span_m, 0.0, 100.0);
+  p.curve_span_m = r.NumberOr("curve_span_m", p.curve_span_m, 0.0, 100.0);
+  p.outlier_m = r.NumberOr("outlier_m", p.outlier_m, 0.0001, 10.0);
+  p.curvature_prior_weight =
+      r.NumberOr("curvature_prior_weight", p.curvature_prior_weight, 0.0, 1e6);
+  p.width_tolerance = r.NumberOr("width_tolerance", p.width_tolerance, 0.0, 1.0);
+  p.parallel_tolerance = r.NumberOr("parallel_tolerance", p.parallel_tolerance, 0.0, 1.0);
+  p.max_curvature_per_m = r.NumberOr("max_curvature_per_m", p.max_curvature_per_m, 0.0, 100.0);
+  p.max_residual_m = r.NumberOr("max_residual_m", p.max_residual_m, 0.0001, 10.0);
+  p.preview_m = r.NumberOr("preview_m", p.preview_m, 0.0, 200.0);
+  p.smoothing = r.NumberOr("smoothing", p.smoothing, 0.01, 1.0);
+  p.lost_after_s = r.NumberOr("lost_after_s", p.lost_after_s, 0.0, 60.0);
+  if (const auto m = r.OptionalString("roi_mode")) {
+    if (*m == "static") {
+      p.roi_mode = RoiMode::kStatic;
+    } else if (*m == "rows") {
+      p.roi_mode = RoiMode::kRows;
+    } else if (*m == "wedge") {
+      p.roi_mode = RoiMode::kWedge;
+    } else {
+      r.Fail("roi_mode", "'" + *m + "' is not static, rows or wedge");
+    }
+  }
+  p.roi_margin_m = r.NumberOr("roi_margin_m", p.roi_margin_m, 0.0, 10.0);
+  if (Status s = r.Finish(); !s.ok()) {
+    return s;
+  }
+  if (Status s = p.Validate(); !s.ok()) {
+    return Status(s.code(), node.Where() + ": " + s.message());
+  }
+  return p;
+}
+
+}  // namespace cyclops::perception
