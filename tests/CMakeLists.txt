@@ -166,6 +166,22 @@ cyclops_add_gtest(shipped_scenarios_test
 target_compile_definitions(shipped_scenarios_test PRIVATE
   CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The same with the real perception in the loop: thousands of rendered frames, so optimised
+# builds only, one ctest entry per scenario.
+if(NOT CYCLOPS_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "Rel")
+  add_executable(perception_scenarios_test scenario/perception_scenarios_test.cpp)
+  target_link_libraries(perception_scenarios_test PRIVATE cyclops_sim_runner GTest::gtest_main)
+  target_compile_definitions(perception_scenarios_test PRIVATE
+    CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  cyclops_set_warnings(perception_scenarios_test)
+  foreach(scenario PaperScenario1 PaperScenario2 DynamicRoiAtAShortGap CameraFreezeOnFv1)
+    add_test(NAME perception_scenario_${scenario}
+      COMMAND perception_scenarios_test --gtest_brief=1
+              --gtest_filter=PerceptionScenarios.${scenario})
+    set_tests_properties(perception_scenario_${scenario} PROPERTIES LABELS scenario TIMEOUT 280)
+  endforeach()
+endif()
+
 cyclops_add_gtest(closed_loop_test
   SOURCES firmware/closed_loop_test.cpp
   LIBS cyclops_fw_core cyclops_fw_fakes cyclops_fw_plant

@@ -20,4 +20,6 @@ center:
     - {t_s: 27, speed_mps: 1.0, ramp_s: 3}
     - {t_s: 39, speed_mps: 1.2, ramp_s: 3}
 network: {delay_ms: 5, jitter_ms: 5, loss: 0.01}
+# The lane and the trailer come from the real perception on rendered frames and scans.
+perception: {mode: sensors, roi: wedge}
 outputs: {sample_rate_hz: 20, csv: true, json: true, png: true}

@@ -18,4 +18,6 @@ center:
     - {t_s: 0, speed_mps: 1.0, gap_m: 1.2}
     - {t_s: 15, gap_m: 0.6, ramp_s: 20}
 network: {delay_ms: 5, jitter_ms: 5, loss: 0.01}
+# The lane and the trailer come from the real perception on rendered frames and scans.
+perception: {mode: sensors, roi: wedge}
 outputs: {sample_rate_hz: 20, csv: true, json: true, png: true}

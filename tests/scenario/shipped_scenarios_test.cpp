@@ -1,6 +1,7 @@
-// The shipped scenarios, run in lock step, with the simulator's own thresholds: every truck in
-// its lane, no collision, the gaps on their references. (The control issue's thresholds for
-// the paper's experiments come with the real perception in the loop.)
+// The shipped scenarios' controllers, run in lock step on the simulator's ground truth (fast,
+// so these run under every build's sanitizers), with the simulator's own thresholds: every
+// truck in its lane, no collision, the gaps on their references. The same scenarios with the
+// real perception in the loop, as shipped, are perception_scenarios_test.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -14,7 +15,10 @@ RunRecord RunShipped(const std::string& name) {
   const Result<Scenario> scenario =
       Scenario::Load(std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/" + name);
   EXPECT_TRUE(scenario.ok()) << scenario.status().message();
-  Result<RunRecord> run = RunScenario(*scenario);
+  Scenario truth = *scenario;
+  truth.perception.mode = PerceptionMode::kGroundTruth;
+  truth.camera.render = false;
+  Result<RunRecord> run = RunScenario(truth);
   EXPECT_TRUE(run.ok()) << run.status().message();
   return std::move(run).value();
 }

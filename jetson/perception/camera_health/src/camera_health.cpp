@@ -135,8 +135,10 @@ CameraHealthStatus CameraHealth::Update(const cv::Mat& frame, double stamp_s, do
   // saturated or featureless cannot tell frozen from live; its own fault is the diagnosis.
   const bool textured = !black && !saturated && !low_contrast;
   const bool repeated = stats.mean_abs_diff_dn && *stats.mean_abs_diff_dn < p.frozen_mad_max_dn;
-  const bool frozen =
-      stale || (textured && repeated && std::fabs(speed_mps) > p.frozen_min_speed_mps);
+  // Standstill only keeps a still scene from raising the fault: a camera found frozen stays
+  // frozen until its picture changes, or a truck that stopped for it would drive off again.
+  const bool moving = std::fabs(speed_mps) > p.frozen_min_speed_mps;
+  const bool frozen = stale || (textured && repeated && (moving || frozen_.active));
 
   // Onsets on the monitor's clock: a stale frame's own stamp cannot measure how long it lasts.
   black_.Step(black, clock_s_, p.black_latency_s, p.recovery_s);

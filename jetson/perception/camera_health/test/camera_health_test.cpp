@@ -129,6 +129,22 @@ TEST(CameraHealth, StandstillDoesNotAlarmAndMovingOffDoes) {
   ExpectAfterLatency(frozen_at, moving_s, CameraHealthParams{}.frozen_latency_s);
 }
 
+// A truck that stopped because its camera froze must not drive off because standing still
+// made the repeated frames look normal.
+TEST(CameraHealth, AFrozenCameraStaysFrozenWhenTheTruckStops) {
+  Drive drive;
+  cv::RNG rng(5);
+  const cv::Mat scene = Scene();
+  drive.Feed([&] { return WithNoise(scene, 2.0, rng); }, 10, kMoving_mps, kCameraFrozen, true);
+  const cv::Mat replayed = WithNoise(scene, 2.0, rng);
+  ASSERT_TRUE(drive.Feed(Same(replayed), 20, kMoving_mps, kCameraFrozen, true).has_value());
+  EXPECT_FALSE(drive.Feed(Same(replayed), 90, 0.0, kCameraFrozen, false).has_value());
+  EXPECT_FALSE(drive.last().healthy);
+  // A live picture again clears it, moving or not.
+  EXPECT_TRUE(drive.Feed([&] { return WithNoise(scene, 2.0, rng); }, 10, 0.0, kCameraFrozen, false)
+                  .has_value());
+}
+
 TEST(CameraHealth, StampThatDoesNotAdvanceIsFrozenEvenAtStandstill) {
   CameraHealth health;
   cv::RNG rng(4);

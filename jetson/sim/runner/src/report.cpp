@@ -99,6 +99,19 @@ std::string SummaryJson(const RunRecord& record) {
         {"decel_max_mps2", m.decel_max_mps2},
         {"mode_changes", changes},
     };
+    if (m.perception) {
+      const TruckMetrics::Perception& p = *m.perception;
+      trucks[m.name]["perception"] = {
+          {"frames", p.frames},
+          {"lane_valid", p.lane_valid},
+          {"lane_error_rms_m", p.lane_error_rms_m},
+          {"heading_error_rms_rad", p.heading_error_rms_rad},
+          {"scans", p.scans},
+          {"trailer_measured", p.trailer_measured},
+          {"gap_error_rms_m", follower ? json(p.gap_error_rms_m) : json(nullptr)},
+          {"camera_unhealthy_s", p.camera_unhealthy_s},
+      };
+    }
   }
   const json summary = {
       {"scenario", record.scenario},

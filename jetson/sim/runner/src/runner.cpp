@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <optional>
 
 #include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/platoon_network.hpp"
 #include "cyclops/sim/world.hpp"
 #include "cyclops/truck/truck_stack.hpp"
+#include "truck_perception.hpp"
 
 namespace cyclops::sim {
 namespace {
@@ -48,8 +50,22 @@ class Run {
                                 : CameraIntrinsics::WideLens();
         cameras_.push_back(
             std::make_unique<CameraRenderer>(config, *paint_, scenario.seed * 1000003u + i));
+        if (scenario.perception.mode == PerceptionMode::kSensors) {
+          const TruckSpec& spec = world_.truck(i).spec();
+          Result<TruckPerception> p = TruckPerception::Create(
+              config, spec.lidar, spec.lidar_forward_m,
+              spec.lidar_forward_m + kPreviewAheadOfLidarM, RoiModeOf(scenario.perception.roi),
+              scenario.perception.camera_health);
+          if (!p.ok()) {
+            status_ = p.status();
+            return;
+          }
+          perception_.push_back(std::move(p).value());
+        }
       }
       frames_.resize(n);
+      frozen_.resize(n);
+      sensor_noise_.emplace(scenario.seed ^ 0x5EED5u);
     }
     crashed_.assign(n, false);
     record_.scenario = scenario.name;
@@ -64,8 +80,15 @@ class Run {
       record_.trucks[i].name = scenario.trucks[i].name;
       record_.trucks[i].id = scenario.trucks[i].id;
       record_.trucks[i].min_gap_m = std::numeric_limits<double>::infinity();
+      if (!perception_.empty()) {
+        record_.trucks[i].perception.emplace();
+      }
     }
+    perception_sums_.resize(n);
+    camera_healthy_.assign(n, true);
   }
+
+  const Status& status() const { return status_; }
 
   RunRecord Execute(const RunOptions& options) {
     const auto wall_start = std::chrono::steady_clock::now();
@@ -93,7 +116,7 @@ class Run {
         const auto phase = static_cast<std::int64_t>(7 * i) % control_period_ms;
         if (ms % control_period_ms == phase) {
           RenderCamera(i, t, static_cast<double>(control_period_ms) * 1e-3);
-          FeedLane(i);
+          FeedLane(i, t);
           stacks_[i]->ControlStep(static_cast<double>(control_period_ms) * 1e-3);
           network_.BroadcastState(i, stacks_[i]->state(), t);
         }
@@ -172,6 +195,10 @@ class Run {
     std::vector<bool> crashed(n, false);
     lidar_out_.assign(n, false);
     lane_out_.assign(n, false);
+    camera_freeze_.assign(n, false);
+    camera_black_.assign(n, false);
+    camera_noise_dn_.assign(n, 0.0);
+    lidar_noise_m_.assign(n, 0.0);
     for (const FaultSpec& f : scenario_.faults) {
       if (!Active(f, t)) {
         continue;
@@ -195,6 +222,18 @@ class Run {
           break;
         case FaultKind::kLaneLoss:
           lane_out_[i] = true;
+          break;
+        case FaultKind::kCameraFreeze:
+          camera_freeze_[i] = true;
+          break;
+        case FaultKind::kCameraBlack:
+          camera_black_[i] = true;
+          break;
+        case FaultKind::kCameraNoise:
+          camera_noise_dn_[i] = std::max(camera_noise_dn_[i], f.value);
+          break;
+        case FaultKind::kLidarNoise:
+          lidar_noise_m_[i] = std::max(lidar_noise_m_[i], f.value);
           break;
       }
     }
@@ -264,7 +303,27 @@ class Run {
       }
     }
     const auto& s = world_.truck(i).state();
-    cameras_[i]->Render({s.rear_axle, s.tractor_heading_rad}, boxes_, frames_[i]);
+    if (camera_freeze_[i] && !frozen_[i].empty()) {
+      frozen_[i].copyTo(frames_[i]);  // the driver hands out the last frame again
+    } else {
+      cameras_[i]->Render({s.rear_axle, s.tractor_heading_rad}, boxes_, frames_[i]);
+    }
+    if (camera_freeze_[i] && frozen_[i].empty()) {
+      frozen_[i] = frames_[i].clone();
+    } else if (!camera_freeze_[i]) {
+      frozen_[i].release();
+    }
+    if (camera_black_[i]) {
+      frames_[i].setTo(0);
+    }
+    if (camera_noise_dn_[i] > 0.0) {
+      cv::Mat noise(frames_[i].size(), CV_16SC1);
+      sensor_noise_->fill(noise, cv::RNG::NORMAL, 0.0, camera_noise_dn_[i]);
+      cv::Mat level;
+      frames_[i].convertTo(level, CV_16SC1);
+      level += noise;
+      level.convertTo(frames_[i], CV_8UC1);  // saturates at 0 and 255
+    }
     ++record_.camera_frames;
     for (const double at : scenario_.camera.snapshots_s) {
       if (at <= t && at > t - period_s) {
@@ -275,7 +334,11 @@ class Run {
     }
   }
 
-  void FeedLane(std::size_t i) {
+  void FeedLane(std::size_t i, double t) {
+    if (!perception_.empty()) {
+      FeedPerceivedLane(i, t);
+      return;
+    }
     if (lane_out_[i]) {
       return;
     }
@@ -286,6 +349,52 @@ class Run {
     lane.curvature_per_m = p.curvature_per_m;
     lane.stamp = world_.clock().Now();
     stacks_[i]->OnLane(lane);
+  }
+
+  void FeedPerceivedLane(std::size_t i, double t) {
+    const double speed = static_cast<double>(world_.truck(i).plant().speed_mps());
+    const std::optional<truck::LaneEstimate> lane =
+        perception_[i].OnFrame(frames_[i], world_.time_s(), world_.clock().Now(), speed);
+    TruckMetrics::Perception& m = *record_.trucks[i].perception;
+    PerceptionSums& sum = perception_sums_[i];
+    ++m.frames;
+    const bool healthy = perception_[i].health().healthy;
+    if (!healthy && camera_healthy_[i]) {
+      m.camera_unhealthy_s.push_back(t);
+    }
+    camera_healthy_[i] = healthy;
+    if (!lane) {
+      return;
+    }
+    ++m.lane_valid;
+    const LanePoint truth = road_.LocateInLane(PreviewPoint(i), lane_);
+    sum.lane_sq += std::pow(lane->preview_error_m - truth.lateral_error_m, 2);
+    sum.heading_sq += std::pow(lane->heading_error_rad - truth.heading_error_rad, 2);
+    if (!lane_out_[i] && stacks_[i] != nullptr) {
+      stacks_[i]->OnLane(*lane);
+    }
+  }
+
+  void FeedPerceivedTrailer(std::size_t i, LidarScan& scan) {
+    if (lidar_noise_m_[i] > 0.0) {
+      for (float& r : scan.ranges_m) {
+        if (!std::isnan(r)) {
+          r += static_cast<float>(sensor_noise_->gaussian(lidar_noise_m_[i]));
+        }
+      }
+    }
+    TruckMetrics::Perception& m = *record_.trucks[i].perception;
+    ++m.scans;
+    const std::optional<truck::TrailerEstimate> est =
+        perception_[i].OnScan(scan, world_.clock().Now());
+    if (i == 0 || !est) {
+      return;
+    }
+    ++m.trailer_measured;
+    perception_sums_[i].gap_sq += std::pow(est->gap_m - TrueGap(i), 2);
+    if (stacks_[i] != nullptr) {
+      stacks_[i]->OnTrailer(*est);
+    }
   }
 
   // The gap a perfect tracker reports: the preceding trailer's rear-face centre, ahead of
@@ -301,7 +410,16 @@ class Run {
   void FeedTrailers() {
     for (std::size_t i = 0; i < stacks_.size(); ++i) {
       // Every truck's scans are drained, so that a dropout discards rather than delays them.
-      const std::size_t scans = world_.truck(i).TakeScans().size();
+      auto taken = world_.truck(i).TakeScans();
+      if (!perception_.empty()) {
+        if (!lidar_out_[i]) {
+          for (LidarScan& scan : taken) {
+            FeedPerceivedTrailer(i, scan);
+          }
+        }
+        continue;
+      }
+      const std::size_t scans = taken.size();
       if (i == 0 || scans == 0 || lidar_out_[i] || stacks_[i] == nullptr) {
         continue;
       }
@@ -419,6 +537,14 @@ class Run {
       if (i == 0) {
         m.min_gap_m = 0.0;
       }
+      if (m.perception) {
+        const PerceptionSums& p = perception_sums_[i];
+        const auto valid = static_cast<double>(m.perception->lane_valid);
+        const auto measured = static_cast<double>(m.perception->trailer_measured);
+        m.perception->lane_error_rms_m = valid > 0 ? std::sqrt(p.lane_sq / valid) : 0.0;
+        m.perception->heading_error_rms_rad = valid > 0 ? std::sqrt(p.heading_sq / valid) : 0.0;
+        m.perception->gap_error_rms_m = measured > 0 ? std::sqrt(p.gap_sq / measured) : 0.0;
+      }
     }
     for (std::size_t i = 2; i < stacks_.size(); ++i) {
       const double ahead = record_.trucks[i - 1].gap_error_max_m;
@@ -445,6 +571,19 @@ class Run {
     double last_speed = 0.0;
   };
 
+  struct PerceptionSums {
+    double lane_sq = 0.0;
+    double heading_sq = 0.0;
+    double gap_sq = 0.0;
+  };
+
+  static perception::RoiMode RoiModeOf(const std::string& name) {
+    return name == "static" ? perception::RoiMode::kStatic
+           : name == "rows" ? perception::RoiMode::kRows
+                            : perception::RoiMode::kWedge;
+  }
+
+  Status status_;
   const Scenario& scenario_;
   const Road& road_;
   const Lane& lane_;
@@ -458,6 +597,15 @@ class Run {
   std::vector<bool> crashed_;
   std::vector<bool> lidar_out_;
   std::vector<bool> lane_out_;
+  std::vector<bool> camera_freeze_;
+  std::vector<bool> camera_black_;
+  std::vector<double> camera_noise_dn_;
+  std::vector<double> lidar_noise_m_;
+  std::vector<TruckPerception> perception_;
+  std::vector<PerceptionSums> perception_sums_;
+  std::vector<bool> camera_healthy_;
+  std::vector<cv::Mat> frozen_;
+  std::optional<cv::RNG> sensor_noise_;
   std::uint32_t center_sequence_ = 0;
   bool ever_stopped_ = false;
   bool ready_ = false;
@@ -491,6 +639,9 @@ Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& option
   const Road road_copy = *road;
   const Lane lane_copy = *lane;
   Run run(scenario, std::move(track).value(), road_copy, lane_copy);
+  if (!run.status().ok()) {
+    return run.status();
+  }
   return run.Execute(options);
 }
 

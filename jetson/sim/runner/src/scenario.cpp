@@ -11,18 +11,23 @@
 namespace cyclops::sim {
 namespace {
 
-constexpr std::array<std::pair<FaultKind, const char*>, 6> kFaultNames = {{
+constexpr std::array<std::pair<FaultKind, const char*>, 10> kFaultNames = {{
     {FaultKind::kV2vLoss, "v2v_loss"},
     {FaultKind::kV2vDelay, "v2v_delay"},
     {FaultKind::kLinkLoss, "link_loss"},
     {FaultKind::kJetsonCrash, "jetson_crash"},
     {FaultKind::kLidarDropout, "lidar_dropout"},
     {FaultKind::kLaneLoss, "lane_loss"},
+    {FaultKind::kCameraFreeze, "camera_freeze"},
+    {FaultKind::kCameraBlack, "camera_black"},
+    {FaultKind::kCameraNoise, "camera_noise"},
+    {FaultKind::kLidarNoise, "lidar_noise"},
 }};
 
-// Faults that act on the camera image, which needs the lane detector (perception issue).
-constexpr std::array<const char*, 3> kCameraFaults = {"camera_freeze", "camera_black",
-                                                      "camera_noise"};
+bool ActsOnSensors(FaultKind kind) {
+  return kind == FaultKind::kCameraFreeze || kind == FaultKind::kCameraBlack ||
+         kind == FaultKind::kCameraNoise || kind == FaultKind::kLidarNoise;
+}
 
 ScheduleStep ReadStep(ConfigReader& r) {
   ScheduleStep s;
@@ -45,10 +50,6 @@ FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks) {
                                [&](const auto& p) { return kind == p.second; });
   if (it != kFaultNames.end()) {
     f.kind = it->first;
-  } else if (std::find(kCameraFaults.begin(), kCameraFaults.end(), kind) != kCameraFaults.end()) {
-    r.Fail("kind", "'" + kind +
-                       "' acts on camera images, which need the camera lane detector; this "
-                       "simulator build feeds ground-truth lane estimates (use lane_loss)");
   } else {
     std::string known;
     for (const auto& [k, name] : kFaultNames) {
@@ -64,6 +65,10 @@ FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks) {
   f.duration_s = r.NumberOr("duration_s", 0.0, 0.0, 1e6);
   if (f.kind == FaultKind::kV2vDelay) {
     f.value = r.Number("delay_s", 0.0, 10.0);
+  } else if (f.kind == FaultKind::kCameraNoise) {
+    f.value = r.NumberOr("noise_dn", 40.0, 0.0, 255.0);
+  } else if (f.kind == FaultKind::kLidarNoise) {
+    f.value = r.NumberOr("noise_m", 0.05, 0.0, 10.0);
   }
   return f;
 }
@@ -177,6 +182,31 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
       }
     }
     r.Absorb(c.Finish());
+  }
+
+  if (const auto perception = r.Child("perception", false)) {
+    ConfigReader p(*perception);
+    const std::string mode = p.OptionalString("mode").value_or("ground_truth");
+    if (mode == "sensors") {
+      sc.perception.mode = PerceptionMode::kSensors;
+      sc.camera.render = true;
+    } else if (mode != "ground_truth") {
+      p.Fail("mode", "'" + mode + "' is not ground_truth or sensors");
+    }
+    sc.perception.roi = p.OptionalString("roi").value_or("wedge");
+    if (p.ok() && sc.perception.roi != "wedge" && sc.perception.roi != "rows" &&
+        sc.perception.roi != "static") {
+      p.Fail("roi", "'" + sc.perception.roi + "' is not wedge, rows or static");
+    }
+    sc.perception.camera_health = p.BoolOr("camera_health", true);
+    r.Absorb(p.Finish());
+  }
+  for (std::size_t i = 0; i < sc.faults.size() && r.ok(); ++i) {
+    if (ActsOnSensors(sc.faults[i].kind) && sc.perception.mode != PerceptionMode::kSensors) {
+      r.Fail("faults", std::string("fault ") + std::to_string(i) + " (" +
+                           ToString(sc.faults[i].kind) +
+                           ") acts on the sensors' data: it needs perception: {mode: sensors}");
+    }
   }
 
   if (const auto outputs = r.Child("outputs", false)) {

@@ -90,6 +90,35 @@ TEST(Runner, ALaneLossOnAFollowerStopsItAndTheTruckBehind) {
   EXPECT_NEAR(run->trucks[1].mode_changes.back().t_s, 8.25, 0.05);  // the 250 ms lane timeout
 }
 
+// The real perception in the loop (short: every frame is rendered and searched): the stacks
+// drive on the lane detector's and the lidar tracker's estimates, which match the truth; a
+// black camera on FV1 is caught by camera health and stops it.
+TEST(Runner, PerceptionOnTheSensorsDrivesThePlatoon) {
+  const Result<RunRecord> run = RunScenario(
+      Short(3.0, "perception: {mode: sensors}\n"
+                 "faults: [{kind: camera_black, truck: FV1, t_s: 2.0}, "
+                 "{kind: lidar_noise, truck: FV2, t_s: 0, noise_m: 0.002}]\n"));
+  ASSERT_TRUE(run.ok()) << run.status().message();
+  for (const TruckMetrics& m : run->trucks) {
+    ASSERT_TRUE(m.perception.has_value()) << m.name;
+    EXPECT_EQ(m.perception->frames, 91u) << m.name;  // 30 Hz, the first at t = 0
+    EXPECT_LT(m.perception->lane_error_rms_m, 0.01) << m.name;
+    EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
+  }
+  EXPECT_GE(run->trucks[0].perception->lane_valid, 89u);
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_GE(run->trucks[i].perception->trailer_measured, 27u);
+    EXPECT_LT(run->trucks[i].perception->gap_error_rms_m, 0.006);
+  }
+  // Black from 2.0 s: raised after camera health's 0.1 s, then the lane is refused.
+  const auto& fv1 = *run->trucks[1].perception;
+  ASSERT_EQ(fv1.camera_unhealthy_s.size(), 1u);
+  EXPECT_GE(fv1.camera_unhealthy_s[0], 2.1);
+  EXPECT_LT(fv1.camera_unhealthy_s[0], 2.1 + 2.0 / 30.0);  // within two frames of it
+  EXPECT_LE(fv1.lane_valid, 64u);
+  EXPECT_GE(fv1.lane_valid, 58u);
+}
+
 TEST(Runner, AJetsonCrashLeavesTheFirmwareToStopTheTruck) {
   const Result<RunRecord> run =
       RunScenario(Short(16.0, "faults: [{kind: jetson_crash, truck: LV, t_s: 8}]\n"));

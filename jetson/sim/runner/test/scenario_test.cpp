@@ -80,7 +80,7 @@ TEST(Scenario, ErrorsNameTheFileTheKeyAndTheReason) {
   EXPECT_NE(ErrorOf(kMinimal + "faults: [{kind: v2v_loss, truck: FV9, t_s: 1}]\n").find("FV9"),
             std::string::npos);
   EXPECT_NE(ErrorOf(kMinimal + "faults: [{kind: camera_freeze, truck: FV1, t_s: 1}]\n")
-                .find("lane detector"),
+                .find("perception: {mode: sensors}"),
             std::string::npos);
   EXPECT_NE(ErrorOf(kMinimal + "faults: [{kind: v2v_delay, truck: FV1, t_s: 1}]\n").find("delay_s"),
             std::string::npos);

@@ -6,9 +6,11 @@
 // platoon network model; the control centre follows the scenario's schedule; faults switch on
 // and off at their times. Deterministic for a seed.
 //
-// Perception: until the lane detector and lidar tracker land, the stack gets ground-truth
-// estimates at the rates and instants the real sensors would give them (lane at the control
-// rate, trailer gap at each completed lidar revolution).
+// Perception (the scenario's `perception.mode`): `sensors` runs the real lane detector, camera
+// health and lidar tracker on each truck's rendered frames and simulated scans, as
+// cyclops-truck does; `ground_truth` feeds the stack the simulator's truth at the rates and
+// instants the sensors would give it (lane at the control rate, trailer gap at each completed
+// lidar revolution): much faster, for controller studies and sweeps.
 
 #include <functional>
 #include <memory>

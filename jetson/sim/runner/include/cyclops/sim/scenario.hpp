@@ -32,6 +32,11 @@ enum class FaultKind {
   kJetsonCrash,   // the truck stack stops running (the firmware is on its own)
   kLidarDropout,  // no scans reach perception
   kLaneLoss,      // perception reports no lane
+  // On the sensors (perception mode `sensors` only):
+  kCameraFreeze,  // the camera repeats the frame it last took
+  kCameraBlack,   // every frame black
+  kCameraNoise,   // sensor noise of `value` DN, one sigma, added to every frame
+  kLidarNoise,    // range noise of `value` metres, one sigma, added to every beam
 };
 const char* ToString(FaultKind kind);
 
@@ -54,8 +59,22 @@ struct ScenarioTruck {
   std::uint32_t id = 0;
 };
 
-// Each truck's front camera. Rendering is optional until the lane detector consumes the
-// frames (perception issue); snapshots save the frames at given times as PNG.
+// Where the stacks' lane and trailer estimates come from: the simulator's ground truth at the
+// sensors' rates (fast: no images), or the real perception libraries (lane detector, lidar
+// tracker, camera health) on rendered frames and simulated scans.
+enum class PerceptionMode { kGroundTruth, kSensors };
+
+struct PerceptionSpec {
+  PerceptionMode mode = PerceptionMode::kGroundTruth;
+  std::string roi = "wedge";  // the lane detector's dynamic ROI: wedge, rows or static
+  // Camera health gates the lane detector: a frozen or blind camera yields no lane. Off, the
+  // detector reads whatever frame it gets, as the original trucks did (the paper's
+  // unmitigated camera failure).
+  bool camera_health = true;
+};
+
+// Each truck's front camera: rendered when perception runs on sensors, or for snapshots alone;
+// snapshots save the frames at given times as PNG.
 struct CameraSpec {
   bool render = false;
   std::string lens = "wide";  // "wide" (Kannala-Brandt) or "original" (the trucks' Brown fit)
@@ -82,6 +101,7 @@ struct Scenario {
   NetworkSpec network;
   std::vector<FaultSpec> faults;
   CameraSpec camera;
+  PerceptionSpec perception;
   double control_rate_hz = 30.0;  // one control cycle per camera frame
   double sample_rate_hz = 20.0;   // rows in the CSV
   bool write_csv = true;

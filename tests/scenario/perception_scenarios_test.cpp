@@ -1,0 +1,122 @@
+// The shipped scenarios as shipped: every truck's real perception (lane detector with the
+// dynamic ROI, lidar tracker, camera health) on rendered frames and simulated scans, in the
+// loop with the real truck stacks and firmware. Optimised builds only (a minute of simulated
+// driving renders thousands of frames); each test is its own ctest entry.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "cyclops/sim/runner.hpp"
+
+namespace cyclops::sim {
+namespace {
+
+RunRecord RunShipped(const std::string& name) {
+  const Result<Scenario> scenario =
+      Scenario::Load(std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/" + name);
+  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  EXPECT_EQ(scenario->perception.mode, PerceptionMode::kSensors) << name;
+  Result<RunRecord> run = RunScenario(*scenario);
+  EXPECT_TRUE(run.ok()) << run.status().message();
+  return std::move(run).value();
+}
+
+void Print(const RunRecord& run) {
+  for (const TruckMetrics& m : run.trucks) {
+    const auto& p = *m.perception;
+    std::printf(
+        "%s: lateral rms %.2f cm max %.2f cm, gap error rms %.2f cm, min gap %.3f m; lane "
+        "%llu/%llu frames, preview error %.2f mm rms, heading %.3f deg rms; trailer %llu/%llu "
+        "scans, gap %.2f mm rms\n",
+        m.name.c_str(), m.lateral_error_rms_m * 100, m.lateral_error_max_m * 100,
+        m.gap_error_rms_m * 100, m.min_gap_m, static_cast<unsigned long long>(p.lane_valid),
+        static_cast<unsigned long long>(p.frames), p.lane_error_rms_m * 1e3,
+        p.heading_error_rms_rad * 57.29577951308232,
+        static_cast<unsigned long long>(p.trailer_measured),
+        static_cast<unsigned long long>(p.scans), p.gap_error_rms_m * 1e3);
+  }
+  std::printf("real-time factor %.2f\n", run.real_time_factor());
+}
+
+// Every truck in its lane and clear of the others, its perception valid and accurate.
+void ExpectHealthyPerception(const RunRecord& run) {
+  for (std::size_t i = 0; i < run.trucks.size(); ++i) {
+    const TruckMetrics& m = run.trucks[i];
+    ASSERT_TRUE(m.perception.has_value());
+    const auto& p = *m.perception;
+    EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
+    EXPECT_TRUE(m.collisions_s.empty()) << m.name;
+    EXPECT_LT(m.lateral_error_max_m, 0.06) << m.name;
+    EXPECT_GE(p.lane_valid, p.frames * 99 / 100) << m.name;
+    EXPECT_LT(p.lane_error_rms_m, 0.01) << m.name;
+    EXPECT_LT(p.heading_error_rms_rad, 0.0175) << m.name;
+    EXPECT_TRUE(p.camera_unhealthy_s.empty()) << m.name;
+    if (i > 0) {
+      EXPECT_GE(p.trailer_measured, p.scans * 95 / 100) << m.name;
+      EXPECT_LT(p.gap_error_rms_m, 0.005) << m.name;
+    }
+  }
+}
+
+TEST(PerceptionScenarios, PaperScenario1) {
+  const RunRecord run = RunShipped("paper_scenario1.yaml");
+  Print(run);
+  ExpectHealthyPerception(run);
+  EXPECT_NEAR(run.samples[0].back().speed_mps, 1.2, 0.05);
+  for (std::size_t i = 1; i < run.trucks.size(); ++i) {
+    EXPECT_LT(run.trucks[i].gap_error_rms_m, 0.03) << run.trucks[i].name;
+    EXPECT_GT(run.trucks[i].min_gap_m, 1.0) << run.trucks[i].name;
+  }
+}
+
+TEST(PerceptionScenarios, PaperScenario2) {
+  const RunRecord run = RunShipped("paper_scenario2.yaml");
+  Print(run);
+  ExpectHealthyPerception(run);
+  for (std::size_t i = 1; i < run.trucks.size(); ++i) {
+    EXPECT_NEAR(run.samples[i].back().gap_m, 0.6, 0.03) << run.trucks[i].name;
+    EXPECT_GT(run.trucks[i].min_gap_m, 0.55) << run.trucks[i].name;
+  }
+}
+
+TEST(PerceptionScenarios, DynamicRoiAtAShortGap) {
+  const RunRecord run = RunShipped("roi_wedge_0p6.yaml");
+  Print(run);
+  ExpectHealthyPerception(run);
+}
+
+// Camera health catches the frozen camera and FV1 stops in its lane. Unchecked, the frozen
+// frame steers FV1 straight on into the curve; here the stack's lidar stops it when the
+// trailer leaves its lane gate, well off centre (the paper's trucks had neither check).
+TEST(PerceptionScenarios, CameraFreezeOnFv1) {
+  const RunRecord mitigated = RunShipped("camera_freeze_fv1.yaml");
+  Print(mitigated);
+  const TruckMetrics& fv1 = mitigated.trucks[1];
+  ASSERT_EQ(fv1.perception->camera_unhealthy_s.size(), 1u);
+  const double latency_s = fv1.perception->camera_unhealthy_s[0] - 32.0;
+  std::printf("frozen camera detected after %.3f s\n", latency_s);
+  EXPECT_GT(latency_s, 0.25);
+  EXPECT_LT(latency_s, 0.45);
+  for (const TruckMetrics& m : mitigated.trucks) {
+    EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
+    EXPECT_TRUE(m.collisions_s.empty()) << m.name;
+  }
+  EXPECT_LT(fv1.lateral_error_max_m, 0.04);
+  EXPECT_LT(mitigated.samples[1].back().speed_mps, 0.01);
+  EXPECT_NE(mitigated.samples[1].back().mode, truck::Mode::kNormal);
+  // Stopped, it stays stopped: the frozen camera is not forgotten at standstill.
+  ASSERT_FALSE(fv1.mode_changes.empty());
+  EXPECT_LT(fv1.mode_changes.back().t_s, 33.0);
+
+  const RunRecord unmitigated = RunShipped("camera_freeze_fv1_unmitigated.yaml");
+  Print(unmitigated);
+  const TruckMetrics& blind = unmitigated.trucks[1];
+  std::printf("unmitigated: FV1 up to %.1f cm off its lane centre, preview error %.1f cm rms\n",
+              blind.lateral_error_max_m * 100, blind.perception->lane_error_rms_m * 100);
+  EXPECT_GT(blind.lateral_error_max_m, 0.08);
+  EXPECT_GT(blind.perception->lane_error_rms_m, 0.05);
+}
+
+}  // namespace
+}  // namespace cyclops::sim
