@@ -1,6 +1,7 @@
 // The simulator's speed: the real-time factor of paper Scenario 1 (three trucks, each its real
-// firmware core at 1 kHz and its truck stack at 30 Hz) with ground-truth perception and with
-// every camera frame rendered, and the wall time each added truck costs, up to 10 trucks.
+// firmware core at 1 kHz and its truck stack at 30 Hz) with ground-truth perception, with every
+// camera frame rendered, and with the real perception on every frame and scan (as shipped), and
+// the wall time each added truck costs, up to 10 trucks (ground truth).
 // Prints one line per figure: BENCH <name> <value> <unit>. One core: the runner is serial.
 //
 //   usage: bench_sim_rtf [config/scenarios/paper_scenario1.yaml]
@@ -35,12 +36,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_sim_rtf: %s\n", loaded.status().message().c_str());
     return 1;
   }
+  Scenario perceived = *loaded;
+  perceived.perception.mode = cyclops::sim::PerceptionMode::kSensors;
+  perceived.camera.render = true;
+  perceived.duration_s = 20.0;
   Scenario scenario = *loaded;
+  scenario.perception.mode = cyclops::sim::PerceptionMode::kGroundTruth;
+  scenario.camera.render = false;
   std::printf("BENCH sim_rtf_scenario1_ground_truth %.1f x\n", Rtf(scenario));
   Scenario with_camera = scenario;
   with_camera.camera.render = true;
   with_camera.duration_s = 20.0;
   std::printf("BENCH sim_rtf_scenario1_camera %.2f x\n", Rtf(with_camera));
+  std::printf("BENCH sim_rtf_scenario1_perception %.2f x\n", Rtf(perceived));
 
   // Trucks in a line on the oval, 20 s at 0.8 m/s: wall seconds per simulated second.
   double previous = 0.0;

@@ -1,11 +1,11 @@
 // cyclops-calibrate: calibration tools for a truck. `camera` fits the front camera's
 // intrinsics (Brown or Kannala-Brandt) to photos of a chessboard and writes them as the YAML a
-// truck's configuration embeds.
+// truck's configuration embeds; `lane` runs the lane detector of a bird's-eye calibration on
+// photos and writes, per photo, the debug overlay and the bird's-eye view with a metric grid
+// (to check and adjust the calibration by eye).
 //
 // Exit codes: 0 done, 1 the work failed (unreadable image, too few boards, solver, output),
 // 2 bad usage (options, paths that match nothing).
-
-#include <glob.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -19,8 +19,10 @@
 #include <system_error>
 #include <vector>
 
-#include "cyclops/perception/calibration.hpp"
 #include "cyclops/common/camera_config.hpp"
+#include "cyclops/perception/calibration.hpp"
+#include "image_paths.hpp"
+#include "lane_command.hpp"
 
 namespace {
 
@@ -39,97 +41,6 @@ struct CameraOptions {
   int detect_width_px = 0;
 };
 
-// "calibration2" before "calibration10": digit runs compare as numbers.
-bool NaturalLess(const std::string& a, const std::string& b) {
-  const auto is_digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
-  std::size_t i = 0;
-  std::size_t j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (!is_digit(a[i]) || !is_digit(b[j])) {
-      if (a[i] != b[j]) {
-        return a[i] < b[j];
-      }
-      ++i;
-      ++j;
-      continue;
-    }
-    // Without leading zeros, the longer run is the larger number.
-    while (i + 1 < a.size() && a[i] == '0' && is_digit(a[i + 1])) {
-      ++i;
-    }
-    while (j + 1 < b.size() && b[j] == '0' && is_digit(b[j + 1])) {
-      ++j;
-    }
-    std::size_t ie = i;
-    std::size_t je = j;
-    while (ie < a.size() && is_digit(a[ie])) {
-      ++ie;
-    }
-    while (je < b.size() && is_digit(b[je])) {
-      ++je;
-    }
-    if (ie - i != je - j) {
-      return ie - i < je - j;
-    }
-    if (const int c = a.compare(i, ie - i, b, j, je - j); c != 0) {
-      return c < 0;
-    }
-    i = ie;
-    j = je;
-  }
-  return a.size() - i < b.size() - j;
-}
-
-bool IsImageFile(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".bmp" || ext == ".pgm" ||
-         ext == ".ppm" || ext == ".tif" || ext == ".tiff";
-}
-
-// Each argument is a directory (its image files), a file, or a glob pattern. An argument that
-// names nothing is a usage error, reported with the argument.
-bool ExpandImagePaths(const std::vector<std::string>& args, std::vector<std::string>& paths) {
-  for (const std::string& arg : args) {
-    std::vector<std::string> found;
-    std::error_code ec;
-    if (fs::is_directory(arg, ec)) {
-      for (const auto& entry : fs::directory_iterator(arg, ec)) {
-        if (entry.is_regular_file() && IsImageFile(entry.path())) {
-          found.push_back(entry.path().string());
-        }
-      }
-      if (ec) {
-        std::fprintf(stderr, "cyclops-calibrate: %s: %s\n", arg.c_str(), ec.message().c_str());
-        return false;
-      }
-      if (found.empty()) {
-        std::fprintf(stderr, "cyclops-calibrate: %s: no image files in the directory\n",
-                     arg.c_str());
-        return false;
-      }
-    } else if (fs::exists(arg, ec)) {
-      found.push_back(arg);
-    } else {
-      glob_t matches{};
-      if (glob(arg.c_str(), 0, nullptr, &matches) == 0) {
-        for (std::size_t i = 0; i < matches.gl_pathc; ++i) {
-          found.emplace_back(matches.gl_pathv[i]);
-        }
-      }
-      globfree(&matches);
-      if (found.empty()) {
-        std::fprintf(stderr, "cyclops-calibrate: %s: no such file or directory\n", arg.c_str());
-        return false;
-      }
-    }
-    std::sort(found.begin(), found.end(), NaturalLess);
-    paths.insert(paths.end(), found.begin(), found.end());
-  }
-  return true;
-}
-
 void PrintReport(const std::vector<std::string>& paths, const CalibrationResult& r,
                  LensModel model) {
   for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -141,8 +52,7 @@ void PrintReport(const std::vector<std::string>& paths, const CalibrationResult&
   }
   const cyclops::CameraIntrinsics& in = r.intrinsics;
   std::printf("\nboard found on %d of %zu images\n", r.views_used, paths.size());
-  std::printf("model %s, %d x %d px\n", cyclops::ToString(model), in.width_px,
-              in.height_px);
+  std::printf("model %s, %d x %d px\n", cyclops::ToString(model), in.width_px, in.height_px);
   std::printf("fx %.3f  fy %.3f  cx %.3f  cy %.3f px\n", in.fx_px, in.fy_px, in.cx_px, in.cy_px);
   if (model == LensModel::kBrown) {
     std::printf("k1 %.6f  k2 %.6f  k3 %.6f  p1 %.6f  p2 %.6f\n", in.k[0], in.k[1], in.k[2], in.p1,
@@ -180,7 +90,7 @@ bool WriteUndistorted(const std::vector<std::string>& paths, const std::vector<c
 
 int CameraCommand(const CameraOptions& o) {
   std::vector<std::string> paths;
-  if (!ExpandImagePaths(o.images, paths)) {
+  if (!cyclops::tools::ExpandImagePaths(o.images, paths)) {
     return 2;
   }
   std::vector<cv::Mat> images;
@@ -257,11 +167,17 @@ int Main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
 
+  cyclops::tools::LaneOptions lane_options;
+  cyclops::tools::AddLaneCommand(app, lane_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11's own codes run from 100 up; usage errors here are 2, as the header says.
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (app.got_subcommand("lane")) {
+    return cyclops::tools::LaneCommand(lane_options);
   }
   return CameraCommand(o);
 }

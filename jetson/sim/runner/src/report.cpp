@@ -100,7 +100,7 @@ std::string SummaryJson(const RunRecord& record) {
         {"mode_changes", changes},
     };
     if (m.perception) {
-      const TruckMetrics::Perception& p = *m.perception;
+      const PerceptionMetrics& p = *m.perception;
       trucks[m.name]["perception"] = {
           {"frames", p.frames},
           {"lane_valid", p.lane_valid},

@@ -355,7 +355,7 @@ class Run {
     const double speed = static_cast<double>(world_.truck(i).plant().speed_mps());
     const std::optional<truck::LaneEstimate> lane =
         perception_[i].OnFrame(frames_[i], world_.time_s(), world_.clock().Now(), speed);
-    TruckMetrics::Perception& m = *record_.trucks[i].perception;
+    PerceptionMetrics& m = *record_.trucks[i].perception;
     PerceptionSums& sum = perception_sums_[i];
     ++m.frames;
     const bool healthy = perception_[i].health().healthy;
@@ -383,7 +383,7 @@ class Run {
         }
       }
     }
-    TruckMetrics::Perception& m = *record_.trucks[i].perception;
+    PerceptionMetrics& m = *record_.trucks[i].perception;
     ++m.scans;
     const std::optional<truck::TrailerEstimate> est =
         perception_[i].OnScan(scan, world_.clock().Now());

@@ -94,10 +94,11 @@ TEST(Runner, ALaneLossOnAFollowerStopsItAndTheTruckBehind) {
 // drive on the lane detector's and the lidar tracker's estimates, which match the truth; a
 // black camera on FV1 is caught by camera health and stops it.
 TEST(Runner, PerceptionOnTheSensorsDrivesThePlatoon) {
-  const Result<RunRecord> run = RunScenario(
-      Short(3.0, "perception: {mode: sensors}\n"
-                 "faults: [{kind: camera_black, truck: FV1, t_s: 2.0}, "
-                 "{kind: lidar_noise, truck: FV2, t_s: 0, noise_m: 0.002}]\n"));
+  const Result<RunRecord> run =
+      RunScenario(Short(3.0,
+                        "perception: {mode: sensors}\n"
+                        "faults: [{kind: camera_black, truck: FV1, t_s: 2.0}, "
+                        "{kind: lidar_noise, truck: FV2, t_s: 0, noise_m: 0.002}]\n"));
   ASSERT_TRUE(run.ok()) << run.status().message();
   for (const TruckMetrics& m : run->trucks) {
     ASSERT_TRUE(m.perception.has_value()) << m.name;

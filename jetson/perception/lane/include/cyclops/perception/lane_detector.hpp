@@ -189,7 +189,7 @@ class LaneDetector {
   LaneDetectorParams params_;
   int box_px_ = 1;
   std::size_t stride_ = 1;  // of the prefix sums: the view's width + 1
-  cv::Mat valid_inner_;  // 0/1: where the adaptive threshold's box sees only valid pixels
+  cv::Mat valid_inner_;     // 0/1: where the adaptive threshold's box sees only valid pixels
   cv::Mat colour_view_;
   cv::Mat blurred_;
   cv::Mat mean_;

@@ -39,6 +39,18 @@ struct ModeChange {
   std::uint32_t faults = 0;
 };
 
+// With perception on the sensors: how a truck's estimates compare with the truth.
+struct PerceptionMetrics {
+  std::uint64_t frames = 0;       // camera frames processed
+  std::uint64_t lane_valid = 0;   // frames that gave a lane estimate
+  double lane_error_rms_m = 0.0;  // preview error, estimate minus truth, over valid frames
+  double heading_error_rms_rad = 0.0;
+  std::uint64_t scans = 0;
+  std::uint64_t trailer_measured = 0;      // scans that measured the predecessor's trailer
+  double gap_error_rms_m = 0.0;            // estimate minus truth, over measured scans
+  std::vector<double> camera_unhealthy_s;  // times camera health raised a fault
+};
+
 struct TruckMetrics {
   std::string name;
   std::uint32_t id = 0;
@@ -52,18 +64,7 @@ struct TruckMetrics {
   std::vector<double> lane_departures_s;  // times the rear axle left its lane
   std::vector<double> collisions_s;       // times its body started touching another's
   std::vector<ModeChange> mode_changes;
-  // With perception on the sensors: how its estimates compare with the truth.
-  struct Perception {
-    std::uint64_t frames = 0;       // camera frames processed
-    std::uint64_t lane_valid = 0;   // frames that gave a lane estimate
-    double lane_error_rms_m = 0.0;  // preview error, estimate minus truth, over valid frames
-    double heading_error_rms_rad = 0.0;
-    std::uint64_t scans = 0;
-    std::uint64_t trailer_measured = 0;      // scans that measured the predecessor's trailer
-    double gap_error_rms_m = 0.0;            // estimate minus truth, over measured scans
-    std::vector<double> camera_unhealthy_s;  // times camera health raised a fault
-  };
-  std::optional<Perception> perception;
+  std::optional<PerceptionMetrics> perception;  // with perception on the sensors
 };
 
 // A camera frame kept for the report (8-bit grey, row-major).
