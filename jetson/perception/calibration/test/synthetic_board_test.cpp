@@ -101,8 +101,8 @@ std::vector<cv::Vec3d> Rays(const CameraModel& model) {
 
 cv::Mat Render(const std::vector<cv::Vec3d>& rays, const CameraIntrinsics& in, const Pose& pose,
                const cv::Mat& texture, cv::RNG& rng) {
-  cv::Mat map_x(in.height_px, in.width_px, CV_32FC1, cv::Scalar(-1.0F));
-  cv::Mat map_y(in.height_px, in.width_px, CV_32FC1, cv::Scalar(-1.0F));
+  cv::Mat map_x(in.height_px, in.width_px, CV_32FC1, cv::Scalar(-1.0));
+  cv::Mat map_y(in.height_px, in.width_px, CV_32FC1, cv::Scalar(-1.0));
   const cv::Vec3d normal(pose.rotation(0, 2), pose.rotation(1, 2), pose.rotation(2, 2));
   const double plane = normal.dot(pose.translation_m);
   const double texels_per_m = kTexelsPerSquare / kBoard.square_m;

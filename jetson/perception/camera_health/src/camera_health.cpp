@@ -115,6 +115,19 @@ void CameraHealth::Advance(double now_s) {
   clock_s_ = std::max(clock_s_, now_s);
 }
 
+cv::Mat CameraHealth::PixelsRead(cv::Size size) const {
+  cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
+  const int step = params_.grid_step_px;
+  const int x0 = std::min(step / 2, size.width - 1);
+  const int y0 = std::min(step / 2, size.height - 1);
+  for (int y = y0; y < size.height; y += step) {
+    for (int x = x0; x < size.width; x += step) {
+      mask.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+  return mask;
+}
+
 CameraHealthStatus CameraHealth::Update(const cv::Mat& frame, double stamp_s, double speed_mps) {
   CameraFrameStats stats;
   if (!Sample(frame, stats)) {

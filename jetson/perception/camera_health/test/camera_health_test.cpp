@@ -260,7 +260,7 @@ TEST(CameraHealth, UnusableFramesAreNotFrames) {
   CameraHealth health;
   cv::RNG rng(10);
   health.Update(WithNoise(Scene(), 2.0, rng), 0.0, kMoving_mps);
-  const cv::Mat floats(480, 640, CV_32FC1, cv::Scalar(0.5F));
+  const cv::Mat floats(480, 640, CV_32FC1, cv::Scalar(0.5));
   for (int frame = 1; frame < 15; ++frame) {
     health.Update(floats, frame * kFramePeriod_s, kMoving_mps);
     health.Update(cv::Mat(), frame * kFramePeriod_s, kMoving_mps);

@@ -120,6 +120,8 @@ Status BirdsEyeView::Build() {
   cv::Mat map_x(height_px_, width_px_, CV_32FC1);
   cv::Mat map_y(height_px_, width_px_, CV_32FC1);
   valid_ = cv::Mat::zeros(height_px_, width_px_, CV_8UC1);
+  const CameraIntrinsics& in = calibration_.intrinsics;
+  footprint_ = cv::Mat::zeros(in.height_px, in.width_px, CV_8UC1);
   int seen = 0;
   for (int v = 0; v < height_px_; ++v) {
     for (int u = 0; u < width_px_; ++u) {
@@ -130,6 +132,15 @@ Status BirdsEyeView::Build() {
       if (pixel) {
         valid_.at<std::uint8_t>(v, u) = 255;
         ++seen;
+        const int x = static_cast<int>(std::floor(pixel->x));
+        const int y = static_cast<int>(std::floor(pixel->y));
+        for (int dy = 0; dy < 2; ++dy) {
+          for (int dx = 0; dx < 2; ++dx) {
+            if (x + dx < in.width_px && y + dy < in.height_px) {
+              footprint_.at<std::uint8_t>(y + dy, x + dx) = 255;
+            }
+          }
+        }
       }
     }
   }

@@ -337,9 +337,9 @@ LaneLine LaneDetector::Fit(std::vector<Sample>& samples, std::optional<double> p
   std::vector<double> wt(samples.size());
   std::vector<bool> keep(samples.size(), true);
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    x[i] = view_.ForwardOfRow(samples[i].row);
-    y[i] = view_.LeftOfColumn(samples[i].column);
-    wt[i] = samples[i].weight;
+    x[i] = view_.ForwardOfRow(static_cast<double>(samples[i].row));
+    y[i] = view_.LeftOfColumn(static_cast<double>(samples[i].column));
+    wt[i] = static_cast<double>(samples[i].weight);
   }
   for (int pass = 0; pass < 2; ++pass) {
     double x_lo = std::numeric_limits<double>::infinity();

@@ -25,12 +25,21 @@ void* operator new(std::size_t size) {
   }
   throw std::bad_alloc();
 }
+// gcc's optimiser pairs the std::free below with the standard operator new it replaces, and
+// warns of a mismatch that is not there: this operator new is malloc.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void operator delete(void* p) noexcept {
   std::free(p);
 }
 void operator delete(void* p, std::size_t /*size*/) noexcept {
   std::free(p);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace cyclops::perception {
 namespace {

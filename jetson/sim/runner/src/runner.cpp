@@ -61,6 +61,9 @@ class Run {
             return;
           }
           perception_.push_back(std::move(p).value());
+          // Only the pixels perception reads are drawn (a third of the frame); snapshots are
+          // drawn whole.
+          cameras_.back()->SetRegion(perception_.back().PixelsRead());
         }
       }
       frames_.resize(n);
@@ -303,10 +306,13 @@ class Run {
       }
     }
     const auto& s = world_.truck(i).state();
+    const bool snapshot =
+        std::any_of(scenario_.camera.snapshots_s.begin(), scenario_.camera.snapshots_s.end(),
+                    [&](double at) { return at <= t && at > t - period_s; });
     if (camera_freeze_[i] && !frozen_[i].empty()) {
       frozen_[i].copyTo(frames_[i]);  // the driver hands out the last frame again
     } else {
-      cameras_[i]->Render({s.rear_axle, s.tractor_heading_rad}, boxes_, frames_[i]);
+      cameras_[i]->Render({s.rear_axle, s.tractor_heading_rad}, boxes_, frames_[i], snapshot);
     }
     if (camera_freeze_[i] && frozen_[i].empty()) {
       frozen_[i] = frames_[i].clone();
@@ -325,12 +331,10 @@ class Run {
       level.convertTo(frames_[i], CV_8UC1);  // saturates at 0 and 255
     }
     ++record_.camera_frames;
-    for (const double at : scenario_.camera.snapshots_s) {
-      if (at <= t && at > t - period_s) {
-        const cv::Mat& f = frames_[i];
-        record_.snapshots.push_back({scenario_.trucks[i].name, t, f.cols, f.rows,
-                                     std::vector<std::uint8_t>(f.datastart, f.dataend)});
-      }
+    if (snapshot) {
+      const cv::Mat& f = frames_[i];
+      record_.snapshots.push_back({scenario_.trucks[i].name, t, f.cols, f.rows,
+                                   std::vector<std::uint8_t>(f.datastart, f.dataend)});
     }
   }
 

@@ -31,6 +31,13 @@ TruckPerception::TruckPerception(perception::LaneDetector lane, const LidarConfi
       lidar_forward_m_(lidar_forward_m),
       health_gates_lane_(health_gates_lane) {}
 
+cv::Mat TruckPerception::PixelsRead() const {
+  const cv::Mat& lane = lane_.view().footprint();
+  cv::Mat read = health_.PixelsRead(lane.size());
+  read |= lane;
+  return read;
+}
+
 std::optional<truck::LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, double t_s,
                                                             TimePoint stamp, double speed_mps) {
   if (!health_.Update(frame, t_s, speed_mps).healthy && health_gates_lane_) {

@@ -31,6 +31,9 @@ class TruckPerception {
                                              double speed_mps);
   std::optional<truck::TrailerEstimate> OnScan(const LidarScan& scan, TimePoint stamp);
 
+  // The frame's pixels that camera health and the lane detector read.
+  cv::Mat PixelsRead() const;
+
   const perception::LaneDetection& lane() const { return lane_.last(); }
   const perception::TrailerTrack& trailer() const { return lidar_.target(); }
   const perception::CameraHealthStatus& health() const { return health_.status(); }

@@ -264,9 +264,43 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
           clamp_to(u_max + 3.0, in.width_px), clamp_to(v_max + 3.0, in.height_px)};
 }
 
-void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image) {
+void CameraRenderer::SetRegion(const cv::Mat& mask) {
+  region_.clear();
+  if (mask.empty()) {
+    return;
+  }
+  cv::Mat grown = mask;
+  if (config_.blur_px > 0.0) {
+    const int r = static_cast<int>(std::ceil(4.0 * config_.blur_px));
+    cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
+  }
+  region_.resize(static_cast<std::size_t>(grown.rows));
+  for (int v = 0; v < grown.rows; ++v) {
+    const std::uint8_t* row = grown.ptr<std::uint8_t>(v);
+    auto& spans = region_[static_cast<std::size_t>(v)];
+    for (int u = 0; u < grown.cols;) {
+      if (row[u] == 0) {
+        ++u;
+        continue;
+      }
+      const int start = u;
+      while (u < grown.cols && row[u] != 0) {
+        ++u;
+      }
+      spans.emplace_back(start, u);
+    }
+  }
+}
+
+void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
+                            bool whole_frame) {
   const CameraIntrinsics& in = config_.intrinsics;
   image.create(in.height_px, in.width_px, CV_8UC1);
+  const bool sparse = !whole_frame && !region_.empty();
+  if (sparse) {
+    image.setTo(0);
+  }
+  const std::vector<std::pair<int, int>> whole_row = {{0, in.width_px}};
   const Eigen::Vector3d c = CameraPosition(vehicle);
   const double cos_h = std::cos(vehicle.heading_rad);
   const double sin_h = std::sin(vehicle.heading_rad);
@@ -298,50 +332,52 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
   std::size_t noise_index = noise_start;
   for (int v = 0; v < in.height_px; ++v) {
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
-    for (int u = 0; u < in.width_px; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px) +
-                            static_cast<std::size_t>(u);
-      const float rx = ray_x_[i];
-      if (std::isnan(rx)) {
-        row[u] = 0;  // outside the lens's image circle
-        continue;
-      }
-      const float fx = floor_x_[i];
-      const bool sees_floor = !std::isnan(fx);
-      float level = sees_floor ? -1.0f : backdrop;  // -1: the floor, shaded below
-      float t_best = std::numeric_limits<float>::infinity();
-      for (std::size_t k = 0; k < local.size(); ++k) {
-        const PixelRect& rect = rects[k];
-        if (u < rect.u0 || u >= rect.u1 || v < rect.v0 || v >= rect.v1) {
+    for (const auto& [u_begin, u_end] : sparse ? region_[static_cast<std::size_t>(v)] : whole_row) {
+      for (int u = u_begin; u < u_end; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px) +
+                              static_cast<std::size_t>(u);
+        const float rx = ray_x_[i];
+        if (std::isnan(rx)) {
+          row[u] = 0;  // outside the lens's image circle
           continue;
         }
-        const float ry = ray_y_[i];
-        const float rz = ray_z_[i];
-        if (sees_floor && !std::isfinite(t_best)) {
-          t_best = -height / rz;
+        const float fx = floor_x_[i];
+        const bool sees_floor = !std::isnan(fx);
+        float level = sees_floor ? -1.0f : backdrop;  // -1: the floor, shaded below
+        float t_best = std::numeric_limits<float>::infinity();
+        for (std::size_t k = 0; k < local.size(); ++k) {
+          const PixelRect& rect = rects[k];
+          if (u < rect.u0 || u >= rect.u1 || v < rect.v0 || v >= rect.v1) {
+            continue;
+          }
+          const float ry = ray_y_[i];
+          const float rz = ray_z_[i];
+          if (sees_floor && !std::isfinite(t_best)) {
+            t_best = -height / rz;
+          }
+          int axis = 0;
+          const float t =
+              SlabHit(local[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry, rz, &axis);
+          if (t < t_best) {
+            t_best = t;
+            level = local[k].level * kFaceShade[static_cast<std::size_t>(axis)];
+          }
         }
-        int axis = 0;
-        const float t =
-            SlabHit(local[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry, rz, &axis);
-        if (t < t_best) {
-          t_best = t;
-          level = local[k].level * kFaceShade[static_cast<std::size_t>(axis)];
+        if (level < 0.0f) {
+          const auto fxd = static_cast<double>(fx);
+          const auto fyd = static_cast<double>(floor_y_[i]);
+          level = FloorLevel(c.x() + cos_h * fxd - sin_h * fyd, c.y() + sin_h * fxd + cos_h * fyd);
         }
+        const float value = level * gain_[i] + noise_[noise_index];
+        noise_index += noise_stride;
+        if (noise_index >= kNoiseSamples) {
+          noise_index -= kNoiseSamples;
+        }
+        // Non-negative after the clamp, so adding a half and truncating rounds, without the libm
+        // call that lround is per pixel.
+        const float clipped = std::clamp(value, 0.0f, 255.0f) + 0.5f;
+        row[u] = static_cast<std::uint8_t>(clipped);  // NOLINT(bugprone-incorrect-roundings)
       }
-      if (level < 0.0f) {
-        const auto fxd = static_cast<double>(fx);
-        const auto fyd = static_cast<double>(floor_y_[i]);
-        level = FloorLevel(c.x() + cos_h * fxd - sin_h * fyd, c.y() + sin_h * fxd + cos_h * fyd);
-      }
-      const float value = level * gain_[i] + noise_[noise_index];
-      noise_index += noise_stride;
-      if (noise_index >= kNoiseSamples) {
-        noise_index -= kNoiseSamples;
-      }
-      // Non-negative after the clamp, so adding a half and truncating rounds, without the libm
-      // call that lround is per pixel.
-      const float clipped = std::clamp(value, 0.0f, 255.0f) + 0.5f;
-      row[u] = static_cast<std::uint8_t>(clipped);  // NOLINT(bugprone-incorrect-roundings)
     }
   }
   if (config_.blur_px > 0.0) {

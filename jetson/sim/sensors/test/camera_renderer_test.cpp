@@ -230,3 +230,37 @@ TEST(CameraRenderer, TheSameSeedRendersTheSameFrames) {
 
 }  // namespace
 }  // namespace cyclops::sim
+
+namespace cyclops::sim {
+namespace {
+
+// Drawing only a region draws exactly what the whole frame has there, and nothing elsewhere;
+// a whole frame can still be asked for.
+TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
+  Scene scene;
+  CameraRenderer whole(CleanCamera(), scene.paint, 3);
+  CameraRenderer part(CleanCamera(), scene.paint, 3);
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  mask(cv::Rect(100, 250, 400, 220)).setTo(255);
+  for (int v = 0; v < 480; v += 4) {
+    for (int u = 0; u < 640; u += 4) {
+      mask.at<std::uint8_t>(v, u) = 255;
+    }
+  }
+  part.SetRegion(mask);
+  const Pose2 pose{{2.0, -0.175}, 0.0};
+  const std::vector<SceneBox> trailer = {{{2.54 + 0.6, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0}};
+  cv::Mat full;
+  cv::Mat sparse;
+  whole.Render(pose, trailer, full);
+  part.Render(pose, trailer, sparse);
+  cv::Mat expected = cv::Mat::zeros(480, 640, CV_8UC1);
+  full.copyTo(expected, mask);
+  EXPECT_EQ(cv::countNonZero(sparse != expected), 0);
+  cv::Mat again;
+  part.Render(pose, trailer, again, /*whole_frame=*/true);
+  EXPECT_EQ(cv::countNonZero(again != full), 0);
+}
+
+}  // namespace
+}  // namespace cyclops::sim

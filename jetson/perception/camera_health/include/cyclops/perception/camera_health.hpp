@@ -96,6 +96,10 @@ class CameraHealth {
   // The status at `now_s` (raises the timeout when frames stop); call it every cycle.
   CameraHealthStatus Check(double now_s);
 
+  // 255 at the pixels of a frame of `size` that the monitor reads (its grid), 0 elsewhere: a
+  // renderer that draws only what is read must draw these.
+  cv::Mat PixelsRead(cv::Size size) const;
+
   const CameraHealthStatus& status() const { return status_; }
   const CameraHealthParams& params() const { return params_; }
 

@@ -83,6 +83,9 @@ class BirdsEyeView {
   void Warp(const cv::Mat& frame, cv::Mat& view) const;
   // 255 where the view sees the floor through the lens's valid field, 0 elsewhere.
   const cv::Mat& valid() const { return valid_; }
+  // 255 at the frame's pixels that Warp reads (each view pixel's four interpolation
+  // neighbours), 0 elsewhere: a renderer that draws only what is read must draw these.
+  const cv::Mat& footprint() const { return footprint_; }
 
   // The floor point at the centre of view pixel (column u, row v), and back.
   double ForwardOfRow(double v) const { return far_m_ - (v + 0.5) / row_px_per_m_; }
@@ -113,6 +116,7 @@ class BirdsEyeView {
   cv::Mat map_xy_;    // CV_16SC2: integer source pixel
   cv::Mat map_frac_;  // CV_16UC1: its interpolation table index
   cv::Mat valid_;
+  cv::Mat footprint_;
 };
 
 }  // namespace cyclops::perception

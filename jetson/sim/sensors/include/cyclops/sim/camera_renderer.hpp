@@ -69,8 +69,16 @@ class CameraRenderer {
   const CameraModel& model() const { return model_; }
 
   // The frame seen from a tractor whose rear axle is at `vehicle`, into `image` (CV_8UC1,
-  // reallocated if needed).
-  void Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image);
+  // reallocated if needed). With a region set, only its pixels are drawn and the rest is 0,
+  // unless `whole_frame`.
+  void Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
+              bool whole_frame = false);
+
+  // Draw only where `mask` (CV_8UC1, the frame's size) is non-zero: the pixels a consumer
+  // reads, such as the lane detector's bird's-eye remap and camera health's grid. The frame's
+  // cost falls with the pixels drawn; what is drawn is unchanged. An empty mask draws all.
+  // With blur the region grows by the kernel, so that blurred pixels see their neighbours.
+  void SetRegion(const cv::Mat& mask);
 
   // Where a world point (metres, z up from the floor) images, seen from `vehicle`: ground
   // truth for the perception tests.
@@ -104,6 +112,8 @@ class CameraRenderer {
   std::vector<float> gain_;
   // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).
   bool forward_only_ = true;
+  // Per row, the column spans [first, second) to draw; empty: the whole frame.
+  std::vector<std::vector<std::pair<int, int>>> region_;
   // The floor's mottle: two periodic octaves of value noise, drawn from the seed.
   std::vector<float> mottle_fine_;
   std::vector<float> mottle_coarse_;
