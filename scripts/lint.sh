@@ -19,7 +19,9 @@ mapfile -t product < <(git ls-files 'proto/*.cpp' 'firmware-opencr/*.cpp' 'jetso
   done)
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
-if ! clang-tidy --quiet --warnings-as-errors='*' -p "$build" "${product[@]}" >"$log" 2>&1; then
+# A few files per clang-tidy process, one process per core.
+if ! printf '%s\n' "${product[@]}" |
+  xargs -P "$(nproc)" -n 4 clang-tidy --quiet --warnings-as-errors='*' -p "$build" >"$log" 2>&1; then
   grep -v -E '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$' "$log"
   echo "lint: clang-tidy found problems" >&2
   exit 1
