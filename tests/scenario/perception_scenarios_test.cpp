@@ -52,6 +52,7 @@ void ExpectHealthyPerception(const RunRecord& run) {
     EXPECT_LT(p.lane_error_rms_m, 0.01) << m.name;
     EXPECT_LT(p.heading_error_rms_rad, 0.0175) << m.name;
     EXPECT_TRUE(p.camera_unhealthy_s.empty()) << m.name;
+    EXPECT_EQ(p.scans_rejected, 0u) << m.name;
     if (i > 0) {
       EXPECT_GE(p.trailer_measured, p.scans * 95 / 100) << m.name;
       EXPECT_LT(p.gap_error_rms_m, 0.005) << m.name;

@@ -265,13 +265,13 @@ void LaneDetector::SlidingWindows(int base_column, std::vector<Sample>& samples)
   const std::size_t stride = stride_;
   double centre = base_column;
   double momentum = 0.0;
-  std::vector<Sample> window;
   for (int k = 0; k < n; ++k) {
     const int v1 = h - k * window_rows;
     const int v0 = k == n - 1 ? debug_.first_row : v1 - window_rows;
     const int lo = Clamp(static_cast<int>(std::lround(centre)) - margin_px, 0, w);
     const int hi = Clamp(static_cast<int>(std::lround(centre)) + margin_px + 1, 0, w);
     debug_.windows.emplace_back(lo, v0, hi - lo, v1 - v0);
+    std::vector<Sample>& window = window_;
     window.clear();
     std::int64_t total = 0;
     std::int64_t column_sum = 0;
@@ -332,10 +332,15 @@ LaneLine LaneDetector::Fit(std::vector<Sample>& samples, std::optional<double> p
   if (static_cast<int>(samples.size()) < params_.min_samples) {
     return line;
   }
-  std::vector<double> x(samples.size());
-  std::vector<double> y(samples.size());
-  std::vector<double> wt(samples.size());
-  std::vector<bool> keep(samples.size(), true);
+  // Scratch reused from frame to frame: no allocation per fit once warm.
+  std::vector<double>& x = fit_x_;
+  std::vector<double>& y = fit_y_;
+  std::vector<double>& wt = fit_weight_;
+  std::vector<char>& keep = fit_keep_;
+  x.resize(samples.size());
+  y.resize(samples.size());
+  wt.resize(samples.size());
+  keep.assign(samples.size(), 1);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     x[i] = view_.ForwardOfRow(static_cast<double>(samples[i].row));
     y[i] = view_.LeftOfColumn(static_cast<double>(samples[i].column));
@@ -348,7 +353,7 @@ LaneLine LaneDetector::Fit(std::vector<Sample>& samples, std::optional<double> p
     double x_mean = 0.0;
     int used = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (keep[i]) {
+      if (keep[i] != 0) {
         x_lo = std::min(x_lo, x[i]);
         x_hi = std::max(x_hi, x[i]);
         w_sum += wt[i];
@@ -365,7 +370,7 @@ LaneLine LaneDetector::Fit(std::vector<Sample>& samples, std::optional<double> p
     Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (!keep[i]) {
+      if (keep[i] == 0) {
         continue;
       }
       const double d = x[i] - x_mean;
@@ -381,7 +386,7 @@ LaneLine LaneDetector::Fit(std::vector<Sample>& samples, std::optional<double> p
     k.head(terms) = a.topLeftCorner(terms, terms).ldlt().solve(b.head(terms));
     double sq = 0.0;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (keep[i]) {
+      if (keep[i] != 0) {
         const double d = x[i] - x_mean;
         const double r = y[i] - (k[0] + k[1] * d + k[2] * d * d);
         sq += wt[i] * r * r;
@@ -402,8 +407,8 @@ LaneLine LaneDetector::Fit(std::vector<Sample>& samples, std::optional<double> p
     const double limit = std::max(params_.outlier_m, 3.0 * rms);
     bool dropped = false;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (keep[i] && std::fabs(y[i] - line.fit.At(x[i])) > limit) {
-        keep[i] = false;
+      if (keep[i] != 0 && std::fabs(y[i] - line.fit.At(x[i])) > limit) {
+        keep[i] = 0;
         dropped = true;
       }
     }

@@ -107,6 +107,7 @@ std::string SummaryJson(const RunRecord& record) {
           {"lane_error_rms_m", p.lane_error_rms_m},
           {"heading_error_rms_rad", p.heading_error_rms_rad},
           {"scans", p.scans},
+          {"scans_rejected", p.scans_rejected},
           {"trailer_measured", p.trailer_measured},
           {"gap_error_rms_m", follower ? json(p.gap_error_rms_m) : json(nullptr)},
           {"camera_unhealthy_s", p.camera_unhealthy_s},

@@ -61,7 +61,7 @@ class Run {
             return;
           }
           perception_.push_back(std::move(p).value());
-          // Only the pixels perception reads are drawn (a third of the frame); snapshots are
+          // Only the pixels perception reads are drawn; snapshots are
           // drawn whole.
           cameras_.back()->SetRegion(perception_.back().PixelsRead());
         }
@@ -391,6 +391,7 @@ class Run {
     ++m.scans;
     const std::optional<truck::TrailerEstimate> est =
         perception_[i].OnScan(scan, world_.clock().Now());
+    m.scans_rejected = perception_[i].scans_rejected();
     if (i == 0 || !est) {
       return;
     }

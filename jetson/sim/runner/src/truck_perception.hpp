@@ -36,6 +36,8 @@ class TruckPerception {
 
   const perception::LaneDetection& lane() const { return lane_.last(); }
   const perception::TrailerTrack& trailer() const { return lidar_.target(); }
+  // Scans the tracker refused as malformed (counted, never silently used).
+  std::uint64_t scans_rejected() const { return lidar_.counters().scans_rejected; }
   const perception::CameraHealthStatus& health() const { return health_.status(); }
 
  private:

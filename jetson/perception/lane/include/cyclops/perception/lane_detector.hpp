@@ -199,6 +199,11 @@ class LaneDetector {
   std::vector<std::int32_t> histogram_;
   std::vector<Sample> left_samples_;
   std::vector<Sample> right_samples_;
+  std::vector<Sample> window_;
+  mutable std::vector<double> fit_x_;
+  mutable std::vector<double> fit_y_;
+  mutable std::vector<double> fit_weight_;
+  mutable std::vector<char> fit_keep_;
   LaneDetection detection_;
   LaneDebug debug_;
   std::optional<double> last_valid_s_;

@@ -46,6 +46,7 @@ struct PerceptionMetrics {
   double lane_error_rms_m = 0.0;  // preview error, estimate minus truth, over valid frames
   double heading_error_rms_rad = 0.0;
   std::uint64_t scans = 0;
+  std::uint64_t scans_rejected = 0;        // malformed, refused by the tracker
   std::uint64_t trailer_measured = 0;      // scans that measured the predecessor's trailer
   double gap_error_rms_m = 0.0;            // estimate minus truth, over measured scans
   std::vector<double> camera_unhealthy_s;  // times camera health raised a fault
