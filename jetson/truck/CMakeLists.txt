@@ -1,6 +1,6 @@
 # The truck stack: what cyclops-truck runs between perception and the firmware link, as a
 # library so that the on-truck program and the lock-step simulator run the same code.
-add_library(cyclops_truck_stack STATIC src/messages.cpp src/truck_stack.cpp)
+add_library(cyclops_truck_stack STATIC src/truck_stack.cpp)
 target_include_directories(cyclops_truck_stack PUBLIC include)
 target_link_libraries(cyclops_truck_stack PUBLIC cyclops_control cyclops_opencr_link cyclops_common)
 cyclops_set_warnings(cyclops_truck_stack)

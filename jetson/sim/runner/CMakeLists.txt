@@ -1,7 +1,8 @@
 # Scenarios, the platoon network model, the lock-step runner and its reports.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(cyclops_sim_runner STATIC src/scenario.cpp src/platoon_network.cpp src/runner.cpp
+add_library(cyclops_sim_runner STATIC src/scenario.cpp src/obstacle_footprint.cpp
+  src/platoon_network.cpp src/runner.cpp
   src/sweep.cpp src/truck_perception.cpp
   src/report.cpp src/figures.cpp)
 target_include_directories(cyclops_sim_runner PUBLIC include)
@@ -13,8 +14,8 @@ cyclops_set_warnings(cyclops_sim_runner)
 
 if(BUILD_TESTING)
   cyclops_add_gtest(sim_runner_test
-    SOURCES test/scenario_test.cpp test/platoon_network_test.cpp test/runner_test.cpp
-      test/sweep_test.cpp
+    SOURCES test/scenario_test.cpp test/obstacle_footprint_test.cpp test/platoon_network_test.cpp
+      test/runner_test.cpp test/sweep_test.cpp
     LIBS cyclops_sim_runner
     LABELS unit)
   target_compile_definitions(sim_runner_test PRIVATE

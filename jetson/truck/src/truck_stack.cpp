@@ -6,7 +6,7 @@
 namespace cyclops::truck {
 namespace {
 
-constexpr double kStandstillMps = 0.05;
+constexpr std::size_t kTransitionLog = 256;
 
 double Seconds(TimePoint t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
@@ -17,8 +17,15 @@ double Seconds(TimePoint t) {
 TruckStackConfig TruckStackConfig::ForTruck(std::uint32_t id) {
   TruckStackConfig c;
   c.truck_id = id;
+  c.predecessor_id = id > 0 ? id - 1 : 0;
   c.lane_keeping = control::LaneKeepingParams::OriginalTruck(id);
   c.link.expected_truck_id = id;
+  // The trucks' ESCs cannot brake: at neutral the truck coasts (a lag of about 0.8 s), which
+  // from top speed averages some 0.75 m/s^2 and is far less near standstill. Planned at
+  // 0.5 m/s^2 with the standoff, the stopping distance is an upper bound at every speed.
+  c.braking.brake_decel_mps2 = 0.5;
+  c.braking.comfort_decel_mps2 = 0.3;
+  c.braking.standoff_m = 0.3;
   return c;
 }
 
@@ -27,9 +34,13 @@ TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& c
       clock_(clock),
       link_(link, clock, config_.link),
       lane_keeping_(config_.lane_keeping),
+      trailer_follow_(config_.trailer_follow),
       gap_(config_.gap),
-      profile_(config_.profile) {
+      profile_(config_.profile),
+      braking_(config_.braking),
+      supervisor_(config_.supervisor) {
   state_.truck_id = config_.truck_id;
+  state_.mode = Mode::kSafeStop;
 }
 
 double TruckStack::measured_speed_mps() const {
@@ -37,18 +48,35 @@ double TruckStack::measured_speed_mps() const {
   return t ? static_cast<double>(t->message.speed_mps) : 0.0;
 }
 
-void TruckStack::OnTrailer(const TrailerEstimate& trailer) {
-  trailer_ = trailer;
-  trailer_pending_ = true;  // taken into the gap controller with this cycle's gap reference
+void TruckStack::OnLidar(const LidarReport& report) {
+  lidar_stamp_ = report.stamp;
+  if (report.ahead) {
+    ahead_ = report.ahead;
+    ahead_pending_ = true;  // taken into the gap controller with this cycle's gap reference
+  }
 }
 
-void TruckStack::OnPredecessor(const PlatoonState& state) {
-  // Late or repeated deliveries (the network may reorder) never replace a newer state.
-  if (predecessor_ && state.sequence <= predecessor_->sequence) {
+void TruckStack::OnPlatoonState(const PlatoonState& state) {
+  if (state.truck_id == config_.truck_id) {
     return;
   }
-  predecessor_ = state;
-  predecessor_received_ = clock_.Now();
+  // Late or repeated deliveries (the network may reorder) never replace a newer state.
+  auto member = std::find_if(members_.begin(), members_.end(),
+                             [&](const Member& m) { return m.id == state.truck_id; });
+  if (member == members_.end()) {
+    members_.push_back({state.truck_id, state.sequence, state.stop_platoon});
+  } else if (state.sequence <= member->sequence) {
+    return;
+  } else {
+    member->sequence = state.sequence;
+    // A request stands until the member itself withdraws it: a truck that asked and then fell
+    // silent (crashed, cut off) has not said it is well again.
+    member->stop_platoon = state.stop_platoon;
+  }
+  if (!config_.leader() && state.truck_id == config_.predecessor_id) {
+    predecessor_ = state;
+    predecessor_received_ = clock_.Now();
+  }
 }
 
 void TruckStack::OnCenter(const CenterCommand& command) {
@@ -69,58 +97,130 @@ bool TruckStack::Fresh(const std::optional<TimePoint>& stamp, Duration timeout,
   return stamp && now - *stamp <= timeout;
 }
 
-std::uint32_t TruckStack::Faults(TimePoint now) const {
-  std::uint32_t faults = kFaultNone;
-  if (link_.state() != comms::LinkState::kConnected) {
-    faults |= kFaultFirmwareLink;
+control::SupervisorInputs TruckStack::Monitor(TimePoint now, double speed_mps) {
+  control::SupervisorInputs in;
+  in.leader = config_.leader();
+  in.camera_healthy =
+      camera_ && camera_->healthy && Fresh(camera_->stamp, config_.camera_timeout, now);
+  in.lane_fresh = lane_ && lane_->confidence >= config_.min_lane_confidence &&
+                  Fresh(lane_->stamp, config_.lane_timeout, now);
+  in.lidar_fresh = Fresh(lidar_stamp_, config_.lidar_timeout, now);
+  const bool ahead_fresh =
+      in.lidar_fresh && ahead_ && Fresh(ahead_->stamp, config_.trailer_timeout, now);
+  in.trailer_fresh = !in.leader && ahead_fresh;
+  in.predecessor_fresh =
+      !in.leader && Fresh(predecessor_received_, config_.predecessor_timeout, now);
+  in.predecessor_emergency = in.predecessor_fresh && predecessor_->mode == Mode::kEmergencyStop;
+  in.platoon_stop_requested =
+      std::any_of(members_.begin(), members_.end(), [](const Member& m) { return m.stop_platoon; });
+  in.link_connected = link_.state() == comms::LinkState::kConnected;
+  in.center_fresh = Fresh(center_received_, config_.center_timeout, now);
+  in.center_emergency_stop = estop_latched_;
+  if (in.leader) {
+    // Emergency braking sees only what a fresh scan shows; a stale lidar is the supervisor's.
+    std::optional<double> obstacle_m;
+    if (ahead_fresh) {
+      obstacle_m = ahead_->gap_m;
+    }
+    braking_decision_ = braking_.Assess(obstacle_m, speed_mps);
+    in.obstacle_brake = braking_decision_.brake;
   }
-  if (!Fresh(lane_ ? std::optional(lane_->stamp) : std::nullopt, config_.lane_timeout, now)) {
-    faults |= kFaultLaneLost;
+  in.speed_mps = speed_mps;
+  in.commanded_mps = reference_mps_;
+  return in;
+}
+
+double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap_m) {
+  const control::SupervisorDecision& d = decision_;
+  // The gap reference, moved towards its target at a bounded rate.
+  const double gap_target = gap_.GapReference(target_gap_m, speed_mps) * d.gap_factor;
+  if (speed_mps < config_.supervisor.standstill_mps) {
+    gap_reference_m_ = gap_target;  // standing, a new spacing is no manoeuvre
+  } else {
+    const double step = config_.gap_reference_rate_mps * dt_s;
+    gap_reference_m_ += std::clamp(gap_target - gap_reference_m_, -step, step);
   }
-  if (estop_latched_) {
-    faults |= kFaultEmergencyStop;
+  if (ahead_pending_ && !config_.leader()) {
+    gap_.OnGap(ahead_->gap_m, gap_reference_m_, Seconds(ahead_->stamp));
+  }
+  ahead_pending_ = false;
+
+  if (d.stop == control::StopKind::kEmergency) {
+    profile_.Hold(0.0);
+    return 0.0;
+  }
+  double reference = 0.0;
+  if (config_.leader()) {
+    const double target = center_ ? center_->target_speed_mps : 0.0;
+    reference =
+        d.stop == control::StopKind::kNone ? profile_.Step(target, dt_s) : profile_.reference_mps();
+    reference = std::min(reference, braking_decision_.speed_limit_mps);
+  } else if (d.faults & kFaultTrailerLost) {
+    reference = 0.0;
+  } else {
+    reference = gap_.Reference(d.feed_forward ? predecessor_->reference_mps : 0.0);
+  }
+  if (d.stop == control::StopKind::kControlled) {
+    // Down at the stop's rate, and never faster than the gap allows.
+    reference = std::min(reference, std::max(reference_mps_ - d.stop_decel_mps2 * dt_s, 0.0));
   }
   if (config_.leader()) {
-    if (!Fresh(center_received_, config_.center_timeout, now)) {
-      faults |= kFaultCenterLost;
+    profile_.Hold(reference);  // a limit or a stop is where the profile resumes from
+  }
+  return reference;
+}
+
+void TruckStack::Lateral(double dt_s, double speed_mps) {
+  switch (decision_.lateral) {
+    case control::LateralSource::kLaneKeeping: {
+      const control::LaneKeepingOutput out =
+          lane_keeping_.Update(lane_->preview_error_m, lane_->heading_error_rad, speed_mps, dt_s);
+      steer_rad_ = out.steer_rad;
+      lateral_error_m_ = out.lateral_error_m;
+      trailer_follow_.Reset(steer_rad_);
+      return;
     }
-    return faults;
+    case control::LateralSource::kTrailerFollow: {
+      control::TrailerFollowInput in;
+      in.gap_m = ahead_->gap_m;
+      in.lateral_m = ahead_->lateral_m;
+      // The predecessor's own curvature tells how far inside its path its trailer runs.
+      in.path_curvature_per_m = decision_.feed_forward ? predecessor_->path_curvature_per_m : 0.0;
+      steer_rad_ = trailer_follow_.Update(in, dt_s).steer_rad;
+      lane_keeping_.Reset(steer_rad_);
+      return;
+    }
+    case control::LateralSource::kHoldStraight:
+      // Nothing to steer by: ease the wheels straight.
+      lane_keeping_.Reset(steer_rad_);
+      steer_rad_ = lane_keeping_.Update(0.0, 0.0, speed_mps, dt_s).steer_rad;
+      trailer_follow_.Reset(steer_rad_);
+      return;
   }
-  if (!Fresh(trailer_ ? std::optional(trailer_->stamp) : std::nullopt, config_.trailer_timeout,
-             now)) {
-    faults |= kFaultTrailerLost;
-  }
-  if (!Fresh(predecessor_received_, config_.predecessor_timeout, now)) {
-    faults |= kFaultPredecessorLost;
+}
+
+void TruckStack::Actuate(double reference_mps) {
+  if (decision_.mode == Mode::kEmergencyStop) {
+    if (!link_estopped_) {
+      link_.EmergencyStop();
+      link_estopped_ = true;
+    }
   } else {
-    if (predecessor_->stop_platoon) {
-      faults |= kFaultPlatoonStop;
+    if (link_estopped_) {
+      link_.ClearEmergencyStop();
+      link_estopped_ = false;
     }
-    if (predecessor_->mode == Mode::kEmergencyStop) {
-      faults |= kFaultEmergencyStop;
+    if (link_.state() == comms::LinkState::kConnected && !link_.arm_pending() &&
+        reference_mps > 0.0 && link_.telemetry() &&
+        link_.telemetry()->message.mode != cyclops_link_Mode_MODE_ARMED) {
+      link_.Arm();
     }
   }
-  return faults;
-}
-
-double TruckStack::LeaderReference(double dt_s, bool stopping) {
-  const double target = stopping || !center_ ? 0.0 : center_->target_speed_mps;
-  if (stopping) {
-    // The controlled stop decelerates at its own rate, not the comfort ramp's.
-    profile_.Hold(std::max(profile_.reference_mps() - config_.safe_stop_decel_mps2 * dt_s, 0.0));
-    return profile_.reference_mps();
-  }
-  return profile_.Step(target, dt_s);
-}
-
-double TruckStack::FollowerReference(bool sensor_only) {
-  const double feed_forward = sensor_only || !predecessor_ ? 0.0 : predecessor_->reference_mps;
-  return gap_.Reference(feed_forward);
+  link_.SetDriveSetpoint(static_cast<float>(reference_mps), static_cast<float>(steer_rad_));
 }
 
 void TruckStack::ControlStep(double dt_s) {
   const TimePoint now = clock_.Now();
-  const std::uint32_t faults = Faults(now);
   const double speed = measured_speed_mps();
 
   // The targets: the leader's from the centre, a follower's relayed by its predecessor.
@@ -136,88 +236,33 @@ void TruckStack::ControlStep(double dt_s) {
     target_speed = predecessor_->target_speed_mps;
   }
 
-  constexpr std::uint32_t kStopFaults = kFaultLaneLost | kFaultTrailerLost | kFaultFirmwareLink |
-                                        kFaultCenterLost | kFaultPlatoonStop;
-  if ((faults & kStopFaults) != 0) {
-    safe_stop_latched_ = true;
-  } else if (safe_stop_latched_ && speed < kStandstillMps &&
-             (faults & kFaultPredecessorLost) == 0) {
-    safe_stop_latched_ = false;  // stopped, and every input is there
-  }
-  Mode mode = Mode::kNormal;
-  if ((faults & kFaultEmergencyStop) != 0) {
-    mode = Mode::kEmergencyStop;
-  } else if (safe_stop_latched_) {
-    mode = Mode::kSafeStop;
-  } else if ((faults & kFaultPredecessorLost) != 0) {
-    mode = Mode::kDegraded;
-  }
-
-  // Longitudinal.
-  const bool sensor_only = (faults & kFaultPredecessorLost) != 0;
-  gap_reference_m_ =
-      gap_.GapReference(target_gap, speed) * (sensor_only ? config_.sensor_only_gap_factor : 1.0);
-  if (trailer_pending_) {
-    gap_.OnGap(trailer_->gap_m, gap_reference_m_, Seconds(trailer_->stamp));
-    trailer_pending_ = false;
-  }
-  double reference = 0.0;
-  if (mode == Mode::kEmergencyStop) {
-    profile_.Hold(0.0);
-  } else if (config_.leader()) {
-    reference = LeaderReference(dt_s, mode == Mode::kSafeStop);
-  } else {
-    const bool has_gap = (faults & kFaultTrailerLost) == 0;
-    reference = has_gap ? FollowerReference(sensor_only) : 0.0;
-    if (mode == Mode::kSafeStop) {
-      // Down at the stop's rate, and never faster than the gap allows.
-      reference =
-          std::min(reference, std::max(reference_mps_ - config_.safe_stop_decel_mps2 * dt_s, 0.0));
+  decision_ = supervisor_.Step(Monitor(now, speed), Seconds(now), dt_s);
+  if (decision_.transition) {
+    if (transitions_.size() == kTransitionLog) {
+      transitions_.erase(transitions_.begin());
     }
+    transitions_.push_back(*decision_.transition);
   }
+  const double reference = Longitudinal(dt_s, speed, target_gap);
   reference_mps_ = reference;
-
-  // Lateral: lane keeping on a fresh estimate; otherwise ease the wheels straight.
-  if ((faults & kFaultLaneLost) == 0) {
-    const control::LaneKeepingOutput out =
-        lane_keeping_.Update(lane_->preview_error_m, lane_->heading_error_rad, speed, dt_s);
-    steer_rad_ = out.steer_rad;
-    lateral_error_m_ = out.lateral_error_m;
-  } else {
-    lane_keeping_.Reset(steer_rad_);
-    steer_rad_ = lane_keeping_.Update(0.0, 0.0, speed, dt_s).steer_rad;
-  }
-
-  // To the firmware.
-  if (mode == Mode::kEmergencyStop) {
-    if (!link_estopped_) {
-      link_.EmergencyStop();
-      link_estopped_ = true;
-    }
-  } else {
-    if (link_estopped_) {
-      link_.ClearEmergencyStop();
-      link_estopped_ = false;
-    }
-    if (link_.state() == comms::LinkState::kConnected && !link_.arm_pending() && reference > 0.0 &&
-        link_.telemetry() && link_.telemetry()->message.mode != cyclops_link_Mode_MODE_ARMED) {
-      link_.Arm();
-    }
-  }
-  link_.SetDriveSetpoint(static_cast<float>(reference), static_cast<float>(steer_rad_));
+  Lateral(dt_s, speed);
+  Actuate(reference);
 
   // To the platoon.
   state_.sequence += 1;
   state_.stamp = now;
-  state_.mode = mode;
-  state_.faults = faults;
+  state_.mode = decision_.mode;
+  state_.faults = decision_.faults;
   state_.speed_mps = speed;
   state_.reference_mps = reference;
-  state_.gap_m = trailer_ && !config_.leader() ? trailer_->gap_m : 0.0;
+  state_.gap_m = ahead_ && !config_.leader() ? ahead_->gap_m : 0.0;
   state_.lateral_error_m = lateral_error_m_;
   state_.target_speed_mps = target_speed;
   state_.target_gap_m = target_gap;
-  state_.stop_platoon = mode == Mode::kSafeStop || mode == Mode::kEmergencyStop;
+  state_.path_curvature_per_m = decision_.lateral == control::LateralSource::kLaneKeeping
+                                    ? lane_->curvature_per_m
+                                    : std::tan(steer_rad_) / config_.wheelbase_m;
+  state_.stop_platoon = decision_.request_platoon_stop;
 }
 
 }  // namespace cyclops::truck

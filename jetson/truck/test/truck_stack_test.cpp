@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "cyclops/sim/world.hpp"
 
@@ -32,6 +33,9 @@ struct Rig {
       stack.Poll();
       if (++since_cycle >= 33) {
         since_cycle = 0;
+        if (stack.config().leader() && leader_lidar) {
+          stack.OnLidar({world.clock().Now(), obstacle});  // the leader's lidar sees its path
+        }
         each_cycle();
         stack.ControlStep(0.033);
       }
@@ -49,13 +53,15 @@ struct Rig {
     lane.heading_error_rad = s.tractor_heading_rad;
     lane.stamp = world.clock().Now();
     stack.OnLane(lane);
+    stack.OnCamera({world.clock().Now(), camera_healthy});
   }
   // The gap to a virtual leader whose trailer face is at `face_x_m` on the straight.
   void FeedGap(double face_x_m) {
     TrailerEstimate t;
     t.gap_m = face_x_m - world.truck(0).state().rear_axle.x_m;
+    t.lateral_m = face_lateral_m;
     t.stamp = world.clock().Now();
-    stack.OnTrailer(t);
+    stack.OnLidar({t.stamp, t});
   }
   // The virtual leader's V2V state.
   PlatoonState Leader(double reference_mps, double target_gap_m) {
@@ -82,6 +88,10 @@ struct Rig {
 
   sim::World world;
   TruckStack stack;
+  bool camera_healthy = true;
+  bool leader_lidar = true;
+  std::optional<TrailerEstimate> obstacle;  // what the leader's lidar reports ahead
+  double face_lateral_m = 0.0;
   int since_cycle = 0;
   std::uint32_t center_sequence = 0;
   std::uint32_t leader_sequence = 100;
@@ -174,7 +184,7 @@ TEST(TruckStack, AFollowerThatLosesItsPredecessorHoldsAWiderGapOnItsLidar) {
     leader_x += 0.6 * 0.033;
     rig.FeedGap(leader_x);
     if (rig.world.time_s() < 3.0) {  // V2V for the first 2 s only
-      rig.stack.OnPredecessor(rig.Leader(0.6, 1.2));
+      rig.stack.OnPlatoonState(rig.Leader(0.6, 1.2));
     }
   });
   EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
@@ -192,17 +202,141 @@ TEST(TruckStack, AFollowerFeedsItsPredecessorsReferenceForwardAndIgnoresStaleSta
     leader_x += 0.7 * 0.033;
     rig.FeedGap(leader_x);
     const PlatoonState lv = rig.Leader(0.7, 1.0);
-    rig.stack.OnPredecessor(lv);
+    rig.stack.OnPlatoonState(lv);
     PlatoonState late = lv;
     late.sequence = lv.sequence - 5;
     late.reference_mps = 0.0;
     late.stop_platoon = true;
-    rig.stack.OnPredecessor(late);  // reordered by the network: ignored
+    rig.stack.OnPlatoonState(late);  // reordered by the network: ignored
   });
   EXPECT_EQ(rig.stack.mode(), Mode::kNormal) << FaultNames(rig.stack.state().faults);
   EXPECT_NEAR(rig.stack.state().gap_m, 1.0, 0.02);
   EXPECT_NEAR(rig.speed(), 0.7, 0.03);
   EXPECT_DOUBLE_EQ(rig.stack.state().target_gap_m, 1.0);  // relayed to the next truck
+}
+
+// A follower driving behind a virtual leader at 0.7 m/s with V2V, for `seconds`.
+template <typename F>
+void Follow(Rig& rig, double& leader_x, double seconds, F&& extra) {
+  rig.Run(seconds, [&] {
+    rig.FeedLane();
+    leader_x += 0.7 * 0.033;
+    rig.FeedGap(leader_x);
+    rig.stack.OnPlatoonState(rig.Leader(0.7, 1.0));
+    extra();
+  });
+}
+
+TEST(TruckStack, AFollowerWhoseCameraFailsFollowsTheTrailerAndAsksThePlatoonToStop) {
+  Rig rig(1);
+  double leader_x = 2.2;
+  Follow(rig, leader_x, 8.0, [] {});
+  ASSERT_EQ(rig.stack.mode(), Mode::kNormal);
+  rig.camera_healthy = false;
+  rig.face_lateral_m = 0.05;  // the trailer ahead drifts left
+  Follow(rig, leader_x, 0.5, [] {});
+  EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
+  EXPECT_EQ(rig.stack.decision().lateral, control::LateralSource::kTrailerFollow);
+  EXPECT_NE(rig.stack.decision().cause & kFaultCameraUnhealthy, 0u);
+  EXPECT_TRUE(rig.stack.state().stop_platoon);
+  EXPECT_GT(rig.stack.steer_rad(), 0.0);  // towards the trailer
+  // The leader here does not stop; the follower slows to a stop on its own.
+  Follow(rig, leader_x, 4.0, [] {});
+  EXPECT_LT(rig.speed(), 0.02);
+  EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
+  ASSERT_FALSE(rig.stack.transitions().empty());
+  EXPECT_EQ(rig.stack.transitions().back().to, Mode::kDegraded);
+}
+
+TEST(TruckStack, AFollowerThatLosesItsLidarWhileMovingStopsHard) {
+  Rig rig(1);
+  double leader_x = 2.2;
+  Follow(rig, leader_x, 8.0, [] {});
+  ASSERT_NEAR(rig.speed(), 0.7, 0.05);
+  const auto blind = [&] {
+    rig.FeedLane();
+    rig.stack.OnPlatoonState(rig.Leader(0.7, 1.0));
+  };
+  rig.Run(0.6, blind);
+  EXPECT_EQ(rig.stack.mode(), Mode::kEmergencyStop);
+  EXPECT_NE(rig.stack.decision().cause & kFaultTrailerLost, 0u);
+  EXPECT_EQ(rig.firmware_mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_TRUE(rig.stack.state().stop_platoon);
+  // Stopped, the e-stop is released to a safe stop that waits for the trailer.
+  rig.Run(4.0, blind);
+  EXPECT_LT(rig.speed(), 0.05);
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_NE(rig.firmware_mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_TRUE(rig.stack.state().stop_platoon);
+}
+
+TEST(TruckStack, AnotherTrucksStopRequestStopsTheLeader) {
+  Rig rig;
+  rig.Run(7.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  ASSERT_EQ(rig.stack.mode(), Mode::kNormal);
+  PlatoonState fv2;
+  fv2.truck_id = 2;
+  fv2.sequence = 1;
+  fv2.stop_platoon = true;
+  rig.stack.OnPlatoonState(fv2);
+  rig.Run(4.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_EQ(rig.stack.decision().cause, kFaultPlatoonStop);
+  EXPECT_FALSE(rig.stack.state().stop_platoon);  // not relayed
+  EXPECT_LT(rig.speed(), 0.02);
+  // Withdrawn: the platoon drives on.
+  fv2.sequence = 2;
+  fv2.stop_platoon = false;
+  rig.stack.OnPlatoonState(fv2);
+  rig.Run(5.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kNormal);
+  EXPECT_GT(rig.speed(), 0.5);
+}
+
+TEST(TruckStack, TheLeaderBrakesForAnObstacleInItsPathAndStopsShortOfIt) {
+  Rig rig;
+  const double obstacle_x = 9.0;
+  rig.Run(12.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.2);
+    const double gap = obstacle_x - (rig.world.truck(0).state().rear_axle.x_m + 0.30);
+    if (gap < 3.0) {  // the lidar's lane gate reaches this far
+      TrailerEstimate o;
+      o.gap_m = gap;
+      o.stamp = rig.world.clock().Now();
+      rig.obstacle = o;
+    }
+  });
+  const double gap = obstacle_x - (rig.world.truck(0).state().rear_axle.x_m + 0.30);
+  EXPECT_LT(rig.speed(), 0.01);
+  EXPECT_GT(gap, 0.1);
+  EXPECT_LT(gap, 0.6);
+}
+
+TEST(TruckStack, TheLeaderWithoutLidarScansStops) {
+  Rig rig;
+  rig.Run(6.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  ASSERT_EQ(rig.stack.mode(), Mode::kNormal);
+  rig.leader_lidar = false;
+  rig.Run(4.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_NE(rig.stack.decision().cause & kFaultLidarLost, 0u);
+  EXPECT_LT(rig.speed(), 0.05);
 }
 
 }  // namespace

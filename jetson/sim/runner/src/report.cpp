@@ -81,7 +81,7 @@ std::string SummaryJson(const RunRecord& record) {
       changes.push_back({{"t_s", c.t_s},
                          {"from", truck::ToString(c.from)},
                          {"to", truck::ToString(c.to)},
-                         {"faults", truck::FaultNames(c.faults)}});
+                         {"cause", truck::FaultNames(c.cause)}});
     }
     const bool follower = i > 0;
     trucks[m.name] = {

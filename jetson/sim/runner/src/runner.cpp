@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "cyclops/sim/camera_renderer.hpp"
+#include "cyclops/sim/obstacle_footprint.hpp"
 #include "cyclops/sim/platoon_network.hpp"
 #include "cyclops/sim/world.hpp"
 #include "cyclops/truck/truck_stack.hpp"
@@ -21,6 +22,8 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 // (shared/reference/original-implementation.md 2.6).
 constexpr double kPreviewAheadOfLidarM = 1.04;
 constexpr double kMetricsPeriodS = 0.01;
+// How far ahead the ground-truth obstacle check looks (the tracker's lane gate reaches as far).
+constexpr double kObstacleRangeM = 4.0;
 
 // The scene as the lock-step loop sees it.
 class Run {
@@ -32,6 +35,10 @@ class Run {
         world_(std::move(track), Specs(scenario, road, lane), scenario.seed),
         network_(scenario.network, scenario.trucks.size(), scenario.seed) {
     const std::size_t n = scenario.trucks.size();
+    for (const ObstacleSpec& o : scenario.obstacles) {
+      world_.SetObstacleActive(world_.AddObstacle(ObstacleFootprint(o, road_, lane_), o.height_m),
+                               false);  // ApplyFaults sets it by its time
+    }
     stacks_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       StartStack(i);
@@ -172,9 +179,11 @@ class Run {
   }
 
   void StartStack(std::size_t i) {
-    stacks_[i] = std::make_unique<truck::TruckStack>(
-        truck::TruckStackConfig::ForTruck(scenario_.trucks[i].id), world_.truck(i).link(),
-        world_.clock());
+    truck::TruckStackConfig config = truck::TruckStackConfig::ForTruck(scenario_.trucks[i].id);
+    // The truck ahead in the scenario, whatever the ids.
+    config.predecessor_id = i > 0 ? scenario_.trucks[i - 1].id : config.truck_id;
+    stacks_[i] =
+        std::make_unique<truck::TruckStack>(config, world_.truck(i).link(), world_.clock());
   }
 
   bool Active(const FaultSpec& f, double t) const {
@@ -240,6 +249,10 @@ class Run {
           break;
       }
     }
+    for (std::size_t k = 0; k < scenario_.obstacles.size(); ++k) {
+      const ObstacleSpec& o = scenario_.obstacles[k];
+      world_.SetObstacleActive(k, t >= o.t_s && (o.duration_s <= 0.0 || t < o.t_s + o.duration_s));
+    }
     for (std::size_t i = 0; i < n; ++i) {
       network_.SetIsolated(i, isolated[i]);
       network_.SetExtraDelay(i, delay[i]);
@@ -275,11 +288,7 @@ class Run {
       if (const auto* command = std::get_if<truck::CenterCommand>(&d.message)) {
         stack->OnCenter(*command);
       } else {
-        const auto& state = std::get<truck::PlatoonState>(d.message);
-        // A follower listens to the truck ahead of it.
-        if (d.to > 0 && state.truck_id == scenario_.trucks[d.to - 1].id) {
-          stack->OnPredecessor(state);
-        }
+        stack->OnPlatoonState(std::get<truck::PlatoonState>(d.message));
       }
     }
   }
@@ -305,6 +314,7 @@ class Run {
         world_.truck(j).AppendSceneBoxes(boxes_);
       }
     }
+    world_.AppendObstacleSceneBoxes(boxes_);
     const auto& s = world_.truck(i).state();
     const bool snapshot =
         std::any_of(scenario_.camera.snapshots_s.begin(), scenario_.camera.snapshots_s.end(),
@@ -343,6 +353,8 @@ class Run {
       FeedPerceivedLane(i, t);
       return;
     }
+    // Without rendered frames there is no camera to fail: a lane loss is perception's.
+    stacks_[i]->OnCamera({world_.clock().Now(), true});
     if (lane_out_[i]) {
       return;
     }
@@ -367,6 +379,10 @@ class Run {
       m.camera_unhealthy_s.push_back(t);
     }
     camera_healthy_[i] = healthy;
+    if (stacks_[i] != nullptr) {
+      // Unchecked (the original trucks), every frame is taken for a good one.
+      stacks_[i]->OnCamera({world_.clock().Now(), healthy || !scenario_.perception.camera_health});
+    }
     if (!lane) {
       return;
     }
@@ -392,14 +408,14 @@ class Run {
     const std::optional<truck::TrailerEstimate> est =
         perception_[i].OnScan(scan, world_.clock().Now());
     m.scans_rejected = perception_[i].scans_rejected();
+    if (stacks_[i] != nullptr) {
+      stacks_[i]->OnLidar({world_.clock().Now(), est});
+    }
     if (i == 0 || !est) {
       return;
     }
     ++m.trailer_measured;
     perception_sums_[i].gap_sq += std::pow(est->gap_m - TrueGap(i), 2);
-    if (stacks_[i] != nullptr) {
-      stacks_[i]->OnTrailer(*est);
-    }
   }
 
   // The gap a perfect tracker reports: the preceding trailer's rear-face centre, ahead of
@@ -410,6 +426,50 @@ class Run {
     const Vec2 face = ahead.body().TrailerRearFaceCentre(ahead.state());
     const Pose2 lidar = me.LidarPose();
     return (face - lidar.position).Dot(UnitVector(lidar.heading_rad));
+  }
+
+  // A perfect tracker's verdict on the preceding trailer.
+  truck::TrailerEstimate TruePredecessor(std::size_t i) const {
+    const SimTruck& ahead = world_.truck(i - 1);
+    const Pose2 lidar = world_.truck(i).LidarPose();
+    const Vec2 face = ahead.body().TrailerRearFaceCentre(ahead.state()) - lidar.position;
+    truck::TrailerEstimate est;
+    est.gap_m = face.Dot(UnitVector(lidar.heading_rad));
+    est.lateral_m = face.Dot(LeftNormal(lidar.heading_rad));
+    est.stamp = world_.clock().Now();
+    return est;
+  }
+
+  // A perfect tracker's verdict on the leader's path: the nearest obstacle corner inside the
+  // lane corridor ahead of its lidar, if any.
+  std::optional<truck::TrailerEstimate> TrueObstacleAhead(std::size_t i) const {
+    const Pose2 lidar = world_.truck(i).LidarPose();
+    std::optional<truck::TrailerEstimate> nearest;
+    constexpr int kPointsPerEdge = 16;
+    for (const Box2& box : world_.ActiveObstacles()) {
+      const auto corners = box.Corners();
+      for (int k = 0; k < 4 * kPointsPerEdge; ++k) {
+        // Along the outline: a box wider than the corridor has no corner inside it.
+        const Vec2 a = corners[static_cast<std::size_t>(k / kPointsPerEdge)];
+        const Vec2 b = corners[static_cast<std::size_t>((k / kPointsPerEdge + 1) % 4)];
+        const double f = static_cast<double>(k % kPointsPerEdge) / kPointsPerEdge;
+        const Vec2 r = a + f * (b - a) - lidar.position;
+        const double ahead_m = r.Dot(UnitVector(lidar.heading_rad));
+        const double lateral_m = r.Dot(LeftNormal(lidar.heading_rad));
+        if (ahead_m <= 0.0 || ahead_m > kObstacleRangeM ||
+            std::fabs(lateral_m) > 0.5 * lane_.width_m) {
+          continue;
+        }
+        if (!nearest || ahead_m < nearest->gap_m) {
+          truck::TrailerEstimate est;
+          est.gap_m = ahead_m;
+          est.lateral_m = lateral_m;
+          est.stamp = world_.clock().Now();
+          nearest = est;
+        }
+      }
+    }
+    return nearest;
   }
 
   void FeedTrailers() {
@@ -424,19 +484,13 @@ class Run {
         }
         continue;
       }
-      const std::size_t scans = taken.size();
-      if (i == 0 || scans == 0 || lidar_out_[i] || stacks_[i] == nullptr) {
+      if (taken.empty() || lidar_out_[i] || stacks_[i] == nullptr) {
         continue;
       }
-      const SimTruck& me = world_.truck(i);
-      const SimTruck& ahead = world_.truck(i - 1);
-      const Pose2 lidar = me.LidarPose();
-      const Vec2 face = ahead.body().TrailerRearFaceCentre(ahead.state()) - lidar.position;
-      truck::TrailerEstimate est;
-      est.gap_m = face.Dot(UnitVector(lidar.heading_rad));
-      est.lateral_m = face.Dot(LeftNormal(lidar.heading_rad));
-      est.stamp = world_.clock().Now();
-      stacks_[i]->OnTrailer(est);
+      truck::LidarReport report;
+      report.stamp = world_.clock().Now();
+      report.ahead = i > 0 ? std::optional(TruePredecessor(i)) : TrueObstacleAhead(i);
+      stacks_[i]->OnLidar(report);
     }
   }
 
@@ -447,6 +501,9 @@ class Run {
     std::vector<bool> touching(stacks_.size(), false);
     for (const auto& [a, b] : collisions) {
       touching[a] = touching[b] = true;
+    }
+    for (const std::size_t k : world_.ObstacleCollisions()) {
+      touching[k] = true;
     }
     // Tracking errors count from the moment the whole platoon is first up (every stack in
     // NORMAL): before that the trucks stand, waiting for their inputs.
@@ -469,7 +526,13 @@ class Run {
         sum.lateral_n += 1;
         m.lateral_error_max_m = std::max(m.lateral_error_max_m, std::fabs(lateral));
       }
-      const bool departed = std::fabs(lateral) > 0.5 * lane_.width_m;
+      // A wheel over the lane's edge: either axle's centre more than half the lane less half
+      // the tractor from the centre line.
+      const double front =
+          LateralError(tr.state().rear_axle +
+                       tr.spec().geometry.wheelbase_m * UnitVector(tr.state().tractor_heading_rad));
+      const double margin = 0.5 * (lane_.width_m - tr.spec().geometry.tractor_width_m);
+      const bool departed = std::max(std::fabs(lateral), std::fabs(front)) > margin;
       if (departed && !departed_[i]) {
         m.lane_departures_s.push_back(t);
       }
@@ -500,7 +563,7 @@ class Run {
         last_mode_[i] = mode;  // where it starts is not a change
       } else if (mode != last_mode_[i]) {
         m.mode_changes.push_back(
-            {t, last_mode_[i], mode, stack != nullptr ? stack->state().faults : 0u});
+            {t, last_mode_[i], mode, stack != nullptr ? stack->decision().cause : 0u});
         last_mode_[i] = mode;
       }
     }

@@ -73,6 +73,28 @@ FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks) {
   return f;
 }
 
+// A size of zero would give the lidar a box it cannot hit and the camera one it cannot draw,
+// so a typo must not pass as a valid (invisible) obstacle.
+double ReadSize(ConfigReader& r, const std::string& key, double fallback) {
+  const double v = r.NumberOr(key, fallback, 0.0, 10.0);
+  if (r.ok() && !(v > 0.0)) {
+    r.Fail(key, "must be greater than 0");
+  }
+  return v;
+}
+
+ObstacleSpec ReadObstacle(ConfigReader& r) {
+  ObstacleSpec o;
+  o.s_m = r.Number("s_m", 0.0, 1e5);
+  o.lateral_m = r.NumberOr("lateral_m", 0.0, -10.0, 10.0);
+  o.length_m = ReadSize(r, "length_m", 0.3);
+  o.width_m = ReadSize(r, "width_m", 0.2);
+  o.height_m = ReadSize(r, "height_m", 0.2);
+  o.t_s = r.NumberOr("t_s", 0.0, 0.0, 1e6);
+  o.duration_s = r.NumberOr("duration_s", 0.0, 0.0, 1e6);
+  return o;
+}
+
 }  // namespace
 
 const char* ToString(FaultKind kind) {
@@ -160,6 +182,12 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
     ConfigReader f(node);
     sc.faults.push_back(ReadFault(f, names));
     r.Absorb(f.Finish());
+  }
+
+  for (const ConfigNode& node : r.Sequence("obstacles", false)) {
+    ConfigReader o(node);
+    sc.obstacles.push_back(ReadObstacle(o));
+    r.Absorb(o.Finish());
   }
 
   if (const auto camera = r.Child("camera", false)) {

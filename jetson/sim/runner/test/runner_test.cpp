@@ -76,18 +76,31 @@ TEST(Runner, TheSameSeedWritesTheSameCsv) {
   }
 }
 
-TEST(Runner, ALaneLossOnAFollowerStopsItAndTheTruckBehind) {
+// The simplex supervisor: FV1 follows its predecessor's trailer on the lidar and asks for a
+// stop; the leader leads the whole platoon to a stop and every truck stays in its lane.
+TEST(Runner, ALaneLossOnAFollowerStopsThePlatoon) {
   const Result<RunRecord> run =
       RunScenario(Short(20.0, "faults: [{kind: lane_loss, truck: FV1, t_s: 8}]\n"));
   ASSERT_TRUE(run.ok());
-  EXPECT_LT(run->samples[1].back().speed_mps, 0.02);
-  EXPECT_LT(run->samples[2].back().speed_mps, 0.02);
-  EXPECT_EQ(run->samples[1].back().mode, truck::Mode::kSafeStop);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LT(run->samples[i].back().speed_mps, 0.02) << i;
+    EXPECT_TRUE(run->trucks[i].collisions_s.empty()) << i;
+    EXPECT_TRUE(run->trucks[i].lane_departures_s.empty()) << i;
+  }
+  EXPECT_EQ(run->samples[0].back().mode, truck::Mode::kSafeStop);
+  EXPECT_EQ(run->samples[1].back().mode, truck::Mode::kDegraded);
   EXPECT_EQ(run->samples[2].back().mode, truck::Mode::kSafeStop);
-  EXPECT_TRUE(run->trucks[2].collisions_s.empty());
   EXPECT_GT(run->trucks[2].min_gap_m, 0.5);
   ASSERT_FALSE(run->trucks[1].mode_changes.empty());
-  EXPECT_NEAR(run->trucks[1].mode_changes.back().t_s, 8.25, 0.05);  // the 250 ms lane timeout
+  const ModeChange& fv1 = run->trucks[1].mode_changes.back();
+  EXPECT_NEAR(fv1.t_s, 8.25, 0.05);  // the 250 ms lane timeout
+  EXPECT_EQ(fv1.to, truck::Mode::kDegraded);
+  EXPECT_NE(fv1.cause & truck::kFaultLaneLost, 0u);
+  ASSERT_FALSE(run->trucks[0].mode_changes.empty());
+  const ModeChange& lv = run->trucks[0].mode_changes.back();
+  EXPECT_EQ(lv.to, truck::Mode::kSafeStop);
+  EXPECT_EQ(lv.cause, truck::kFaultPlatoonStop);
+  EXPECT_LT(lv.t_s - fv1.t_s, 0.1);  // one V2V delivery and a cycle
 }
 
 // The real perception in the loop (short: every frame is rendered and searched): the stacks

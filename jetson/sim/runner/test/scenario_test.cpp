@@ -102,6 +102,63 @@ TEST(Scenario, RefusesInconsistentTrucksAndSchedules) {
   EXPECT_NE(ErrorOf(text).find("both speed_mps and gap_m"), std::string::npos);
 }
 
+TEST(Scenario, ReadsObstaclesWithDefaults) {
+  EXPECT_TRUE(Parse(kMinimal)->obstacles.empty());
+  const Result<Scenario> s = Parse(kMinimal + R"(obstacles:
+  - {s_m: 6.5}
+  - {s_m: 12, lateral_m: -0.05, length_m: 0.5, width_m: 0.25, height_m: 0.3, t_s: 4,
+     duration_s: 2.5}
+)");
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  ASSERT_EQ(s->obstacles.size(), 2u);
+  const ObstacleSpec& a = s->obstacles[0];
+  EXPECT_DOUBLE_EQ(a.s_m, 6.5);
+  EXPECT_DOUBLE_EQ(a.lateral_m, 0.0);
+  EXPECT_DOUBLE_EQ(a.length_m, 0.3);
+  EXPECT_DOUBLE_EQ(a.width_m, 0.2);
+  EXPECT_DOUBLE_EQ(a.height_m, 0.2);
+  EXPECT_DOUBLE_EQ(a.t_s, 0.0);
+  EXPECT_DOUBLE_EQ(a.duration_s, 0.0);
+  const ObstacleSpec& b = s->obstacles[1];
+  EXPECT_DOUBLE_EQ(b.s_m, 12.0);
+  EXPECT_DOUBLE_EQ(b.lateral_m, -0.05);
+  EXPECT_DOUBLE_EQ(b.length_m, 0.5);
+  EXPECT_DOUBLE_EQ(b.width_m, 0.25);
+  EXPECT_DOUBLE_EQ(b.height_m, 0.3);
+  EXPECT_DOUBLE_EQ(b.t_s, 4.0);
+  EXPECT_DOUBLE_EQ(b.duration_s, 2.5);
+}
+
+TEST(Scenario, RefusesBadObstacles) {
+  // Each error names the file and the key (with the obstacle's place in the list) and why.
+  auto error_of = [](const std::string& obstacles) {
+    return ErrorOf(kMinimal + "obstacles: " + obstacles + "\n");
+  };
+  const struct {
+    const char* obstacles;
+    const char* expected;
+  } cases[] = {
+      {"[{lateral_m: 0.1}]", "s.yaml: obstacles[0].s_m: missing"},
+      {"[{s_m: -1}]", "s.yaml: obstacles[0].s_m: -1 is out of range"},
+      {"[{s_m: 2}, {s_m: 3, colour: red}]", "s.yaml: obstacles[1].colour: unknown key"},
+      {"[{s_m: 2, length_m: 0}]", "s.yaml: obstacles[0].length_m: must be greater than 0"},
+      {"[{s_m: 2, width_m: 0}]", "s.yaml: obstacles[0].width_m: must be greater than 0"},
+      {"[{s_m: 2, height_m: 0}]", "s.yaml: obstacles[0].height_m: must be greater than 0"},
+      {"[{s_m: 2, width_m: -0.2}]", "s.yaml: obstacles[0].width_m: -0.2 is out of range"},
+      {"[{s_m: 2, length_m: 50}]", "s.yaml: obstacles[0].length_m: 50 is out of range"},
+      {"[{s_m: 2, lateral_m: 20}]", "s.yaml: obstacles[0].lateral_m: 20 is out of range"},
+      {"[{s_m: 2, t_s: -1}]", "s.yaml: obstacles[0].t_s: -1 is out of range"},
+      {"[{s_m: 2, duration_s: -1}]", "s.yaml: obstacles[0].duration_s: -1 is out of range"},
+      {"[{s_m: 2, height_m: tall}]", "s.yaml: obstacles[0].height_m: expected a number"},
+      {"{s_m: 2}", "s.yaml: obstacles: expected a list"},
+      {"[6.5]", "s.yaml: obstacles[0]: expected a mapping"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_NE(error_of(c.obstacles).find(c.expected), std::string::npos)
+        << c.obstacles << " -> " << error_of(c.obstacles);
+  }
+}
+
 TEST(Scenario, TheShippedScenariosLoad) {
   for (const char* name : {"paper_scenario1.yaml", "paper_scenario2.yaml"}) {
     const Result<Scenario> s =

@@ -19,6 +19,13 @@ std::pair<double, double> Extent(const std::array<Vec2, 4>& corners, Vec2 axis) 
   return {lo, hi};
 }
 
+void AppendEdges(const Box2& box, std::vector<Segment2>& out) {
+  const auto c = box.Corners();
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    out.push_back({c[k], c[(k + 1) % c.size()]});
+  }
+}
+
 }  // namespace
 
 bool Overlap(const Box2& a, const Box2& b) {
@@ -36,6 +43,11 @@ bool Overlap(const Box2& a, const Box2& b) {
   return true;
 }
 
+SceneBox ObstacleSceneBox(const StaticObstacle& obstacle) {
+  const Box2& f = obstacle.footprint;
+  return {f.centre, f.heading_rad, f.length_m, f.width_m, 0.0, obstacle.height_m, kObstacleLevelDn};
+}
+
 World::World(Track track, const std::vector<TruckSpec>& trucks, std::uint64_t seed)
     : track_(std::move(track)) {
   for (std::size_t i = 0; i < trucks.size(); ++i) {
@@ -47,7 +59,8 @@ World::World(Track track, const std::vector<TruckSpec>& trucks, std::uint64_t se
 
 void World::Step() {
   for (std::size_t i = 0; i < trucks_.size(); ++i) {
-    // A truck's lidar sees every other truck and its own trailer (it sits in its own cabin).
+    // A truck's lidar sees every other truck, its own trailer (it sits in its own cabin) and the
+    // active obstacles.
     obstacles_.clear();
     for (std::size_t j = 0; j < trucks_.size(); ++j) {
       if (j != i) {
@@ -55,10 +68,8 @@ void World::Step() {
       }
     }
     const SimTruck& self = *trucks_[i];
-    const auto trailer = self.body().TrailerBox(self.state()).Corners();
-    for (std::size_t k = 0; k < trailer.size(); ++k) {
-      obstacles_.push_back({trailer[k], trailer[(k + 1) % trailer.size()]});
-    }
+    AppendEdges(self.body().TrailerBox(self.state()), obstacles_);
+    obstacles_.insert(obstacles_.end(), static_outlines_.begin(), static_outlines_.end());
     trucks_[i]->Step(kStepUs, obstacles_);
   }
   clock_.Advance(kStepUs);
@@ -81,6 +92,64 @@ std::vector<std::pair<std::size_t, std::size_t>> World::Collisions() const {
       if (touching) {
         hits.emplace_back(i, j);
       }
+    }
+  }
+  return hits;
+}
+
+std::size_t World::AddObstacle(const Box2& footprint, double height_m) {
+  static_obstacles_.push_back({footprint, height_m, true});
+  RebuildObstacleOutlines();
+  return static_obstacles_.size() - 1;
+}
+
+void World::SetObstacleActive(std::size_t k, bool active) {
+  StaticObstacle& obstacle = static_obstacles_.at(k);
+  // A scenario may switch every obstacle at every step; only a change costs a rebuild.
+  if (obstacle.active != active) {
+    obstacle.active = active;
+    RebuildObstacleOutlines();
+  }
+}
+
+void World::RebuildObstacleOutlines() {
+  static_outlines_.clear();
+  for (const StaticObstacle& obstacle : static_obstacles_) {
+    if (obstacle.active) {
+      AppendEdges(obstacle.footprint, static_outlines_);
+    }
+  }
+}
+
+std::vector<Box2> World::ActiveObstacles() const {
+  std::vector<Box2> out;
+  for (const StaticObstacle& obstacle : static_obstacles_) {
+    if (obstacle.active) {
+      out.push_back(obstacle.footprint);
+    }
+  }
+  return out;
+}
+
+void World::AppendObstacleSceneBoxes(std::vector<SceneBox>& out) const {
+  for (const StaticObstacle& obstacle : static_obstacles_) {
+    if (obstacle.active) {
+      out.push_back(ObstacleSceneBox(obstacle));
+    }
+  }
+}
+
+std::vector<std::size_t> World::ObstacleCollisions() const {
+  std::vector<std::size_t> hits;
+  for (std::size_t i = 0; i < trucks_.size(); ++i) {
+    const SimTruck& t = *trucks_[i];
+    const Box2 bodies[] = {t.body().TractorBox(t.state()), t.body().TrailerBox(t.state())};
+    const bool touching = std::any_of(
+        static_obstacles_.begin(), static_obstacles_.end(), [&](const StaticObstacle& o) {
+          return o.active && (Overlap(bodies[0], o.footprint) || Overlap(bodies[1], o.footprint));
+        });
+    if (touching) {
+      hits.push_back(i);
     }
   }
   return hits;

@@ -6,32 +6,19 @@
 // CenterCommand; the simulator feeds them through its network model.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "cyclops/common/clock.hpp"
+#include "cyclops/control/supervisor/modes.hpp"
 
 namespace cyclops::truck {
 
-enum class Mode : std::uint8_t {
-  kNormal,         // lane keeping and gap control (LV: speed profile)
-  kDegraded,       // a sensor lost, following on what is left (the supervisor's issue)
-  kSafeStop,       // controlled deceleration to standstill
-  kEmergencyStop,  // the e-stop: the firmware holds neutral until cleared
-};
-const char* ToString(Mode mode);
-
-// Bit set of reasons a truck is not in NORMAL.
-enum Fault : std::uint32_t {
-  kFaultNone = 0,
-  kFaultLaneLost = 1u << 0,         // no fresh lane estimate
-  kFaultTrailerLost = 1u << 1,      // no fresh gap to the predecessor (followers)
-  kFaultPredecessorLost = 1u << 2,  // no fresh V2V state from the predecessor
-  kFaultFirmwareLink = 1u << 3,     // the OpenCR is not connected
-  kFaultCenterLost = 1u << 4,       // the leader hears no control centre
-  kFaultPlatoonStop = 1u << 5,      // another truck asked the platoon to stop
-  kFaultEmergencyStop = 1u << 6,    // the centre's e-stop
-};
-std::string FaultNames(std::uint32_t faults);
+// The modes and faults are the supervisor's (control/supervisor/modes.hpp).
+using control::FaultNames;
+using control::Mode;
+using control::ToString;
+using enum control::Fault;
 
 struct LaneEstimate {
   double preview_error_m = 0.0;    // e_L: the truck's offset from the lane's centre path
@@ -49,6 +36,20 @@ struct TrailerEstimate {
   TimePoint stamp{};
 };
 
+// One lidar scan's verdict, sent for every scan so that silence means a lost lidar: what is
+// ahead in the truck's lane (a follower: its predecessor's trailer; the leader: whatever is in
+// its path), or nothing.
+struct LidarReport {
+  TimePoint stamp{};
+  std::optional<TrailerEstimate> ahead;
+};
+
+// Camera health's verdict on the latest frame.
+struct CameraReport {
+  TimePoint stamp{};
+  bool healthy = true;
+};
+
 // What each truck publishes on V2V (paper: the saturated reference speed goes to the follower).
 struct PlatoonState {
   std::uint32_t truck_id = 0;
@@ -63,7 +64,11 @@ struct PlatoonState {
   // The centre's targets relayed down the platoon (LV -> FV1 -> FV2, as in the paper).
   double target_speed_mps = 0.0;
   double target_gap_m = 0.0;
-  bool stop_platoon = false;  // this truck, or one ahead, asks every truck behind to stop
+  // The curvature this truck drives (left positive): from its lane estimate, else its
+  // steering. A follower on its lidar alone corrects for this trailer's off-tracking with it.
+  double path_curvature_per_m = 0.0;
+  // This truck asks the whole platoon to stop, for a cause of its own (never relayed).
+  bool stop_platoon = false;
 };
 
 struct CenterCommand {

@@ -3,40 +3,50 @@
 // The truck stack: everything cyclops-truck runs between perception and the firmware link, in
 // one object that the on-truck program and the simulator drive alike. Estimates and messages
 // come in through the On* calls, Poll services the OpenCR link, ControlStep runs one control
-// cycle (paper Fig. 2): the leader's speed profile or the follower's gap control, lane
-// keeping, and the mode it runs in; state() is what goes out on V2V.
+// cycle (paper Fig. 2): the monitors, the simplex supervisor's decision, the leader's speed
+// profile with emergency braking or the follower's gap control, lane keeping or the
+// trailer-follow safety controller; state() is what goes out on V2V.
 //
-// Every input has an age limit; a stale input is a fault, never a value used silently. Until
-// the simplex supervisor lands (its own issue) the response is simple and safe: a lost lane,
-// gap, firmware or centre brings the truck to a controlled stop (SAFE_STOP); a lost
-// predecessor makes a follower drop the V2V feed-forward and hold a wider gap on its lidar
-// alone (DEGRADED); the centre's e-stop latches EMERGENCY_STOP through the firmware.
+// Every input has an age limit; a stale input is a fault, never a value used silently. What
+// each fault does is the supervisor's (control/supervisor/supervisor.hpp).
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "cyclops/comms/opencr_link.hpp"
-#include "cyclops/control/gap_controller.hpp"
-#include "cyclops/control/lane_keeping.hpp"
-#include "cyclops/control/speed_profile.hpp"
+#include "cyclops/control/lateral/lane_keeping.hpp"
+#include "cyclops/control/lateral/trailer_follow.hpp"
+#include "cyclops/control/longitudinal/emergency_braking.hpp"
+#include "cyclops/control/longitudinal/gap_controller.hpp"
+#include "cyclops/control/longitudinal/speed_profile.hpp"
+#include "cyclops/control/supervisor/supervisor.hpp"
 #include "cyclops/truck/messages.hpp"
 
 namespace cyclops::truck {
 
 struct TruckStackConfig {
-  std::uint32_t truck_id = 0;  // 0 leads
+  std::uint32_t truck_id = 0;        // 0 leads
+  std::uint32_t predecessor_id = 0;  // followers: whose V2V feeds the gap control
   control::LaneKeepingParams lane_keeping;
+  control::TrailerFollowParams trailer_follow;
   control::GapControllerParams gap;
   control::SpeedProfileParams profile;
+  control::EmergencyBrakingParams braking;
+  control::SupervisorParams supervisor;
   comms::OpencrLinkConfig link;
 
   Duration lane_timeout = std::chrono::milliseconds(250);
+  Duration camera_timeout = std::chrono::milliseconds(250);
+  Duration lidar_timeout = std::chrono::milliseconds(350);
   Duration trailer_timeout = std::chrono::milliseconds(350);
   Duration predecessor_timeout = std::chrono::milliseconds(500);
   Duration center_timeout = std::chrono::milliseconds(1500);
-  double safe_stop_decel_mps2 = 0.5;
-  // Without the predecessor's V2V: the gap reference is multiplied by this.
-  double sensor_only_gap_factor = 1.5;
+  double min_lane_confidence = 0.2;
+  // The gap reference moves at most this fast (a V2V loss widening it, a new target), so
+  // that a change of spacing is a gentle manoeuvre rather than a step for the PD.
+  double gap_reference_rate_mps = 0.15;
+  double wheelbase_m = 0.31;
 
   // The defaults for truck `id`: the original trucks' lane-keeping gains, the paper's gap gains.
   static TruckStackConfig ForTruck(std::uint32_t id);
@@ -48,8 +58,10 @@ class TruckStack {
   TruckStack(TruckStackConfig config, ByteStream& link, const Clock& clock);
 
   void OnLane(const LaneEstimate& lane) { lane_ = lane; }
-  void OnTrailer(const TrailerEstimate& trailer);
-  void OnPredecessor(const PlatoonState& state);
+  void OnCamera(const CameraReport& camera) { camera_ = camera; }
+  void OnLidar(const LidarReport& report);
+  // Every other member's V2V state; the predecessor's feeds the gap control.
+  void OnPlatoonState(const PlatoonState& state);
   void OnCenter(const CenterCommand& command);
 
   // Reads and writes the firmware link; call often (every millisecond in the simulator).
@@ -59,6 +71,9 @@ class TruckStack {
 
   const PlatoonState& state() const { return state_; }
   Mode mode() const { return state_.mode; }
+  const control::SupervisorDecision& decision() const { return decision_; }
+  // Every mode change since start, with its cause.
+  const std::vector<control::ModeTransition>& transitions() const { return transitions_; }
   double steer_rad() const { return steer_rad_; }
   double gap_reference_m() const { return gap_reference_m_; }
   const comms::OpencrLink& link() const { return link_; }
@@ -67,32 +82,45 @@ class TruckStack {
   double measured_speed_mps() const;
 
  private:
+  struct Member {
+    std::uint32_t id = 0;
+    std::uint32_t sequence = 0;
+    bool stop_platoon = false;
+  };
+
   bool Fresh(const std::optional<TimePoint>& stamp, Duration timeout, TimePoint now) const;
-  std::uint32_t Faults(TimePoint now) const;
-  double LeaderReference(double dt_s, bool stopping);
-  double FollowerReference(bool sensor_only);
+  control::SupervisorInputs Monitor(TimePoint now, double speed_mps);
+  double Longitudinal(double dt_s, double speed_mps, double target_gap_m);
+  void Lateral(double dt_s, double speed_mps);
+  void Actuate(double reference_mps);
 
   TruckStackConfig config_;
   const Clock& clock_;
   comms::OpencrLink link_;
   control::LaneKeeping lane_keeping_;
+  control::TrailerFollow trailer_follow_;
   control::GapController gap_;
   control::SpeedProfile profile_;
+  control::EmergencyBraking braking_;
+  control::Supervisor supervisor_;
 
   std::optional<LaneEstimate> lane_;
-  std::optional<TrailerEstimate> trailer_;
+  std::optional<CameraReport> camera_;
+  std::optional<TimePoint> lidar_stamp_;
+  std::optional<TrailerEstimate> ahead_;
   std::optional<PlatoonState> predecessor_;
-  std::optional<CenterCommand> center_;
   std::optional<TimePoint> predecessor_received_;
+  std::vector<Member> members_;
+  std::optional<CenterCommand> center_;
   std::optional<TimePoint> center_received_;
-  bool trailer_pending_ = false;
+  bool ahead_pending_ = false;
   bool estop_latched_ = false;
   bool link_estopped_ = false;
-  // A truck boots stopped and leaves SAFE_STOP once every input it needs is there, its
-  // predecessor's V2V included; a wider sensor-only gap is for a truck already under way.
-  bool safe_stop_latched_ = true;
-  double lateral_error_m_ = 0.0;
 
+  control::SupervisorDecision decision_;
+  std::vector<control::ModeTransition> transitions_;
+  control::BrakingDecision braking_decision_;
+  double lateral_error_m_ = 0.0;
   double reference_mps_ = 0.0;
   double steer_rad_ = 0.0;
   double gap_reference_m_ = 0.0;

@@ -36,7 +36,7 @@ struct ModeChange {
   double t_s = 0.0;
   truck::Mode from = truck::Mode::kNormal;
   truck::Mode to = truck::Mode::kNormal;
-  std::uint32_t faults = 0;
+  std::uint32_t cause = 0;  // the faults behind the new mode
 };
 
 // With perception on the sensors: how a truck's estimates compare with the truth.
@@ -62,7 +62,7 @@ struct TruckMetrics {
   double min_gap_m = 0.0;
   double speed_max_mps = 0.0;
   double decel_max_mps2 = 0.0;            // the hardest braking, from the true speed
-  std::vector<double> lane_departures_s;  // times the rear axle left its lane
+  std::vector<double> lane_departures_s;  // times a tractor wheel crossed the lane edge
   std::vector<double> collisions_s;       // times its body started touching another's
   std::vector<ModeChange> mode_changes;
   std::optional<PerceptionMetrics> perception;  // with perception on the sensors

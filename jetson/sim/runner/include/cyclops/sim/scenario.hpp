@@ -2,8 +2,8 @@
 
 // A simulation scenario, as read from YAML: the track and lane, the trucks and where they
 // start, the control centre's schedule of target speed and gap, the platoon network's
-// quality, faults injected at given times, the duration and the outputs. Every key is
-// checked; an error names the file, the key and the reason.
+// quality, faults injected at given times, static obstacles on the road, the duration and the
+// outputs. Every key is checked; an error names the file, the key and the reason.
 
 #include <cstdint>
 #include <optional>
@@ -46,6 +46,18 @@ struct FaultSpec {
   double t_s = 0.0;
   double duration_s = 0.0;  // 0: until the end
   double value = 0.0;
+};
+
+// A static box on the scenario's road, there from `t_s` for `duration_s` (0: to the end): what
+// the leader's emergency braking is tested against.
+struct ObstacleSpec {
+  double s_m = 0.0;        // arc length of its centre along the road's reference line
+  double lateral_m = 0.0;  // of its centre from the scenario lane's centre line, left positive
+  double length_m = 0.3;   // along the road
+  double width_m = 0.2;
+  double height_m = 0.2;
+  double t_s = 0.0;
+  double duration_s = 0.0;
 };
 
 struct NetworkSpec {
@@ -100,6 +112,7 @@ struct Scenario {
   std::vector<ScheduleStep> schedule;
   NetworkSpec network;
   std::vector<FaultSpec> faults;
+  std::vector<ObstacleSpec> obstacles;
   CameraSpec camera;
   PerceptionSpec perception;
   double control_rate_hz = 30.0;  // one control cycle per camera frame

@@ -1,4 +1,4 @@
-#include "cyclops/control/lane_keeping.hpp"
+#include "cyclops/control/lateral/lane_keeping.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "cyclops/control/speed_profile.hpp"
+#include "cyclops/control/longitudinal/speed_profile.hpp"
 
 #include <gtest/gtest.h>
 

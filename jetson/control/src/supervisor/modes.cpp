@@ -1,9 +1,9 @@
-#include "cyclops/truck/messages.hpp"
+#include "cyclops/control/supervisor/modes.hpp"
 
 #include <array>
 #include <utility>
 
-namespace cyclops::truck {
+namespace cyclops::control {
 
 const char* ToString(Mode mode) {
   switch (mode) {
@@ -20,7 +20,7 @@ const char* ToString(Mode mode) {
 }
 
 std::string FaultNames(std::uint32_t faults) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 7> kNames = {{
+  static constexpr std::array<std::pair<std::uint32_t, const char*>, 11> kNames = {{
       {kFaultLaneLost, "lane_lost"},
       {kFaultTrailerLost, "trailer_lost"},
       {kFaultPredecessorLost, "predecessor_lost"},
@@ -28,6 +28,10 @@ std::string FaultNames(std::uint32_t faults) {
       {kFaultCenterLost, "center_lost"},
       {kFaultPlatoonStop, "platoon_stop"},
       {kFaultEmergencyStop, "emergency_stop"},
+      {kFaultCameraUnhealthy, "camera_unhealthy"},
+      {kFaultObstacle, "obstacle"},
+      {kFaultLidarLost, "lidar_lost"},
+      {kFaultSpeedMismatch, "speed_mismatch"},
   }};
   std::string out;
   for (const auto& [bit, name] : kNames) {
@@ -39,4 +43,4 @@ std::string FaultNames(std::uint32_t faults) {
   return out;
 }
 
-}  // namespace cyclops::truck
+}  // namespace cyclops::control

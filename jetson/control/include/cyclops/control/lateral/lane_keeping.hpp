@@ -12,7 +12,7 @@
 
 #include <cstdint>
 
-#include "cyclops/control/gain_schedule.hpp"
+#include "cyclops/control/lateral/gain_schedule.hpp"
 
 namespace cyclops::control {
 

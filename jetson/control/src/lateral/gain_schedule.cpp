@@ -1,4 +1,4 @@
-#include "cyclops/control/gain_schedule.hpp"
+#include "cyclops/control/lateral/gain_schedule.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "cyclops/control/gap_controller.hpp"
+#include "cyclops/control/longitudinal/gap_controller.hpp"
 
 #include <gtest/gtest.h>
 

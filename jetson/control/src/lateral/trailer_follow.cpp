@@ -1,0 +1,40 @@
+#include "cyclops/control/lateral/trailer_follow.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cyclops::control {
+
+double TrailerFollow::OffTracking(double curvature_per_m, const TrailerFollowParams& params) {
+  const double h = params.hitch_offset_m;
+  const double l = params.trailer_length_m;
+  const double r = params.trailer_rear_m;
+  // The face is on sqrt(R² + c); R - sqrt(R² + c) = -c / (R + sqrt(R² + c)), times |κ| above
+  // and below, stays finite down to a straight and keeps the sign of κ for free. A turn too
+  // tight for a steady trailer (R² + c < 0) is clamped to the face at the centre.
+  const double c = h * h - l * l + r * r;
+  const double k = curvature_per_m;
+  return -c * k / (1.0 + std::sqrt(std::max(1.0 + c * k * k, 0.0)));
+}
+
+TrailerFollowOutput TrailerFollow::Update(const TrailerFollowInput& input, double dt_s) {
+  TrailerFollowOutput out;
+  out.offtracking_m = OffTracking(input.path_curvature_per_m, params_);
+  out.aim_lateral_m = input.lateral_m - out.offtracking_m;
+
+  const double x = params_.lidar_forward_m + input.gap_m;
+  const double y = out.aim_lateral_m;
+  const double range_sq = x * x + y * y;
+  // An aim point on the axle gives no arc; hold the angle rather than divide by zero.
+  double wanted = steer_rad_;
+  if (range_sq > 1e-6) {
+    wanted = std::atan(params_.wheelbase_m * 2.0 * y / range_sq);
+  }
+  const double limited = std::clamp(wanted, -params_.max_steer_rad, params_.max_steer_rad);
+  const double step = params_.max_steer_rate_rad_per_s * std::max(dt_s, 0.0);
+  steer_rad_ = std::clamp(limited, steer_rad_ - step, steer_rad_ + step);
+  out.steer_rad = steer_rad_;
+  return out;
+}
+
+}  // namespace cyclops::control

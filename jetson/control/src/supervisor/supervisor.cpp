@@ -1,0 +1,159 @@
+#include "cyclops/control/supervisor/supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cyclops::control {
+namespace {
+
+constexpr std::uint32_t kCameraFaults = kFaultCameraUnhealthy | kFaultLaneLost;
+// Causes that come from elsewhere: every truck hears them itself, so none relays them.
+constexpr std::uint32_t kForeignCauses = kFaultPlatoonStop | kFaultEmergencyStop;
+
+}  // namespace
+
+std::uint32_t Supervisor::Faults(const SupervisorInputs& in, bool moving, double dt_s) {
+  std::uint32_t f = kFaultNone;
+  if (!in.link_connected) {
+    f |= kFaultFirmwareLink;
+  }
+  if (!in.camera_healthy) {
+    f |= kFaultCameraUnhealthy;
+  }
+  if (!in.lane_fresh) {
+    f |= kFaultLaneLost;
+  }
+  if (!in.lidar_fresh) {
+    f |= kFaultLidarLost;
+  }
+  if (in.center_emergency_stop || in.predecessor_emergency) {
+    f |= kFaultEmergencyStop;
+  }
+  if (in.platoon_stop_requested) {
+    f |= kFaultPlatoonStop;
+  }
+  if (in.leader) {
+    if (!in.center_fresh) {
+      f |= kFaultCenterLost;
+    }
+    if (in.obstacle_brake) {
+      f |= kFaultObstacle;
+    }
+  } else {
+    if (!in.trailer_fresh) {
+      f |= kFaultTrailerLost;
+    }
+    if (!in.predecessor_fresh) {
+      f |= kFaultPredecessorLost;
+    }
+  }
+
+  // Speed consistency, judged only while the truck drives under its own command: a stop's
+  // deceleration is the firmware's and the plant's, not a fault.
+  const bool driving = !stopping_ && emergency_latch_ == kFaultNone && in.link_connected &&
+                       (moving || in.commanded_mps > params_.standstill_mps);
+  const double tolerance =
+      std::max(params_.speed_mismatch_mps, params_.speed_mismatch_fraction * in.commanded_mps);
+  if (driving && std::fabs(in.speed_mps - in.commanded_mps) > tolerance) {
+    mismatch_s_ += dt_s;
+  } else {
+    mismatch_s_ = 0.0;
+  }
+  if (mismatch_s_ >= params_.speed_mismatch_s) {
+    f |= kFaultSpeedMismatch;
+  }
+  return f;
+}
+
+SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, double dt_s) {
+  const bool moving = in.speed_mps > params_.standstill_mps;
+  const std::uint32_t faults = Faults(in, moving, dt_s);
+  const std::uint32_t camera_lost = faults & kCameraFaults;
+
+  // Emergency: latched until standstill with its cause gone.
+  std::uint32_t emergency = faults & (kFaultEmergencyStop | kFaultObstacle);
+  if (!in.leader && moving && (faults & kFaultTrailerLost) != 0) {
+    emergency |= kFaultTrailerLost | (faults & kFaultLidarLost);
+  }
+  emergency_latch_ |= emergency;
+  if (emergency == kFaultNone && !moving) {
+    emergency_latch_ = kFaultNone;
+  }
+
+  // Camera lost on a follower that still sees its predecessor's trailer: the safety
+  // controller takes over. At standstill (booting, or stopped) there is nothing to take over.
+  if (!in.leader && camera_lost != 0 && in.trailer_fresh && (moving || camera_latch_)) {
+    camera_latch_ = true;
+    camera_cause_ |= camera_lost;
+  } else if (camera_latch_ && camera_lost == 0 && !moving) {
+    camera_latch_ = false;
+    camera_cause_ = kFaultNone;
+  }
+
+  // Controlled stop.
+  std::uint32_t stop_causes =
+      faults & (kFaultFirmwareLink | kFaultCenterLost | kFaultPlatoonStop | kFaultSpeedMismatch);
+  if (in.leader) {
+    stop_causes |= faults & (kFaultLidarLost | kCameraFaults);
+  } else {
+    stop_causes |= faults & kFaultTrailerLost;
+    if (!camera_latch_) {
+      stop_causes |= camera_lost;
+    }
+  }
+  if (stop_causes != kFaultNone) {
+    stopping_ = true;
+    stop_cause_ |= stop_causes;
+  } else if (stopping_ && !moving && emergency_latch_ == kFaultNone &&
+             (in.leader || in.predecessor_fresh)) {
+    stopping_ = false;  // at standstill, every input there
+    stop_cause_ = kFaultNone;
+  }
+
+  SupervisorDecision d;
+  d.faults = faults;
+  d.feed_forward = !in.leader && in.predecessor_fresh;
+  d.gap_factor = !in.leader && !in.predecessor_fresh ? params_.sensor_only_gap_factor : 1.0;
+  if (emergency_latch_ != kFaultNone) {
+    d.mode = Mode::kEmergencyStop;
+    d.cause = emergency_latch_;
+    d.stop = StopKind::kEmergency;
+  } else if (camera_latch_) {
+    d.mode = Mode::kDegraded;
+    // At standstill with the camera back, the latch holds until the next cycle's release.
+    d.cause = camera_lost | stop_cause_ | camera_cause_;
+    d.stop = StopKind::kControlled;
+    d.stop_decel_mps2 = params_.controlled_decel_mps2;
+  } else if (stopping_) {
+    d.mode = Mode::kSafeStop;
+    d.cause = stop_cause_;
+    d.stop = StopKind::kControlled;
+    d.stop_decel_mps2 = params_.controlled_decel_mps2;
+  } else if ((faults & kFaultPredecessorLost) != 0) {
+    d.mode = Mode::kDegraded;
+    d.cause = kFaultPredecessorLost;
+    d.stop = StopKind::kNone;
+  } else {
+    d.mode = Mode::kNormal;
+    d.stop = StopKind::kNone;
+  }
+
+  if (camera_lost == 0) {
+    d.lateral = LateralSource::kLaneKeeping;
+  } else if (!in.leader && in.trailer_fresh) {
+    d.lateral = LateralSource::kTrailerFollow;
+  } else {
+    d.lateral = LateralSource::kHoldStraight;
+  }
+
+  // Only its own causes: the V2V-degraded follower drives on and asks nothing.
+  d.request_platoon_stop = d.stop != StopKind::kNone && (d.cause & ~kForeignCauses) != kFaultNone;
+
+  if (d.mode != mode_) {
+    d.transition = ModeTransition{t_s, mode_, d.mode, d.cause};
+    mode_ = d.mode;
+  }
+  return d;
+}
+
+}  // namespace cyclops::control

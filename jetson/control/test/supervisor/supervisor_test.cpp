@@ -1,0 +1,228 @@
+#include "cyclops/control/supervisor/supervisor.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cyclops::control {
+namespace {
+
+constexpr double kDt = 1.0 / 30.0;
+
+// A follower with every input there, driving at 0.8 m/s.
+SupervisorInputs HealthyFollower(double speed_mps = 0.8) {
+  SupervisorInputs in;
+  in.leader = false;
+  in.camera_healthy = true;
+  in.lane_fresh = true;
+  in.lidar_fresh = true;
+  in.trailer_fresh = true;
+  in.predecessor_fresh = true;
+  in.link_connected = true;
+  in.speed_mps = speed_mps;
+  in.commanded_mps = speed_mps;
+  return in;
+}
+
+SupervisorInputs HealthyLeader(double speed_mps = 0.8) {
+  SupervisorInputs in = HealthyFollower(speed_mps);
+  in.leader = true;
+  in.trailer_fresh = false;
+  in.predecessor_fresh = false;
+  in.center_fresh = true;
+  return in;
+}
+
+// Boots (at standstill, everything there) and returns the supervisor in NORMAL.
+Supervisor Booted(const SupervisorInputs& healthy) {
+  Supervisor s;
+  SupervisorInputs standing = healthy;
+  standing.speed_mps = standing.commanded_mps = 0.0;
+  const SupervisorDecision d = s.Step(standing, 0.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal) << FaultNames(d.faults);
+  return s;
+}
+
+TEST(Supervisor, BootsStoppedUntilEveryInputIsThere) {
+  Supervisor s;
+  SupervisorInputs in = HealthyFollower(0.0);
+  in.predecessor_fresh = false;
+  SupervisorDecision d = s.Step(in, 0.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kSafeStop);
+  EXPECT_EQ(d.stop, StopKind::kControlled);
+  in.predecessor_fresh = true;
+  d = s.Step(in, 0.1, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+  ASSERT_TRUE(d.transition.has_value());
+  EXPECT_EQ(d.transition->from, Mode::kSafeStop);
+  EXPECT_EQ(d.transition->to, Mode::kNormal);
+  EXPECT_TRUE(d.feed_forward);
+  EXPECT_EQ(d.lateral, LateralSource::kLaneKeeping);
+  EXPECT_FALSE(d.request_platoon_stop);
+}
+
+TEST(Supervisor, CameraLostOnAFollowerFollowsTheTrailerToAStopAndAsksThePlatoonToStop) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.camera_healthy = false;
+  SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kDegraded);
+  EXPECT_EQ(d.lateral, LateralSource::kTrailerFollow);
+  EXPECT_EQ(d.stop, StopKind::kControlled);
+  EXPECT_GT(d.stop_decel_mps2, 0.0);
+  EXPECT_TRUE(d.request_platoon_stop);
+  EXPECT_NE(d.cause & kFaultCameraUnhealthy, 0u);
+  ASSERT_TRUE(d.transition.has_value());
+  EXPECT_EQ(d.transition->to, Mode::kDegraded);
+
+  // At standstill the camera is still bad: it stays stopped and keeps asking.
+  in.speed_mps = in.commanded_mps = 0.0;
+  d = s.Step(in, 5.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kDegraded);
+  EXPECT_TRUE(d.request_platoon_stop);
+  // The camera recovers at standstill: back to normal.
+  in.camera_healthy = true;
+  d = s.Step(in, 6.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+  EXPECT_FALSE(d.request_platoon_stop);
+}
+
+TEST(Supervisor, ACameraThatRecoversWhileMovingDoesNotEndTheStop) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.lane_fresh = false;
+  EXPECT_EQ(s.Step(in, 1.0, kDt).mode, Mode::kDegraded);
+  in.lane_fresh = true;
+  const SupervisorDecision d = s.Step(in, 1.1, kDt);
+  EXPECT_EQ(d.mode, Mode::kDegraded);
+  EXPECT_EQ(d.lateral, LateralSource::kLaneKeeping);  // the better controller steers again
+  EXPECT_EQ(d.stop, StopKind::kControlled);
+}
+
+TEST(Supervisor, CameraAndLidarLostTogetherIsAnEmergency) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.camera_healthy = false;
+  in.trailer_fresh = false;
+  in.lidar_fresh = false;
+  const SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kEmergencyStop);
+  EXPECT_EQ(d.stop, StopKind::kEmergency);
+  EXPECT_EQ(d.lateral, LateralSource::kHoldStraight);
+  EXPECT_NE(d.cause & kFaultTrailerLost, 0u);
+  EXPECT_TRUE(d.request_platoon_stop);
+}
+
+TEST(Supervisor, AFollowerMovingWithoutAGapStopsHardThenWaitsForTheTrailer) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.lidar_fresh = false;
+  in.trailer_fresh = false;
+  SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kEmergencyStop);
+  EXPECT_EQ(d.lateral, LateralSource::kLaneKeeping);
+  in.speed_mps = in.commanded_mps = 0.0;
+  d = s.Step(in, 3.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kSafeStop);  // stopped, the e-stop is released, the stop is not
+  in.lidar_fresh = in.trailer_fresh = true;
+  d = s.Step(in, 4.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+}
+
+TEST(Supervisor, V2vLossRunsSensorOnlyOnAWiderGapWithoutStopping) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.predecessor_fresh = false;
+  SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kDegraded);
+  EXPECT_EQ(d.stop, StopKind::kNone);
+  EXPECT_FALSE(d.feed_forward);
+  EXPECT_GT(d.gap_factor, 1.0);
+  EXPECT_EQ(d.lateral, LateralSource::kLaneKeeping);
+  EXPECT_FALSE(d.request_platoon_stop);
+  in.predecessor_fresh = true;
+  d = s.Step(in, 6.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+  EXPECT_TRUE(d.feed_forward);
+  EXPECT_DOUBLE_EQ(d.gap_factor, 1.0);
+}
+
+TEST(Supervisor, AnotherTrucksRequestStopsThisOneWithoutRelayingIt) {
+  Supervisor s = Booted(HealthyLeader());
+  SupervisorInputs in = HealthyLeader();
+  in.platoon_stop_requested = true;
+  SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kSafeStop);
+  EXPECT_EQ(d.cause, kFaultPlatoonStop);
+  EXPECT_FALSE(d.request_platoon_stop);
+  // The request ends while it is still moving: the stop is finished first.
+  in.platoon_stop_requested = false;
+  EXPECT_EQ(s.Step(in, 2.0, kDt).mode, Mode::kSafeStop);
+  in.speed_mps = in.commanded_mps = 0.0;
+  EXPECT_EQ(s.Step(in, 4.0, kDt).mode, Mode::kNormal);
+}
+
+TEST(Supervisor, TheLeaderStopsForItsOwnFaultsAndAsksThePlatoonToo) {
+  for (const auto& [name, breaker] :
+       std::initializer_list<std::pair<const char*, void (*)(SupervisorInputs&)>>{
+           {"link", [](SupervisorInputs& in) { in.link_connected = false; }},
+           {"centre", [](SupervisorInputs& in) { in.center_fresh = false; }},
+           {"lidar", [](SupervisorInputs& in) { in.lidar_fresh = false; }},
+           {"camera", [](SupervisorInputs& in) { in.camera_healthy = false; }},
+       }) {
+    Supervisor s = Booted(HealthyLeader());
+    SupervisorInputs in = HealthyLeader();
+    breaker(in);
+    const SupervisorDecision d = s.Step(in, 1.0, kDt);
+    EXPECT_EQ(d.mode, Mode::kSafeStop) << name;
+    EXPECT_TRUE(d.request_platoon_stop) << name;
+  }
+}
+
+TEST(Supervisor, ObstacleBrakingIsAnEmergencyForThePlatoon) {
+  Supervisor s = Booted(HealthyLeader());
+  SupervisorInputs in = HealthyLeader();
+  in.obstacle_brake = true;
+  SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kEmergencyStop);
+  EXPECT_EQ(d.cause, kFaultObstacle);
+  EXPECT_TRUE(d.request_platoon_stop);
+  in.obstacle_brake = false;
+  in.speed_mps = in.commanded_mps = 0.0;
+  d = s.Step(in, 3.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+}
+
+TEST(Supervisor, TheCentresEstopIsNotRelayed) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.center_emergency_stop = true;
+  const SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kEmergencyStop);
+  EXPECT_FALSE(d.request_platoon_stop);
+}
+
+TEST(Supervisor, ASpeedThatDoesNotFollowTheCommandStopsTheTruck) {
+  Supervisor s = Booted(HealthyLeader());
+  SupervisorInputs in = HealthyLeader();
+  in.commanded_mps = 0.8;
+  in.speed_mps = 0.2;  // a blocked drive
+  SupervisorDecision d;
+  double t = 0.0;
+  for (; t < 1.9; t += kDt) {
+    d = s.Step(in, t, kDt);
+  }
+  EXPECT_EQ(d.mode, Mode::kNormal);  // lag and transients are not faults
+  for (; t < 2.2; t += kDt) {
+    d = s.Step(in, t, kDt);
+  }
+  EXPECT_EQ(d.mode, Mode::kSafeStop);
+  EXPECT_NE(d.cause & kFaultSpeedMismatch, 0u);
+}
+
+TEST(Supervisor, FaultNamesListEveryBit) {
+  EXPECT_EQ(FaultNames(kFaultLaneLost | kFaultObstacle), "lane_lost|obstacle");
+  EXPECT_EQ(FaultNames(kFaultNone), "");
+  EXPECT_STREQ(ToString(Mode::kDegraded), "DEGRADED");
+}
+
+}  // namespace
+}  // namespace cyclops::control
