@@ -69,6 +69,10 @@ TEST(PerceptionScenarios, PaperScenario1) {
     EXPECT_LT(run.trucks[i].gap_error_rms_m, 0.03) << run.trucks[i].name;
     EXPECT_GT(run.trucks[i].min_gap_m, 1.0) << run.trucks[i].name;
   }
+  // The paper's string stability: FV2's peak gap error no larger than FV1's, within 5%.
+  ASSERT_EQ(run.string_stability_ratios.size(), 1u);
+  std::printf("string stability FV2/FV1 %.3f\n", run.string_stability_ratios[0]);
+  EXPECT_LE(run.string_stability_ratios[0], 1.05);
 }
 
 TEST(PerceptionScenarios, PaperScenario2) {
@@ -87,9 +91,10 @@ TEST(PerceptionScenarios, DynamicRoiAtAShortGap) {
   ExpectHealthyPerception(run);
 }
 
-// Camera health catches the frozen camera and FV1 stops in its lane. Unchecked, the frozen
-// frame steers FV1 straight on into the curve; here the stack's lidar stops it when the
-// trailer leaves its lane gate, well off centre (the paper's trucks had neither check).
+// Camera health catches the frozen camera; the supervisor hands FV1's steering to the trailer
+// follower and asks for a stop, and the leader stops the whole platoon, every truck in its
+// lane. Unchecked, the frozen frame steers FV1 straight on into the curve and out of its lane
+// (the stack's lidar then loses the trailer and stops it; the paper's trucks had neither).
 TEST(PerceptionScenarios, CameraFreezeOnFv1) {
   const RunRecord mitigated = RunShipped("camera_freeze_fv1.yaml");
   Print(mitigated);
@@ -99,15 +104,28 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
   std::printf("frozen camera detected after %.3f s\n", latency_s);
   EXPECT_GT(latency_s, 0.25);
   EXPECT_LT(latency_s, 0.45);
-  for (const TruckMetrics& m : mitigated.trucks) {
+  for (std::size_t i = 0; i < mitigated.trucks.size(); ++i) {
+    const TruckMetrics& m = mitigated.trucks[i];
     EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
     EXPECT_TRUE(m.collisions_s.empty()) << m.name;
+    EXPECT_LT(mitigated.samples[i].back().speed_mps, 0.01) << m.name;
+    EXPECT_NE(mitigated.samples[i].back().mode, truck::Mode::kNormal) << m.name;
+    EXPECT_LT(m.decel_max_mps2, 0.8) << m.name;  // the controlled stop's 0.5, and lag
+    if (i > 0) {
+      EXPECT_GT(m.min_gap_m, 0.2) << m.name;
+    }
   }
   EXPECT_LT(fv1.lateral_error_max_m, 0.04);
-  EXPECT_LT(mitigated.samples[1].back().speed_mps, 0.01);
-  EXPECT_NE(mitigated.samples[1].back().mode, truck::Mode::kNormal);
+  // FV1 on the trailer follower; the leader stops the platoon within a V2V delivery.
+  ASSERT_EQ(fv1.mode_changes.size(), 2u);
+  EXPECT_EQ(fv1.mode_changes[1].to, truck::Mode::kDegraded);
+  EXPECT_NE(fv1.mode_changes[1].cause & truck::kFaultCameraUnhealthy, 0u);
+  const TruckMetrics& lv = mitigated.trucks[0];
+  ASSERT_EQ(lv.mode_changes.size(), 2u);
+  EXPECT_EQ(lv.mode_changes[1].to, truck::Mode::kSafeStop);
+  EXPECT_EQ(lv.mode_changes[1].cause, truck::kFaultPlatoonStop);
+  EXPECT_LT(lv.mode_changes[1].t_s - fv1.mode_changes[1].t_s, 0.1);
   // Stopped, it stays stopped: the frozen camera is not forgotten at standstill.
-  ASSERT_FALSE(fv1.mode_changes.empty());
   EXPECT_LT(fv1.mode_changes.back().t_s, 33.0);
 
   const RunRecord unmitigated = RunShipped("camera_freeze_fv1_unmitigated.yaml");
@@ -117,6 +135,7 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
               blind.lateral_error_max_m * 100, blind.perception->lane_error_rms_m * 100);
   EXPECT_GT(blind.lateral_error_max_m, 0.08);
   EXPECT_GT(blind.perception->lane_error_rms_m, 0.05);
+  EXPECT_FALSE(blind.lane_departures_s.empty());  // a wheel over the lane's edge
 }
 
 }  // namespace

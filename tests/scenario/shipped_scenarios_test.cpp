@@ -76,5 +76,98 @@ TEST(ShippedScenarios, V2vLossWidensTheGapThenRecovers) {
   EXPECT_EQ(run.samples[1].back().mode, truck::Mode::kNormal);
 }
 
+// A graceful platoon stop: every truck at standstill in its lane, no collision, gaps well
+// clear; the trucks ahead of the faulty one decelerate at the controlled rate, give or take
+// the speed loop's lag, and those behind it no harder than it does (a truck its firmware or
+// an e-stop stops coasts at neutral, up to 1.5 m/s^2, and whoever follows must keep up).
+void ExpectPlatoonStopped(const RunRecord& run, std::size_t faulty) {
+  ExpectSafe(run);
+  for (std::size_t i = 0; i < run.trucks.size(); ++i) {
+    const TruckMetrics& m = run.trucks[i];
+    EXPECT_LT(run.samples[i].back().speed_mps, 0.02) << m.name;
+    EXPECT_NE(run.samples[i].back().mode, truck::Mode::kNormal) << m.name;
+    if (i > 0) {
+      EXPECT_GT(m.min_gap_m, 0.2) << m.name;
+    }
+    if (i < faulty) {
+      EXPECT_LT(m.decel_max_mps2, 0.8) << m.name;
+    } else if (i > faulty) {
+      EXPECT_LT(m.decel_max_mps2, run.trucks[faulty].decel_max_mps2 + 0.05) << m.name;
+    }
+  }
+}
+
+// The first mode change after the platoon is up.
+const ModeChange& FirstFault(const TruckMetrics& m) {
+  EXPECT_GE(m.mode_changes.size(), 2u) << m.name;
+  return m.mode_changes.size() >= 2 ? m.mode_changes[1] : m.mode_changes.front();
+}
+
+TEST(ShippedScenarios, ALidarDropoutOnFv2IsAnEmergencyStopAndThePlatoonStops) {
+  const RunRecord run = RunShipped("lidar_dropout_fv2.yaml");
+  ExpectPlatoonStopped(run, 2);
+  const ModeChange& fv2 = FirstFault(run.trucks[2]);
+  EXPECT_EQ(fv2.to, truck::Mode::kEmergencyStop);
+  EXPECT_NE(fv2.cause & truck::kFaultLidarLost, 0u);
+  EXPECT_NEAR(fv2.t_s, 20.35, 0.1);  // the 350 ms lidar timeout
+  for (std::size_t i = 0; i < 2; ++i) {
+    const ModeChange& c = FirstFault(run.trucks[i]);
+    EXPECT_EQ(c.to, truck::Mode::kSafeStop) << i;
+    EXPECT_EQ(c.cause, truck::kFaultPlatoonStop) << i;
+    EXPECT_LT(c.t_s - fv2.t_s, 0.1) << i;
+  }
+}
+
+class LinkLoss : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LinkLoss, TheFirmwareStopsTheTruckAndThePlatoonStops) {
+  const std::string who = GetParam();
+  const RunRecord run = RunShipped("link_loss_" + who + ".yaml");
+  const std::size_t faulty = who == "lv" ? 0 : who == "fv1" ? 1 : 2;
+  ExpectPlatoonStopped(run, faulty);
+  const ModeChange& cut = FirstFault(run.trucks[faulty]);
+  EXPECT_EQ(cut.to, truck::Mode::kSafeStop);
+  EXPECT_NE(cut.cause & truck::kFaultFirmwareLink, 0u);
+  for (std::size_t i = 0; i < run.trucks.size(); ++i) {
+    if (i != faulty) {
+      EXPECT_EQ(FirstFault(run.trucks[i]).cause, truck::kFaultPlatoonStop) << i;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryTruck, LinkLoss, ::testing::Values("lv", "fv1", "fv2"));
+
+// Seen from 4 m out of the curve, the obstacle only limits the leader's speed: a comfortable
+// stop short of it, in NORMAL, and the followers stop on their gaps.
+TEST(ShippedScenarios, TheLeaderStopsShortOfAnObstacleItSeesInTime) {
+  const RunRecord run = RunShipped("obstacle_lv.yaml");
+  ExpectSafe(run);
+  for (std::size_t i = 0; i < run.trucks.size(); ++i) {
+    EXPECT_LT(run.samples[i].back().speed_mps, 0.02) << i;
+    EXPECT_EQ(run.trucks[i].mode_changes.size(), 1u) << i;  // boot only
+    EXPECT_LT(run.trucks[i].decel_max_mps2, 0.6) << i;
+    if (i > 0) {
+      EXPECT_GT(run.trucks[i].min_gap_m, 0.8) << i;
+    }
+  }
+}
+
+// Appearing 1.6 m ahead at 1.2 m/s, inside the comfortable stopping distance: the emergency
+// brake, and the followers stop hard behind it without touching.
+TEST(ShippedScenarios, AnObstacleAppearingCloseIsAnEmergencyStopShortOfIt) {
+  const RunRecord run = RunShipped("obstacle_sudden_lv.yaml");
+  ExpectSafe(run);
+  const ModeChange& lv = FirstFault(run.trucks[0]);
+  EXPECT_EQ(lv.to, truck::Mode::kEmergencyStop);
+  EXPECT_EQ(lv.cause, truck::kFaultObstacle);
+  EXPECT_NEAR(lv.t_s, 19.6, 0.15);  // the next scan and cycle
+  for (std::size_t i = 0; i < run.trucks.size(); ++i) {
+    EXPECT_LT(run.samples[i].back().speed_mps, 0.02) << i;
+    if (i > 0) {
+      EXPECT_GT(run.trucks[i].min_gap_m, 0.5) << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cyclops::sim

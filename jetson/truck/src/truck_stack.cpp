@@ -145,7 +145,10 @@ double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap
   }
   ahead_pending_ = false;
 
-  if (d.stop == control::StopKind::kEmergency) {
+  // Cut off from its firmware, the truck is being stopped by the firmware's watchdog, not by
+  // anything it could command: it says 0 so that the follower's feed-forward does not plan on
+  // a gentler stop than the one happening.
+  if (d.stop == control::StopKind::kEmergency || (d.faults & kFaultFirmwareLink) != 0) {
     profile_.Hold(0.0);
     return 0.0;
   }
