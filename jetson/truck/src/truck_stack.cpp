@@ -133,7 +133,9 @@ control::SupervisorInputs TruckStack::Monitor(TimePoint now, double speed_mps) {
 double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap_m) {
   const control::SupervisorDecision& d = decision_;
   // The gap reference, moved towards its target at a bounded rate.
-  const double gap_target = gap_.GapReference(target_gap_m, speed_mps) * d.gap_factor;
+  const double gap_target = target_gap_m > 0.0
+                                ? gap_.GapReference(target_gap_m, speed_mps) * d.gap_factor
+                                : gap_reference_m_;
   if (speed_mps < config_.supervisor.standstill_mps) {
     gap_reference_m_ = gap_target;  // standing, a new spacing is no manoeuvre
   } else {
@@ -158,7 +160,7 @@ double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap
     reference =
         d.stop == control::StopKind::kNone ? profile_.Step(target, dt_s) : profile_.reference_mps();
     reference = std::min(reference, braking_decision_.speed_limit_mps);
-  } else if (d.faults & kFaultTrailerLost) {
+  } else if ((d.faults & kFaultTrailerLost) != 0) {
     reference = 0.0;
   } else {
     reference = gap_.Reference(d.feed_forward ? predecessor_->reference_mps : 0.0);
@@ -227,7 +229,9 @@ void TruckStack::ControlStep(double dt_s) {
   const double speed = measured_speed_mps();
 
   // The targets: the leader's from the centre, a follower's relayed by its predecessor.
-  double target_gap = 1.2;
+  // Until they reach it, a truck publishes no targets (a zero gap), and the truck behind does
+  // not start on a default.
+  double target_gap = 0.0;
   double target_speed = 0.0;
   if (config_.leader()) {
     if (center_) {
@@ -238,8 +242,12 @@ void TruckStack::ControlStep(double dt_s) {
     target_gap = predecessor_->target_gap_m;
     target_speed = predecessor_->target_speed_mps;
   }
+  const bool targets_known = target_gap > 0.0;
 
-  decision_ = supervisor_.Step(Monitor(now, speed), Seconds(now), dt_s);
+  control::SupervisorInputs inputs = Monitor(now, speed);
+  // A predecessor that has no targets yet is not yet one to follow.
+  inputs.predecessor_fresh = inputs.predecessor_fresh && targets_known;
+  decision_ = supervisor_.Step(inputs, Seconds(now), dt_s);
   if (decision_.transition) {
     if (transitions_.size() == kTransitionLog) {
       transitions_.erase(transitions_.begin());

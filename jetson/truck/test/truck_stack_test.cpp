@@ -176,6 +176,24 @@ TEST(TruckStack, AFollowerWaitsForItsPredecessorBeforeItStarts) {
   EXPECT_LT(rig.speed(), 0.01);
 }
 
+TEST(TruckStack, AFollowerWaitsUntilItsPredecessorHasTargetsToRelay) {
+  Rig rig(1);
+  const double face_x = rig.world.truck(0).state().rear_axle.x_m + 1.2;
+  rig.Run(3.0, [&] {
+    rig.FeedLane();
+    rig.FeedGap(face_x);
+    rig.stack.OnPlatoonState(rig.Leader(0.0, 0.0));  // booting itself: no targets yet
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_DOUBLE_EQ(rig.stack.state().target_gap_m, 0.0);  // nothing to relay either
+  rig.Run(0.5, [&] {
+    rig.FeedLane();
+    rig.FeedGap(face_x);
+    rig.stack.OnPlatoonState(rig.Leader(0.0, 1.2));
+  });
+  EXPECT_EQ(rig.stack.mode(), Mode::kNormal);
+}
+
 TEST(TruckStack, AFollowerThatLosesItsPredecessorHoldsAWiderGapOnItsLidar) {
   Rig rig(1);
   double leader_x = 2.5;
