@@ -22,6 +22,8 @@ packages=(
   nanopb libnanopb-dev protobuf-compiler python3-protobuf
   # Jetson side: serial ports, command line, configuration files
   libserialport-dev libcli11-dev libyaml-cpp-dev
+  # cyclops-truck: structured logs
+  libspdlog-dev
   # cameras, lane detection and the simulator's renderer; geometry
   libopencv-dev libeigen3-dev
   # simulation reports (summary.json)

@@ -120,6 +120,13 @@ add_test(NAME cli_contracts
           "$<TARGET_FILE:cyclops-opencr-host>" "$<TARGET_FILE:cyclops-sim>")
 set_tests_properties(cli_contracts PROPERTIES LABELS "unit")
 
+# cyclops-truck as a process on the virtual OpenCR's pty, with rendered camera frames.
+add_test(NAME truck_program
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/truck_program.sh" "$<TARGET_FILE:cyclops-truck>"
+          "$<TARGET_FILE:cyclops-opencr-host>" "$<TARGET_FILE:cyclops-sim>" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(truck_program PROPERTIES LABELS "distributed" TIMEOUT 120
+  ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+
 # Firmware in the loop: the cross-built images (opencr preset) on QEMU's mps2-an500. The host
 # build builds them first, through the opencr preset, so one `cmake --workflow --preset host`
 # runs these too.

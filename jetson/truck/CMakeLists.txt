@@ -5,6 +5,15 @@ target_include_directories(cyclops_truck_stack PUBLIC include)
 target_link_libraries(cyclops_truck_stack PUBLIC cyclops_control cyclops_opencr_link cyclops_common)
 cyclops_set_warnings(cyclops_truck_stack)
 
+# Its perception: the lane detector, camera health and the lidar tracker, turned into the
+# stack's estimates. Apart, so that the stack itself needs no OpenCV.
+add_library(cyclops_truck_perception STATIC src/truck_perception.cpp)
+target_include_directories(cyclops_truck_perception PUBLIC include)
+target_link_libraries(cyclops_truck_perception
+  PUBLIC cyclops_truck_stack cyclops_perception_lane cyclops_perception_lidar
+    cyclops_perception_camera_health)
+cyclops_set_warnings(cyclops_truck_perception)
+
 if(BUILD_TESTING)
   cyclops_add_gtest(truck_stack_test
     SOURCES test/truck_stack_test.cpp

@@ -36,7 +36,7 @@ case "$err" in *"$bad: center.schedule[0].speed_mps"*) ;; *) fail "unexpected me
 
 sweep_file="$(dirname "$0")/../../config/sweeps/smallest_gap.yaml"
 jobs=$("$sim" sweep "$sweep_file" --out /nonexistent --emit parallel) || fail "sweep --emit parallel"
-[ "$(printf '%s\n' "$jobs" | wc -l)" -eq 20 ] || fail "expected 20 sweep jobs, got: $jobs"
-"$sim" sweep "$sweep_file" --out /nonexistent --emit slurm | grep -q -- '--array=0-19' ||
-  fail "sweep --emit slurm has no 0-19 array"
+[ "$(printf '%s\n' "$jobs" | wc -l)" -eq 18 ] || fail "expected 18 sweep jobs, got: $jobs"
+"$sim" sweep "$sweep_file" --out /nonexistent --emit slurm | grep -q -- '--array=0-17' ||
+  fail "sweep --emit slurm has no 0-17 array"
 echo "ok"

@@ -125,6 +125,7 @@ control::SupervisorInputs TruckStack::Monitor(TimePoint now, double speed_mps) {
     braking_decision_ = braking_.Assess(obstacle_m, speed_mps);
     in.obstacle_brake = braking_decision_.brake;
   }
+  in.shutdown = shutdown_;
   in.speed_mps = speed_mps;
   in.commanded_mps = reference_mps_;
   return in;
@@ -204,7 +205,24 @@ void TruckStack::Lateral(double dt_s, double speed_mps) {
   }
 }
 
+bool TruckStack::shutdown_acknowledged() const {
+  const auto& t = link_.telemetry();
+  return shutdown_ && t && t->message.mode != cyclops_link_Mode_MODE_ARMED &&
+         static_cast<double>(t->message.speed_mps) < config_.supervisor.standstill_mps;
+}
+
 void TruckStack::Actuate(double reference_mps) {
+  if (shutdown_) {
+    // Stopped: no more commands, and the firmware's watchdog disarms it.
+    if (!drive_released_ && reference_mps <= 0.0 &&
+        measured_speed_mps() < config_.supervisor.standstill_mps) {
+      link_.ReleaseDrive();
+      drive_released_ = true;
+    }
+    if (drive_released_) {
+      return;
+    }
+  }
   if (decision_.mode == Mode::kEmergencyStop) {
     if (!link_estopped_) {
       link_.EmergencyStop();
@@ -215,7 +233,7 @@ void TruckStack::Actuate(double reference_mps) {
       link_.ClearEmergencyStop();
       link_estopped_ = false;
     }
-    if (link_.state() == comms::LinkState::kConnected && !link_.arm_pending() &&
+    if (!shutdown_ && link_.state() == comms::LinkState::kConnected && !link_.arm_pending() &&
         reference_mps > 0.0 && link_.telemetry() &&
         link_.telemetry()->message.mode != cyclops_link_Mode_MODE_ARMED) {
       link_.Arm();

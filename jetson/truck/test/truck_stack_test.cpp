@@ -340,6 +340,26 @@ TEST(TruckStack, TheLeaderBrakesForAnObstacleInItsPathAndStopsShortOfIt) {
   EXPECT_LT(gap, 0.6);
 }
 
+TEST(TruckStack, AShutdownStopsTheTruckAndTheFirmwareAcknowledgesItDisarmed) {
+  Rig rig;
+  const auto drive = [&] {
+    rig.FeedLane();
+    rig.Command(0.8);
+  };
+  rig.Run(6.0, drive);
+  ASSERT_NEAR(rig.speed(), 0.8, 0.05);
+  rig.stack.BeginShutdown();
+  rig.Run(0.5, drive);
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
+  EXPECT_NE(rig.stack.decision().cause & kFaultShutdown, 0u);
+  EXPECT_TRUE(rig.stack.state().stop_platoon);
+  EXPECT_FALSE(rig.stack.shutdown_acknowledged());  // still rolling
+  rig.Run(4.0, drive);
+  EXPECT_LT(rig.speed(), 0.02);
+  EXPECT_TRUE(rig.stack.shutdown_acknowledged());
+  EXPECT_NE(rig.firmware_mode(), cyclops_link_Mode_MODE_ARMED);
+}
+
 TEST(TruckStack, TheLeaderWithoutLidarScansStops) {
   Rig rig;
   rig.Run(6.0, [&] {

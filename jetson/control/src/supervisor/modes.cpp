@@ -20,7 +20,7 @@ const char* ToString(Mode mode) {
 }
 
 std::string FaultNames(std::uint32_t faults) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 11> kNames = {{
+  static constexpr std::array<std::pair<std::uint32_t, const char*>, 12> kNames = {{
       {kFaultLaneLost, "lane_lost"},
       {kFaultTrailerLost, "trailer_lost"},
       {kFaultPredecessorLost, "predecessor_lost"},
@@ -32,6 +32,7 @@ std::string FaultNames(std::uint32_t faults) {
       {kFaultObstacle, "obstacle"},
       {kFaultLidarLost, "lidar_lost"},
       {kFaultSpeedMismatch, "speed_mismatch"},
+      {kFaultShutdown, "shutdown"},
   }};
   std::string out;
   for (const auto& [bit, name] : kNames) {

@@ -32,6 +32,9 @@ std::uint32_t Supervisor::Faults(const SupervisorInputs& in, bool moving, double
   if (in.platoon_stop_requested) {
     f |= kFaultPlatoonStop;
   }
+  if (in.shutdown) {
+    f |= kFaultShutdown;
+  }
   if (in.leader) {
     if (!in.center_fresh) {
       f |= kFaultCenterLost;
@@ -91,8 +94,8 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
   }
 
   // Controlled stop.
-  std::uint32_t stop_causes =
-      faults & (kFaultFirmwareLink | kFaultCenterLost | kFaultPlatoonStop | kFaultSpeedMismatch);
+  std::uint32_t stop_causes = faults & (kFaultFirmwareLink | kFaultCenterLost | kFaultPlatoonStop |
+                                        kFaultSpeedMismatch | kFaultShutdown);
   if (in.leader) {
     stop_causes |= faults & (kFaultLidarLost | kCameraFaults);
   } else {

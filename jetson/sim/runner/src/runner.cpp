@@ -11,8 +11,8 @@
 #include "cyclops/sim/obstacle_footprint.hpp"
 #include "cyclops/sim/platoon_network.hpp"
 #include "cyclops/sim/world.hpp"
+#include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_stack.hpp"
-#include "truck_perception.hpp"
 
 namespace cyclops::sim {
 namespace {
@@ -58,11 +58,8 @@ class Run {
         cameras_.push_back(
             std::make_unique<CameraRenderer>(config, *paint_, scenario.seed * 1000003u + i));
         if (scenario.perception.mode == PerceptionMode::kSensors) {
-          const TruckSpec& spec = world_.truck(i).spec();
-          Result<TruckPerception> p = TruckPerception::Create(
-              config, spec.lidar, spec.lidar_forward_m,
-              spec.lidar_forward_m + kPreviewAheadOfLidarM, RoiModeOf(scenario.perception.roi),
-              scenario.perception.camera_health);
+          Result<truck::TruckPerception> p =
+              truck::TruckPerception::Create(PerceptionOf(config, world_.truck(i).spec()));
           if (!p.ok()) {
             status_ = p.status();
             return;
@@ -380,8 +377,7 @@ class Run {
     }
     camera_healthy_[i] = healthy;
     if (stacks_[i] != nullptr) {
-      // Unchecked (the original trucks), every frame is taken for a good one.
-      stacks_[i]->OnCamera({world_.clock().Now(), healthy || !scenario_.perception.camera_health});
+      stacks_[i]->OnCamera(perception_[i].Camera(world_.clock().Now()));
     }
     if (!lane) {
       return;
@@ -405,8 +401,8 @@ class Run {
     }
     PerceptionMetrics& m = *record_.trucks[i].perception;
     ++m.scans;
-    const std::optional<truck::TrailerEstimate> est =
-        perception_[i].OnScan(scan, world_.clock().Now());
+    const std::optional<truck::TrailerEstimate> est = perception_[i].OnScan(
+        scan.start_time_s, 0.0, scan.angle_step_rad, scan.ranges_m, world_.clock().Now());
     m.scans_rejected = perception_[i].scans_rejected();
     if (stacks_[i] != nullptr) {
       stacks_[i]->OnLidar({world_.clock().Now(), est});
@@ -645,6 +641,25 @@ class Run {
     double gap_sq = 0.0;
   };
 
+  // The truck's perception for its simulated camera (perfectly calibrated: the detector's
+  // calibration is the renderer's) and lidar.
+  truck::TruckPerceptionConfig PerceptionOf(const CameraConfig& camera,
+                                            const TruckSpec& spec) const {
+    truck::TruckPerceptionConfig c;
+    c.camera.kind = perception::BirdsEyeCalibration::Kind::kMount;
+    c.camera.intrinsics = camera.intrinsics;
+    const auto& m = camera.mount;
+    c.camera.pose = {m.forward_m, m.left_m, m.height_m, m.pitch_down_rad, m.yaw_rad, m.roll_rad};
+    c.camera.lidar_forward_m = spec.lidar_forward_m;
+    c.lane.preview_m = spec.lidar_forward_m + kPreviewAheadOfLidarM;
+    c.lane.roi_mode = RoiModeOf(scenario_.perception.roi);
+    c.lidar_forward_m = spec.lidar_forward_m;
+    c.lidar_min_range_m = spec.lidar.min_range_m;
+    c.lidar_max_range_m = spec.lidar.max_range_m;
+    c.health_gates_lane = scenario_.perception.camera_health;
+    return c;
+  }
+
   static perception::RoiMode RoiModeOf(const std::string& name) {
     return name == "static" ? perception::RoiMode::kStatic
            : name == "rows" ? perception::RoiMode::kRows
@@ -669,7 +684,7 @@ class Run {
   std::vector<bool> camera_black_;
   std::vector<double> camera_noise_dn_;
   std::vector<double> lidar_noise_m_;
-  std::vector<TruckPerception> perception_;
+  std::vector<truck::TruckPerception> perception_;
   std::vector<PerceptionSums> perception_sums_;
   std::vector<bool> camera_healthy_;
   std::vector<cv::Mat> frozen_;

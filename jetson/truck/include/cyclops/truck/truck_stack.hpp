@@ -68,6 +68,11 @@ class TruckStack {
   void Poll() { link_.Poll(); }
   // One control cycle of `dt_s`.
   void ControlStep(double dt_s);
+  // Stops the truck for good: a controlled stop (the platoon is asked to stop too), then the
+  // drive is released so that the firmware disarms. Acknowledged once the firmware reports
+  // that it stands disarmed (or e-stopped).
+  void BeginShutdown() { shutdown_ = true; }
+  bool shutdown_acknowledged() const;
 
   const PlatoonState& state() const { return state_; }
   Mode mode() const { return state_.mode; }
@@ -116,6 +121,8 @@ class TruckStack {
   bool ahead_pending_ = false;
   bool estop_latched_ = false;
   bool link_estopped_ = false;
+  bool shutdown_ = false;
+  bool drive_released_ = false;
 
   control::SupervisorDecision decision_;
   std::vector<control::ModeTransition> transitions_;

@@ -31,6 +31,7 @@ enum Fault : std::uint32_t {
   kFaultObstacle = 1u << 8,         // the leader's lidar sees an obstacle it must brake for
   kFaultLidarLost = 1u << 9,        // no scans from the lidar
   kFaultSpeedMismatch = 1u << 10,   // the measured speed does not follow the command
+  kFaultShutdown = 1u << 11,        // the truck program is being stopped
 };
 std::string FaultNames(std::uint32_t faults);
 

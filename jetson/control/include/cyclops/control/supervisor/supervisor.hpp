@@ -12,7 +12,8 @@
 //   DEGRADED        camera lost (unhealthy, or no confident lane) on a follower that still
 //                   tracks its predecessor's trailer: follow the trailer and slow to a stop;
 //   SAFE_STOP       firmware link, centre (leader), leader's lidar, speed mismatch, another
-//                   truck's stop request, or a lane lost with no trailer to follow;
+//                   truck's stop request, a shutdown, or a lane lost with no trailer to
+//                   follow;
 //   DEGRADED        V2V from the predecessor lost: sensor-only gap control on a wider gap;
 //   NORMAL.
 // A stop, once begun, is finished: the truck leaves it only at standstill with its cause
@@ -56,6 +57,7 @@ struct SupervisorInputs {
   bool center_fresh = false;  // leader
   bool center_emergency_stop = false;
   bool obstacle_brake = false;  // leader: emergency braking engaged
+  bool shutdown = false;        // the program is stopping: stop for good
   double speed_mps = 0.0;       // measured
   double commanded_mps = 0.0;   // the reference last sent to the firmware
 };

@@ -1,0 +1,296 @@
+// cyclops-truck: the on-truck program. Reads the camera and the lidar, runs perception, the
+// truck stack (control and the simplex supervisor) and the OpenCR link, and talks to the
+// platoon; logs every mode change with its cause; on SIGINT or SIGTERM stops the truck, waits
+// for the firmware to acknowledge that it stands disarmed, and exits.
+
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <variant>
+
+#include "cyclops/comms/opencr_link.hpp"
+#include "cyclops/drivers/camera.hpp"
+#include "cyclops/drivers/serial_port.hpp"
+#include "cyclops/truck/sources.hpp"
+#include "cyclops/truck/truck_perception.hpp"
+#include "cyclops/truck/truck_stack.hpp"
+#include "truck_config.hpp"
+
+namespace {
+
+using cyclops::Duration;
+using cyclops::TimePoint;
+namespace truck = cyclops::truck;
+
+std::atomic<bool> g_stop{false};
+
+void OnSignal(int /*signal*/) {
+  g_stop = true;
+}
+
+double Seconds(Duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+struct Options {
+  std::string config;
+  std::string port;
+  std::string camera;
+  double duration_s = 0.0;
+  double shutdown_timeout_s = 8.0;
+  double status_period_s = 5.0;
+  std::string log_format = "text";
+};
+
+std::shared_ptr<spdlog::logger> MakeLogger(const std::string& format) {
+  auto logger = spdlog::stdout_logger_st("cyclops-truck");
+  // One event per line: key=value pairs, or a JSON object for log shippers.
+  logger->set_pattern(format == "json" ? R"({"t":"%Y-%m-%dT%H:%M:%S.%e","level":"%l",%v})"
+                                       : "%Y-%m-%d %H:%M:%S.%e %l %v");
+  logger->flush_on(spdlog::level::info);
+  return logger;
+}
+
+// One event: "event=name k=v ..." as text, or "\"event\":\"name\",\"k\":\"v\"" as JSON fields.
+class EventLog {
+ public:
+  EventLog(std::shared_ptr<spdlog::logger> logger, bool json)
+      : logger_(std::move(logger)), json_(json) {}
+  void Info(const std::string& event,
+            std::initializer_list<std::pair<const char*, std::string>> fields) {
+    logger_->info(Format(event, fields));
+  }
+  void Warn(const std::string& event,
+            std::initializer_list<std::pair<const char*, std::string>> fields) {
+    logger_->warn(Format(event, fields));
+  }
+
+ private:
+  std::string Format(const std::string& event,
+                     std::initializer_list<std::pair<const char*, std::string>> fields) const {
+    std::string out = json_ ? "\"event\":\"" + event + "\"" : "event=" + event;
+    for (const auto& [key, value] : fields) {
+      out += json_ ? ",\"" + std::string(key) + "\":\"" + Escaped(value) + "\""
+                   : " " + std::string(key) + "=" + (value.empty() ? "-" : value);
+    }
+    return out;
+  }
+  static std::string Escaped(const std::string& s) {
+    std::string out;
+    for (const char c : s) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+      }
+      out += c;
+    }
+    return out;
+  }
+
+  std::shared_ptr<spdlog::logger> logger_;
+  bool json_;
+};
+
+int Run(const Options& o) {
+  const auto logger = MakeLogger(o.log_format);
+  EventLog log(logger, o.log_format == "json");
+  cyclops::Result<cyclops::apps::TruckProgramConfig> loaded =
+      cyclops::apps::LoadTruckConfig(o.config);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "cyclops-truck: %s\n", loaded.status().message().c_str());
+    return 2;
+  }
+  cyclops::apps::TruckProgramConfig config = std::move(loaded).value();
+  if (!o.port.empty()) {
+    config.port = o.port;
+  }
+  if (!o.camera.empty()) {
+    config.camera_source = o.camera;
+  }
+  if (config.port.empty()) {
+    std::fprintf(stderr, "cyclops-truck: %s: link.port: required (or --port)\n", o.config.c_str());
+    return 2;
+  }
+  if (config.camera_source.empty()) {
+    std::fprintf(stderr, "cyclops-truck: %s: camera.source: required (or --camera)\n",
+                 o.config.c_str());
+    return 2;
+  }
+
+  cyclops::SteadyClock clock;
+  cyclops::drivers::SerialOptions serial;
+  serial.baud_rate = config.baud_rate;
+  auto port = cyclops::drivers::SerialPort::Open(config.port, serial, &clock);
+  if (!port.ok()) {
+    std::fprintf(stderr, "cyclops-truck: %s\n", port.status().message().c_str());
+    return 3;
+  }
+  const auto& in = config.perception.camera.intrinsics;
+  const auto frame_period =
+      std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / config.camera_fps));
+  auto camera = cyclops::drivers::OpenCamera(config.camera_source, in.width_px, in.height_px,
+                                             frame_period, clock);
+  if (!camera.ok()) {
+    std::fprintf(stderr, "cyclops-truck: %s\n", camera.status().message().c_str());
+    return 3;
+  }
+  auto perception = truck::TruckPerception::Create(config.perception);
+  if (!perception.ok()) {
+    std::fprintf(stderr, "cyclops-truck: %s\n", perception.status().message().c_str());
+    return 2;
+  }
+  truck::NoLidar lidar;
+  truck::StandalonePlatoon platoon(clock, config.local_center);
+  truck::TruckStack stack(config.stack, **port, clock);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const std::uint32_t id = config.stack.truck_id;
+  log.Info("start", {{"truck", std::to_string(id)},
+                     {"port", config.port},
+                     {"camera", config.camera_source},
+                     {"lidar", config.lidar_driver},
+                     {"platoon", config.platoon_transport}});
+  if (config.lidar_driver == "none") {
+    log.Warn("no_lidar", {{"effect", "the supervisor sees a lost lidar: the truck stays stopped"}});
+  }
+
+  const TimePoint start = clock.Now();
+  const Duration period = std::chrono::duration_cast<Duration>(
+      std::chrono::duration<double>(1.0 / config.control_rate_hz));
+  TimePoint next_cycle = start;
+  std::optional<TimePoint> shutdown_since;
+  cyclops::comms::LinkState link_state = stack.link().state();
+  std::size_t transitions_logged = 0;
+  std::string camera_error;
+  std::optional<TimePoint> status_at;
+  while (true) {
+    stack.Poll();  // the link session (handshake, telemetry, commands due)
+    const TimePoint now = clock.Now();
+    if (stack.link().state() != link_state) {
+      link_state = stack.link().state();
+      log.Info("link", {{"state", cyclops::comms::ToString(link_state)},
+                        {"detail", stack.link().status_message()}});
+    }
+    const bool time_up = o.duration_s > 0.0 && Seconds(now - start) >= o.duration_s;
+    if ((g_stop || time_up) && !shutdown_since) {
+      shutdown_since = now;
+      stack.BeginShutdown();
+      log.Info("shutdown", {{"reason", g_stop ? "signal" : "duration"}});
+    }
+    if (shutdown_since) {
+      if (stack.shutdown_acknowledged() ||
+          stack.link().state() != cyclops::comms::LinkState::kConnected) {
+        const bool acknowledged = stack.shutdown_acknowledged();
+        log.Info("stopped", {{"acknowledged", acknowledged ? "yes" : "no"},
+                             {"detail", acknowledged ? "the firmware stands disarmed"
+                                                     : "the firmware is not connected"}});
+        return acknowledged ? 0 : 4;
+      }
+      if (Seconds(now - *shutdown_since) > o.shutdown_timeout_s) {
+        log.Warn("stopped", {{"acknowledged", "no"}, {"detail", "timed out"}});
+        return 4;
+      }
+    }
+    if (now < next_cycle) {
+      // The link is polled at least every millisecond, whatever the control rate.
+      std::this_thread::sleep_for(
+          std::min<Duration>(next_cycle - now, std::chrono::milliseconds(1)));
+      continue;
+    }
+    next_cycle += period;
+    if (next_cycle < now) {
+      next_cycle = now + period;  // overran: skip, never burst
+    }
+
+    // Perception.
+    const double t_s = Seconds(now - start);
+    auto frame = (*camera)->Grab();
+    if (!frame.ok()) {
+      if (frame.status().message() != camera_error) {
+        camera_error = frame.status().message();
+        log.Warn("camera", {{"error", camera_error}});
+      }
+    } else if (frame->has_value()) {
+      camera_error.clear();
+      const auto lane =
+          perception->OnFrame((*frame)->image, t_s, (*frame)->stamp, stack.measured_speed_mps());
+      stack.OnCamera(perception->Camera((*frame)->stamp));
+      if (lane) {
+        stack.OnLane(*lane);
+      }
+    }
+    for (const truck::LidarRevolution& scan : lidar.Take()) {
+      stack.OnLidar(
+          {scan.stamp, perception->OnScan(scan.t_s, scan.angle_min_rad, scan.angle_increment_rad,
+                                          scan.ranges_m, scan.stamp)});
+    }
+    for (const truck::PlatoonMessage& m : platoon.Receive()) {
+      if (const auto* command = std::get_if<truck::CenterCommand>(&m)) {
+        stack.OnCenter(*command);
+      } else {
+        stack.OnPlatoonState(std::get<truck::PlatoonState>(m));
+      }
+    }
+
+    stack.ControlStep(Seconds(period));
+    platoon.Publish(stack.state());
+    const cyclops::control::SupervisorDecision& d = stack.decision();
+    if (!status_at || now >= *status_at) {
+      // The state it boots in, then now and then: a mode that never changes says why too.
+      status_at = now + std::chrono::duration_cast<Duration>(
+                            std::chrono::duration<double>(o.status_period_s));
+      log.Info("status", {{"mode", truck::ToString(d.mode)},
+                          {"cause", truck::FaultNames(d.cause)},
+                          {"faults", truck::FaultNames(d.faults)},
+                          {"speed_mps", std::to_string(stack.measured_speed_mps())},
+                          {"lane", cyclops::perception::ToString(perception->lane().state)}});
+    }
+    const auto& transitions = stack.transitions();
+    for (; transitions_logged < transitions.size(); ++transitions_logged) {
+      const cyclops::control::ModeTransition& t = transitions[transitions_logged];
+      log.Info("mode", {{"from", truck::ToString(t.from)},
+                        {"to", truck::ToString(t.to)},
+                        {"cause", truck::FaultNames(t.cause)},
+                        {"speed_mps", std::to_string(stack.measured_speed_mps())}});
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "The on-truck program: perception, control, the simplex supervisor and the OpenCR link.",
+      "cyclops-truck"};
+  Options o;
+  app.add_option("--config", o.config, "The truck's configuration (config/trucks/*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--port", o.port, "The OpenCR's serial port (overrides link.port)");
+  app.add_option("--camera", o.camera,
+                 "Camera: a device number, a video file, a GStreamer pipeline or images:DIR "
+                 "(overrides camera.source)");
+  app.add_option("--duration", o.duration_s, "Stop after this many seconds (0: until a signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--shutdown-timeout", o.shutdown_timeout_s,
+                 "Seconds to wait for the firmware to acknowledge the stop")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--status-period", o.status_period_s, "Seconds between status lines")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--log-format", o.log_format, "text or json")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"text", "json"}));
+  CLI11_PARSE(app, argc, argv);
+  return Run(o);
+}

@@ -1,0 +1,106 @@
+#include "truck_config.hpp"
+
+#include <filesystem>
+
+#include "cyclops/common/config.hpp"
+#include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/lane_detector.hpp"
+
+namespace cyclops::apps {
+namespace {
+
+// The perception calibration file (config/perception/*.yaml): the lens, its pose, the view and
+// the lane detector's parameters.
+Status LoadPerception(const std::string& path, truck::TruckPerceptionConfig& out) {
+  const Result<ConfigNode> root = ConfigNode::Load(path);
+  if (!root.ok()) {
+    return root.status();
+  }
+  Result<perception::BirdsEyeCalibration> camera = perception::ParseBirdsEyeCalibration(*root);
+  if (!camera.ok()) {
+    return camera.status();
+  }
+  Result<perception::LaneDetectorParams> lane =
+      perception::ParseLaneDetectorParams(root->Child("lane"));
+  if (!lane.ok()) {
+    return lane.status();
+  }
+  out.camera = *camera;
+  out.lane = *lane;
+  out.lidar_forward_m = camera->lidar_forward_m;
+  return Status();
+}
+
+}  // namespace
+
+Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
+  const Result<ConfigNode> root = ConfigNode::Load(path);
+  if (!root.ok()) {
+    return root.status();
+  }
+  ConfigReader r(*root);
+  const auto id = static_cast<std::uint32_t>(r.Number("truck_id", 0, 15));
+  TruckProgramConfig c;
+  c.stack = truck::TruckStackConfig::ForTruck(id);
+  c.stack.predecessor_id =
+      static_cast<std::uint32_t>(r.NumberOr("predecessor_id", id > 0 ? id - 1 : 0, 0, 15));
+  if (const auto link = r.Child("link", true)) {
+    ConfigReader l(*link);
+    c.port = l.OptionalString("port").value_or("");
+    c.baud_rate = static_cast<int>(l.NumberOr("baud", c.baud_rate, 9600, 4'000'000));
+    r.Absorb(l.Finish());
+  }
+  std::string perception_file;
+  if (const auto file = r.OptionalString("perception")) {
+    perception_file = (std::filesystem::path(path).parent_path() / *file).lexically_normal();
+  } else {
+    r.Fail("perception", "required: the camera calibration and lane detector file");
+  }
+  if (const auto camera = r.Child("camera", true)) {
+    ConfigReader k(*camera);
+    c.camera_source = k.OptionalString("source").value_or("");
+    c.camera_fps = k.NumberOr("fps", c.camera_fps, 1.0, 240.0);
+    c.perception.health_gates_lane = k.BoolOr("health_check", true);
+    r.Absorb(k.Finish());
+  }
+  if (const auto lidar = r.Child("lidar", true)) {
+    ConfigReader k(*lidar);
+    c.lidar_driver = k.String("driver");
+    if (k.ok() && c.lidar_driver != "none") {
+      k.Fail("driver", "'" + c.lidar_driver +
+                           "' is not available: only 'none' (the RPLidar driver is not built yet)");
+    }
+    r.Absorb(k.Finish());
+  }
+  if (const auto platoon = r.Child("platoon", true)) {
+    ConfigReader k(*platoon);
+    c.platoon_transport = k.String("transport");
+    if (k.ok() && c.platoon_transport != "none") {
+      k.Fail("transport",
+             "'" + c.platoon_transport + "' is not available: only 'none' (DDS is not built yet)");
+    }
+    r.Absorb(k.Finish());
+  }
+  if (const auto center = r.Child("local_center", false)) {
+    ConfigReader k(*center);
+    truck::CenterCommand command;
+    command.target_speed_mps = k.Number("speed_mps", 0.0, 1.5);
+    command.target_gap_m = k.NumberOr("gap_m", command.target_gap_m, 0.2, 5.0);
+    if (k.ok() && id != 0) {
+      k.Fail("speed_mps", "only the leader (truck_id 0) takes a local centre");
+    }
+    r.Absorb(k.Finish());
+    c.local_center = command;
+  }
+  c.control_rate_hz = r.NumberOr("control_rate_hz", c.control_rate_hz, 5.0, 200.0);
+  if (Status s = r.Finish(); !s.ok()) {
+    return s;
+  }
+  if (Status s = LoadPerception(perception_file, c.perception); !s.ok()) {
+    return Status(s.code(), path + ": perception: " + s.message());
+  }
+  c.stack.trailer_follow.lidar_forward_m = c.perception.lidar_forward_m;
+  return c;
+}
+
+}  // namespace cyclops::apps

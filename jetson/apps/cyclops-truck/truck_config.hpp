@@ -1,0 +1,32 @@
+#pragma once
+
+// One truck's configuration file (config/trucks/*.yaml): who it is, where its OpenCR is, its
+// camera and calibration, and which lidar and platoon network it has. Every key is checked;
+// an error names the file, the key and the reason.
+
+#include <optional>
+#include <string>
+
+#include "cyclops/common/status.hpp"
+#include "cyclops/truck/truck_perception.hpp"
+#include "cyclops/truck/truck_stack.hpp"
+
+namespace cyclops::apps {
+
+struct TruckProgramConfig {
+  truck::TruckStackConfig stack;
+  truck::TruckPerceptionConfig perception;
+  std::string port;  // the OpenCR's serial port
+  int baud_rate = 921600;
+  std::string camera_source;  // a device number, a video file, a pipeline, or images:DIR
+  double camera_fps = 30.0;
+  std::string lidar_driver = "none";
+  std::string platoon_transport = "none";
+  double control_rate_hz = 30.0;
+  // A leader without the platoon network may command itself (bench runs).
+  std::optional<truck::CenterCommand> local_center;
+};
+
+Result<TruckProgramConfig> LoadTruckConfig(const std::string& path);
+
+}  // namespace cyclops::apps

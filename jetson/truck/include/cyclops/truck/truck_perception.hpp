@@ -1,0 +1,67 @@
+#pragma once
+
+// One truck's perception as cyclops-truck runs it, on a real truck or in the simulator: camera
+// health and the lane detector on each frame (with the dynamic ROI cut from the lidar track),
+// the lidar tracker on each completed scan. It turns their outputs into the truck stack's
+// estimates and publishes only what was measured: a rejected frame, an unhealthy camera or a
+// scan without the trailer yields nothing, so the stack's own timeouts see the loss.
+
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <span>
+
+#include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/camera_health.hpp"
+#include "cyclops/perception/lane_detector.hpp"
+#include "cyclops/perception/lidar_tracker.hpp"
+#include "cyclops/truck/messages.hpp"
+
+namespace cyclops::truck {
+
+struct TruckPerceptionConfig {
+  perception::BirdsEyeCalibration camera;  // the lens and its pose on the cab
+  perception::LaneDetectorParams lane;     // its preview point and ROI mode among them
+  perception::LidarTrackerParams lidar;
+  double lidar_forward_m = 0.30;  // the lidar ahead of the rear axle
+  double lidar_min_range_m = 0.2;
+  double lidar_max_range_m = 25.0;
+  // Camera health gates the lane detector: a frozen or blind camera yields no lane. Off, the
+  // detector reads whatever frame it gets, as the original trucks did.
+  bool health_gates_lane = true;
+};
+
+class TruckPerception {
+ public:
+  static Result<TruckPerception> Create(const TruckPerceptionConfig& config);
+
+  std::optional<LaneEstimate> OnFrame(const cv::Mat& frame, double t_s, TimePoint stamp,
+                                      double speed_mps);
+  // One revolution: beam i at angle_min + i * increment (sensor frame), taken from t_s.
+  std::optional<TrailerEstimate> OnScan(double t_s, double angle_min_rad,
+                                        double angle_increment_rad, std::span<const float> ranges_m,
+                                        TimePoint stamp);
+
+  // The frame's pixels that camera health and the lane detector read.
+  cv::Mat PixelsRead() const;
+
+  // What camera health says of the latest frame, for the truck stack.
+  CameraReport Camera(TimePoint stamp) const;
+  const perception::LaneDetection& lane() const { return lane_.last(); }
+  const perception::TrailerTrack& trailer() const { return lidar_.target(); }
+  // Scans the tracker refused as malformed (counted, never silently used).
+  std::uint64_t scans_rejected() const { return lidar_.counters().scans_rejected; }
+  const perception::CameraHealthStatus& health() const { return health_.status(); }
+
+ private:
+  TruckPerception(perception::LaneDetector lane, const TruckPerceptionConfig& config);
+
+  perception::LaneDetector lane_;
+  perception::LidarTracker lidar_;
+  perception::CameraHealth health_;
+  double min_range_m_;
+  double max_range_m_;
+  double lidar_forward_m_;
+  bool health_gates_lane_;
+};
+
+}  // namespace cyclops::truck

@@ -1,0 +1,81 @@
+#include "cyclops/truck/truck_perception.hpp"
+
+namespace cyclops::truck {
+
+Result<TruckPerception> TruckPerception::Create(const TruckPerceptionConfig& config) {
+  Result<perception::BirdsEyeView> view = perception::BirdsEyeView::Create(config.camera);
+  if (!view.ok()) {
+    return view.status();
+  }
+  if (Status s = config.lane.Validate(); !s.ok()) {
+    return s;
+  }
+  return TruckPerception(perception::LaneDetector(std::move(view).value(), config.lane), config);
+}
+
+TruckPerception::TruckPerception(perception::LaneDetector lane, const TruckPerceptionConfig& config)
+    : lane_(std::move(lane)),
+      lidar_(config.lidar),
+      min_range_m_(config.lidar_min_range_m),
+      max_range_m_(config.lidar_max_range_m),
+      lidar_forward_m_(config.lidar_forward_m),
+      health_gates_lane_(config.health_gates_lane) {}
+
+CameraReport TruckPerception::Camera(TimePoint stamp) const {
+  // Unchecked (the original trucks), every frame is taken for a good one.
+  return {stamp, health_.status().healthy || !health_gates_lane_};
+}
+
+cv::Mat TruckPerception::PixelsRead() const {
+  const cv::Mat& lane = lane_.view().footprint();
+  cv::Mat read = health_.PixelsRead(lane.size());
+  read |= lane;
+  return read;
+}
+
+std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, double t_s,
+                                                     TimePoint stamp, double speed_mps) {
+  if (!health_.Update(frame, t_s, speed_mps).healthy && health_gates_lane_) {
+    return std::nullopt;  // a frozen, black or washed-out frame says nothing about the lane
+  }
+  std::optional<perception::Occluder> occluder;
+  const perception::TrailerTrack& t = lidar_.target();
+  if (t.valid) {
+    occluder = perception::Occluder{lidar_forward_m_ + t.gap_m, t.lateral_m,
+                                    t.width_m > 0.05 ? t.width_m : 0.174};
+  }
+  const perception::LaneDetection& d = lane_.Process(frame, t_s, occluder);
+  if (!d.valid) {
+    return std::nullopt;
+  }
+  LaneEstimate lane;
+  lane.preview_error_m = d.preview_error_m;
+  lane.heading_error_rad = d.heading_error_rad;
+  lane.curvature_per_m = d.curvature_per_m;
+  lane.confidence = d.confidence;
+  lane.stamp = stamp;
+  return lane;
+}
+
+std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_min_rad,
+                                                       double angle_increment_rad,
+                                                       std::span<const float> ranges_m,
+                                                       TimePoint stamp) {
+  const perception::ScanView view{t_s,      angle_min_rad, angle_increment_rad,
+                                  ranges_m, min_range_m_,  max_range_m_};
+  // The lane's curvature bends the tracker's lane gate round the curve.
+  const double curvature = lane_.last().valid ? lane_.last().curvature_per_m : 0.0;
+  const Result<perception::TrailerTrack> track = lidar_.Update(view, curvature);
+  if (!track.ok() || !track->valid || track->state != perception::TargetState::kTracking) {
+    return std::nullopt;  // measured in this scan, or not published
+  }
+  TrailerEstimate est;
+  est.gap_m = track->gap_m;
+  est.lateral_m = track->lateral_m;
+  est.closing_mps = track->closing_mps;
+  est.confidence = track->confidence;
+  est.stamp = stamp;
+  return est;
+}
+
+}  // namespace cyclops::truck

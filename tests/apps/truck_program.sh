@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# cyclops-truck as a process against the virtual OpenCR on a pty (the real link protocol through
+# libserialport), its camera a sequence of frames the simulator rendered from a truck in its
+# lane: it handshakes with the firmware, finds the lane, stays stopped for the inputs it lacks
+# (no lidar driver, no platoon network) and says so, and on SIGTERM or at the end of --duration
+# stops the truck and exits once the firmware acknowledges it stands disarmed. A bad
+# configuration is refused naming the file, the key and the reason.
+#   usage: truck_program.sh <cyclops-truck> <cyclops-opencr-host> <cyclops-sim> <source dir>
+set -uo pipefail
+truck=$1
+host=$2
+sim=$3
+src=$4
+work=$(mktemp -d)
+host_pid=
+cleanup() {
+  [ -n "$host_pid" ] && kill "$host_pid" 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  [ -f "$work/truck.log" ] && cat "$work/truck.log" >&2
+  exit 1
+}
+
+"$truck" --help >/dev/null || fail "cyclops-truck --help"
+
+# Frames from the leader's camera, standing in its lane on the oval.
+cat >"$work/frames.yaml" <<YAML
+name: frames
+duration_s: 1.2
+track: $src/config/tracks/k_track_oval.yaml
+start_s_m: 2.0
+trucks: [{name: LV, id: 0}]
+center: {schedule: [{t_s: 0, speed_mps: 0.0, gap_m: 1.2}]}
+camera: {render: true, snapshots_s: [0.2, 0.4, 0.6, 0.8, 1.0]}
+YAML
+"$sim" run "$work/frames.yaml" --out "$work/sim" >/dev/null || fail "rendering frames"
+mkdir -p "$work/frames" && cp "$work"/sim/camera_LV_*.png "$work/frames/" || fail "no frames"
+
+# A leader with a local centre (no platoon network).
+sed -e "s#perception: ../perception/#perception: $src/config/perception/#" \
+  "$src/config/trucks/lv.yaml" >"$work/lv.yaml"
+echo "local_center: {speed_mps: 0.5, gap_m: 1.0}" >>"$work/lv.yaml"
+
+"$host" --link "$work/opencr0" --truck-id 0 --duration 60 >"$work/host.log" 2>&1 &
+host_pid=$!
+for _ in $(seq 50); do [ -e "$work/opencr0" ] && break; sleep 0.1; done
+[ -e "$work/opencr0" ] || fail "the virtual OpenCR did not come up"
+
+"$truck" --config "$work/lv.yaml" --port "$work/opencr0" --camera "images:$work/frames" \
+  --status-period 1 >"$work/truck.log" 2>&1 &
+truck_pid=$!
+sleep 3
+kill -TERM "$truck_pid"
+wait "$truck_pid"
+rc=$?
+[ "$rc" -eq 0 ] || fail "cyclops-truck exited $rc after SIGTERM"
+log=$(cat "$work/truck.log")
+for want in "event=link state=connected" "lane=tracking" "mode=SAFE_STOP" "lidar_lost" \
+  "event=shutdown reason=signal" "event=stopped acknowledged=yes"; do
+  case "$log" in *"$want"*) ;; *) fail "no '$want' in the log" ;; esac
+done
+# The centre it commands itself is heard: the leader misses only its lidar.
+last_status=$(grep 'event=status' "$work/truck.log" | tail -1)
+case "$last_status" in *"faults=lidar_lost "*) ;; *) fail "last status: $last_status" ;; esac
+
+# Refused configurations.
+sed -e 's/driver: none/driver: rplidar/' "$work/lv.yaml" >"$work/bad.yaml"
+err=$("$truck" --config "$work/bad.yaml" --port "$work/opencr0" 2>&1 >/dev/null)
+rc=$?
+[ "$rc" -eq 2 ] || fail "a bad config exited $rc"
+case "$err" in *"$work/bad.yaml: lidar.driver"*"rplidar"*) ;; *) fail "unexpected message: $err" ;; esac
+err=$("$truck" --config "$work/lv.yaml" --port /dev/nonexistent 2>&1 >/dev/null)
+[ $? -eq 3 ] || fail "a missing port did not exit 3"
+case "$err" in *"/dev/nonexistent: no such device"*) ;; *) fail "unexpected message: $err" ;; esac
+echo "ok"
