@@ -282,6 +282,7 @@ void TruckStack::ControlStep(double dt_s) {
   state_.stamp = now;
   state_.mode = decision_.mode;
   state_.faults = decision_.faults;
+  state_.cause = decision_.cause;
   state_.speed_mps = speed;
   state_.reference_mps = reference;
   state_.gap_m = ahead_ && !config_.leader() ? ahead_->gap_m : 0.0;

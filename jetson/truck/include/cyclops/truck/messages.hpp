@@ -56,7 +56,8 @@ struct PlatoonState {
   std::uint32_t sequence = 0;
   TimePoint stamp{};
   Mode mode = Mode::kNormal;
-  std::uint32_t faults = kFaultNone;
+  std::uint32_t faults = kFaultNone;  // every fault active now
+  std::uint32_t cause = kFaultNone;   // the faults behind the mode (latched until it ends)
   double speed_mps = 0.0;
   double reference_mps = 0.0;  // v̄_r,i
   double gap_m = 0.0;          // to the predecessor; 0 for the leader
