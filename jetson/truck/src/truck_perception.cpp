@@ -10,12 +10,18 @@ Result<TruckPerception> TruckPerception::Create(const TruckPerceptionConfig& con
   if (Status s = config.lane.Validate(); !s.ok()) {
     return s;
   }
-  return TruckPerception(perception::LaneDetector(std::move(view).value(), config.lane), config);
+  TruckPerception p(config);
+  if (config.original_detector) {
+    p.baseline_.emplace(std::move(view).value(), config.lane.preview_m,
+                        config.lane.roi_mode == perception::RoiMode::kRows);
+  } else {
+    p.lane_.emplace(std::move(view).value(), config.lane);
+  }
+  return p;
 }
 
-TruckPerception::TruckPerception(perception::LaneDetector lane, const TruckPerceptionConfig& config)
-    : lane_(std::move(lane)),
-      lidar_(config.lidar),
+TruckPerception::TruckPerception(const TruckPerceptionConfig& config)
+    : lidar_(config.lidar),
       min_range_m_(config.lidar_min_range_m),
       max_range_m_(config.lidar_max_range_m),
       lidar_forward_m_(config.lidar_forward_m),
@@ -27,7 +33,7 @@ CameraReport TruckPerception::Camera(TimePoint stamp) const {
 }
 
 cv::Mat TruckPerception::PixelsRead() const {
-  const cv::Mat& lane = lane_.view().footprint();
+  const cv::Mat& lane = lane_ ? lane_->view().footprint() : baseline_->view().footprint();
   cv::Mat read = health_.PixelsRead(lane.size());
   read |= lane;
   return read;
@@ -44,7 +50,8 @@ std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, doubl
     occluder = perception::Occluder{lidar_forward_m_ + t.gap_m, t.lateral_m,
                                     t.width_m > 0.05 ? t.width_m : 0.174};
   }
-  const perception::LaneDetection& d = lane_.Process(frame, t_s, occluder);
+  const perception::LaneDetection& d =
+      lane_ ? lane_->Process(frame, t_s, occluder) : baseline_->Process(frame, t_s, occluder);
   if (!d.valid) {
     return std::nullopt;
   }
@@ -64,7 +71,7 @@ std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_
   const perception::ScanView view{t_s,      angle_min_rad, angle_increment_rad,
                                   ranges_m, min_range_m_,  max_range_m_};
   // The lane's curvature bends the tracker's lane gate round the curve.
-  const double curvature = lane_.last().valid ? lane_.last().curvature_per_m : 0.0;
+  const double curvature = lane().valid ? lane().curvature_per_m : 0.0;
   const Result<perception::TrailerTrack> track = lidar_.Update(view, curvature);
   if (!track.ok() || !track->valid || track->state != perception::TargetState::kTracking) {
     return std::nullopt;  // measured in this scan, or not published

@@ -657,6 +657,7 @@ class Run {
     c.lidar_min_range_m = spec.lidar.min_range_m;
     c.lidar_max_range_m = spec.lidar.max_range_m;
     c.health_gates_lane = scenario_.perception.camera_health;
+    c.original_detector = scenario_.perception.detector == "original";
     return c;
   }
 

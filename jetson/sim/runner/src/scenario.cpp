@@ -227,6 +227,13 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
       p.Fail("roi", "'" + sc.perception.roi + "' is not wedge, rows or static");
     }
     sc.perception.camera_health = p.BoolOr("camera_health", true);
+    sc.perception.detector = p.OptionalString("detector").value_or("cyclops");
+    if (p.ok() && sc.perception.detector != "cyclops" && sc.perception.detector != "original") {
+      p.Fail("detector", "'" + sc.perception.detector + "' is not cyclops or original");
+    }
+    if (p.ok() && sc.perception.detector == "original" && sc.perception.roi == "wedge") {
+      p.Fail("roi", "the original detector has no wedge: rows or static");
+    }
     r.Absorb(p.Finish());
   }
   for (std::size_t i = 0; i < sc.faults.size() && r.ok(); ++i) {

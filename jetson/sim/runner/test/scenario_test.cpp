@@ -86,6 +86,19 @@ TEST(Scenario, ErrorsNameTheFileTheKeyAndTheReason) {
             std::string::npos);
 }
 
+TEST(Scenario, PicksTheLaneDetector) {
+  const Result<Scenario> s =
+      Parse(kMinimal + "perception: {mode: sensors, roi: rows, detector: original}\n");
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ(s->perception.detector, "original");
+  EXPECT_EQ(Parse(kMinimal)->perception.detector, "cyclops");
+  EXPECT_NE(ErrorOf(kMinimal + "perception: {detector: mine}\n").find("perception.detector"),
+            std::string::npos);
+  // The original had no wedge.
+  EXPECT_NE(ErrorOf(kMinimal + "perception: {detector: original}\n").find("perception.roi"),
+            std::string::npos);
+}
+
 TEST(Scenario, RefusesInconsistentTrucksAndSchedules) {
   std::string text = kMinimal;
   text.replace(text.find("{name: FV1, id: 1}"), 18, "{name: LV, id: 1}");

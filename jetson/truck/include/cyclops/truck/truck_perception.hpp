@@ -10,6 +10,7 @@
 #include <optional>
 #include <span>
 
+#include "cyclops/perception/baseline_lane_detector.hpp"
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/camera_health.hpp"
 #include "cyclops/perception/lane_detector.hpp"
@@ -28,6 +29,9 @@ struct TruckPerceptionConfig {
   // Camera health gates the lane detector: a frozen or blind camera yields no lane. Off, the
   // detector reads whatever frame it gets, as the original trucks did.
   bool health_gates_lane = true;
+  // The original implementation's lane detector instead of ours (for the paper's comparisons):
+  // its row cut when lane.roi_mode is kRows, its static ROI otherwise.
+  bool original_detector = false;
 };
 
 class TruckPerception {
@@ -46,16 +50,20 @@ class TruckPerception {
 
   // What camera health says of the latest frame, for the truck stack.
   CameraReport Camera(TimePoint stamp) const;
-  const perception::LaneDetection& lane() const { return lane_.last(); }
+  const perception::LaneDetection& lane() const {
+    return lane_ ? lane_->last() : baseline_->last();
+  }
   const perception::TrailerTrack& trailer() const { return lidar_.target(); }
   // Scans the tracker refused as malformed (counted, never silently used).
   std::uint64_t scans_rejected() const { return lidar_.counters().scans_rejected; }
   const perception::CameraHealthStatus& health() const { return health_.status(); }
 
  private:
-  TruckPerception(perception::LaneDetector lane, const TruckPerceptionConfig& config);
+  explicit TruckPerception(const TruckPerceptionConfig& config);
 
-  perception::LaneDetector lane_;
+  // One of the two.
+  std::optional<perception::LaneDetector> lane_;
+  std::optional<perception::BaselineLaneDetector> baseline_;
   perception::LidarTracker lidar_;
   perception::CameraHealth health_;
   double min_range_m_;

@@ -83,6 +83,9 @@ struct PerceptionSpec {
   // detector reads whatever frame it gets, as the original trucks did (the paper's
   // unmitigated camera failure).
   bool camera_health = true;
+  // "cyclops" (ours) or "original" (the original implementation's, for the paper's
+  // comparisons; roi then picks its row cut, `rows`, or its static ROI, `static`).
+  std::string detector = "cyclops";
 };
 
 // Each truck's front camera: rendered when perception runs on sensors, or for snapshots alone;

@@ -1,0 +1,24 @@
+# The paper's dynamic-ROI experiment (section V-A) with the ORIGINAL implementation's lane
+# detector (perception/lane/baseline_lane_detector.hpp, re-implemented from its description):
+# three trucks at 1.0 m/s and a 0.6 m gap, its row-cut dynamic ROI. Observed here
+# (docs/experiments.md): the
+# original's windows lose the inner line where the first curve carries it out of the
+# bird's-eye view, and the leader itself leaves its lane, trailer or none; so the paper's
+# static-against-dynamic comparison is not reproduced with it.
+name: roi-rows-0p6-original
+description: the original lane detector at 1.0 m/s and a 0.6 m gap, its row-cut ROI
+seed: 1
+duration_s: 40
+track: ../tracks/k_track_oval.yaml
+lane: outer
+start_s_m: 7.0
+initial_gap_m: 0.6
+trucks:
+  - {name: LV, id: 0}
+  - {name: FV1, id: 1}
+  - {name: FV2, id: 2}
+center:
+  schedule:
+    - {t_s: 0, speed_mps: 1.0, gap_m: 0.6}
+network: {delay_ms: 5, jitter_ms: 5, loss: 0.01}
+perception: {mode: sensors, roi: rows, detector: original}
