@@ -69,9 +69,11 @@ TEST(PerceptionScenarios, PaperScenario1) {
     EXPECT_LT(run.trucks[i].gap_error_rms_m, 0.03) << run.trucks[i].name;
     EXPECT_GT(run.trucks[i].min_gap_m, 1.0) << run.trucks[i].name;
   }
-  // The paper's string stability: FV2's peak gap error no larger than FV1's, within 5%.
+  // String stability: FV2's peak gap error in the leader's speed changes no larger than FV1's,
+  // within 5%.
   ASSERT_EQ(run.string_stability_ratios.size(), 1u);
-  std::printf("string stability FV2/FV1 %.3f\n", run.string_stability_ratios[0]);
+  std::printf("string stability FV2/FV1 %.3f (whole run %.3f)\n", run.string_stability_ratios[0],
+              run.peak_gap_error_ratios[0]);
   EXPECT_LE(run.string_stability_ratios[0], 1.05);
 }
 

@@ -47,8 +47,11 @@ void PrintReport(const RunRecord& r, const std::string& out_dir) {
     }
   }
   for (std::size_t i = 0; i < r.string_stability_ratios.size(); ++i) {
-    std::printf("string stability %s/%s (peak gap error): %.3f\n", r.trucks[i + 2].name.c_str(),
-                r.trucks[i + 1].name.c_str(), r.string_stability_ratios[i]);
+    std::printf(
+        "string stability %s/%s (peak gap error in the leader's manoeuvres): %.3f; whole run: "
+        "%.3f\n",
+        r.trucks[i + 2].name.c_str(), r.trucks[i + 1].name.c_str(), r.string_stability_ratios[i],
+        r.peak_gap_error_ratios[i]);
   }
   std::printf("V2V: %llu sent, %llu lost\n", static_cast<unsigned long long>(r.v2v_sent),
               static_cast<unsigned long long>(r.v2v_lost));

@@ -265,9 +265,7 @@ int Run(const Options& o) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   CLI::App app{
       "The on-truck program: perception, control, the simplex supervisor and the OpenCR link.",
       "cyclops-truck"};
@@ -293,4 +291,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"text", "json"}));
   CLI11_PARSE(app, argc, argv);
   return Run(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cyclops-truck: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cyclops-truck: unexpected error\n");
+  }
+  return 1;
 }

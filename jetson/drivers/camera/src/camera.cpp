@@ -32,7 +32,8 @@ Result<std::unique_ptr<VideoCamera>> VideoCamera::Open(const std::string& source
   if (!number && !pipeline && !std::filesystem::exists(source)) {
     return Status(StatusCode::kNotFound, "camera '" + source + "': no such device or file");
   }
-  cv::VideoCapture capture;
+  std::unique_ptr<VideoCamera> camera(new VideoCamera(width_px, height_px, clock));
+  cv::VideoCapture& capture = camera->capture_;
   const bool opened = number ? capture.open(std::stoi(source)) : capture.open(source);
   if (!opened || !capture.isOpened()) {
     return Status(StatusCode::kUnavailable, "camera '" + source + "': cannot be opened");
@@ -41,12 +42,11 @@ Result<std::unique_ptr<VideoCamera>> VideoCamera::Open(const std::string& source
     capture.set(cv::CAP_PROP_FRAME_WIDTH, width_px);
     capture.set(cv::CAP_PROP_FRAME_HEIGHT, height_px);
   }
-  return std::unique_ptr<VideoCamera>(
-      new VideoCamera(std::move(capture), width_px, height_px, clock));
+  return camera;
 }
 
-VideoCamera::VideoCamera(cv::VideoCapture capture, int width_px, int height_px, const Clock& clock)
-    : capture_(std::move(capture)), width_px_(width_px), height_px_(height_px), clock_(clock) {}
+VideoCamera::VideoCamera(int width_px, int height_px, const Clock& clock)
+    : width_px_(width_px), height_px_(height_px), clock_(clock) {}
 
 Result<std::optional<truck::CameraFrame>> VideoCamera::Grab() {
   truck::CameraFrame frame;

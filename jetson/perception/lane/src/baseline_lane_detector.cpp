@@ -164,7 +164,7 @@ void BaselineLaneDetector::SlidingWindows(int base_column, double near_m, double
       std::int64_t columns = 0;
       for (int u = lo; u < hi; ++u) {
         count += row[u];
-        columns += row[u] * u;
+        columns += static_cast<std::int64_t>(row[u]) * u;
       }
       if (count > 0) {
         // One sample per row: the mean column of the row's pixels in the window.

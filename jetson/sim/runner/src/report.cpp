@@ -122,6 +122,7 @@ std::string SummaryJson(const RunRecord& record) {
       {"wall_time_s", record.wall_time_s},
       {"real_time_factor", record.real_time_factor()},
       {"string_stability_ratios", record.string_stability_ratios},
+      {"peak_gap_error_ratios", record.peak_gap_error_ratios},
       {"v2v", {{"sent", record.v2v_sent}, {"lost", record.v2v_lost}}},
       {"trucks", trucks},
   };

@@ -22,6 +22,9 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 // (shared/reference/original-implementation.md 2.6).
 constexpr double kPreviewAheadOfLidarM = 1.04;
 constexpr double kMetricsPeriodS = 0.01;
+// A leader's manoeuvre (a change of target speed or gap) is followed for this long after it
+// ends when string stability is judged.
+constexpr double kManoeuvreSettleS = 8.0;
 // How far ahead the ground-truth obstacle check looks (the tracker's lane gate reaches as far).
 constexpr double kObstacleRangeM = 4.0;
 
@@ -552,6 +555,9 @@ class Run {
           sum.gap_sq += error * error;
           sum.gap_n += 1;
           m.gap_error_max_m = std::max(m.gap_error_max_m, std::fabs(error));
+          if (InManoeuvre(t)) {
+            m.manoeuvre_gap_error_max_m = std::max(m.manoeuvre_gap_error_max_m, std::fabs(error));
+          }
         }
       }
       const truck::Mode mode = stack != nullptr ? stack->mode() : truck::Mode::kSafeStop;
@@ -610,10 +616,15 @@ class Run {
         m.perception->gap_error_rms_m = measured > 0 ? std::sqrt(p.gap_sq / measured) : 0.0;
       }
     }
+    const auto ratio = [](double mine, double ahead) { return ahead > 0.0 ? mine / ahead : 0.0; };
+    const bool manoeuvres = !Manoeuvres().empty();
     for (std::size_t i = 2; i < stacks_.size(); ++i) {
-      const double ahead = record_.trucks[i - 1].gap_error_max_m;
+      const TruckMetrics& ahead = record_.trucks[i - 1];
+      const TruckMetrics& me = record_.trucks[i];
+      record_.peak_gap_error_ratios.push_back(ratio(me.gap_error_max_m, ahead.gap_error_max_m));
       record_.string_stability_ratios.push_back(
-          ahead > 0.0 ? record_.trucks[i].gap_error_max_m / ahead : 0.0);
+          manoeuvres ? ratio(me.manoeuvre_gap_error_max_m, ahead.manoeuvre_gap_error_max_m)
+                     : record_.peak_gap_error_ratios.back());
     }
     // The leader's curve intervals in time, from its samples.
     const auto& lv = record_.samples.front();
@@ -624,6 +635,27 @@ class Run {
         record_.leader_curve_intervals_s.back().second = lv[k].t_s;
       }
     }
+  }
+
+  // The intervals in which the centre's targets change (a step or a ramp after t 0), each
+  // extended by the settling time.
+  std::vector<std::pair<double, double>> Manoeuvres() const {
+    std::vector<std::pair<double, double>> out;
+    for (std::size_t k = 1; k < scenario_.schedule.size(); ++k) {
+      const ScheduleStep& s = scenario_.schedule[k];
+      if (s.speed_mps || s.gap_m) {
+        out.emplace_back(s.t_s, s.t_s + s.ramp_s + kManoeuvreSettleS);
+      }
+    }
+    return out;
+  }
+  bool InManoeuvre(double t) const {
+    for (const auto& [from, to] : manoeuvres_) {
+      if (t >= from && t <= to) {
+        return true;
+      }
+    }
+    return false;
   }
 
   struct Sums {
@@ -693,6 +725,7 @@ class Run {
   std::uint32_t center_sequence_ = 0;
   bool ever_stopped_ = false;
   bool ready_ = false;
+  std::vector<std::pair<double, double>> manoeuvres_ = Manoeuvres();
   RunRecord record_;
   std::vector<truck::Mode> last_mode_;
   std::vector<bool> colliding_;

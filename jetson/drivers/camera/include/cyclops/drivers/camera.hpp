@@ -25,7 +25,7 @@ class VideoCamera final : public truck::CameraSource {
   Result<std::optional<truck::CameraFrame>> Grab() override;
 
  private:
-  VideoCamera(cv::VideoCapture capture, int width_px, int height_px, const Clock& clock);
+  VideoCamera(int width_px, int height_px, const Clock& clock);
 
   cv::VideoCapture capture_;
   int width_px_;

@@ -59,6 +59,7 @@ struct TruckMetrics {
   double lateral_error_max_m = 0.0;
   double gap_error_rms_m = 0.0;  // followers only
   double gap_error_max_m = 0.0;
+  double manoeuvre_gap_error_max_m = 0.0;  // while the leader's targets change, and after
   double min_gap_m = 0.0;
   double speed_max_mps = 0.0;
   double decel_max_mps2 = 0.0;            // the hardest braking, from the true speed
@@ -86,8 +87,13 @@ struct RunRecord {
   double startup_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<TruckMetrics> trucks;
   std::vector<std::vector<Sample>> samples;  // per truck
-  // Peak |gap error| of each follower over its predecessor's, FV2/FV1 onwards.
+  // String stability: each follower's peak |gap error| over its predecessor's, FV2/FV1
+  // onwards, while the leader's targets change and for kManoeuvreSettleS after (what the
+  // leader's manoeuvres do down the platoon); over the whole run if the targets never change.
   std::vector<double> string_stability_ratios;
+  // The same over the whole run, curve entries and exits included (each follower's own
+  // geometry there: the straight-line gap to a trailer off-tracking round a curve).
+  std::vector<double> peak_gap_error_ratios;
   // Arc-length intervals of the leader's lane that are curves, and the times the leader was
   // in one (the paper's shaded segments).
   std::vector<std::pair<double, double>> leader_curve_intervals_s;
