@@ -291,7 +291,7 @@ void TruckStack::ControlStep(double dt_s) {
   state_.target_gap_m = target_gap;
   state_.path_curvature_per_m = decision_.lateral == control::LateralSource::kLaneKeeping
                                     ? lane_->curvature_per_m
-                                    : std::tan(steer_rad_) / config_.wheelbase_m;
+                                    : std::tan(steer_rad_) / config_.trailer_follow.wheelbase_m;
   state_.stop_platoon = decision_.request_platoon_stop;
 }
 

@@ -123,8 +123,7 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
     d.stop = StopKind::kEmergency;
   } else if (camera_latch_) {
     d.mode = Mode::kDegraded;
-    // At standstill with the camera back, the latch holds until the next cycle's release.
-    d.cause = camera_lost | stop_cause_ | camera_cause_;
+    d.cause = camera_cause_ | stop_cause_;
     d.stop = StopKind::kControlled;
     d.stop_decel_mps2 = params_.controlled_decel_mps2;
   } else if (stopping_) {

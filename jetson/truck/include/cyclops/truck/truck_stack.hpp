@@ -46,7 +46,6 @@ struct TruckStackConfig {
   // The gap reference moves at most this fast (a V2V loss widening it, a new target), so
   // that a change of spacing is a gentle manoeuvre rather than a step for the PD.
   double gap_reference_rate_mps = 0.15;
-  double wheelbase_m = 0.31;
 
   // The defaults for truck `id`: the original trucks' lane-keeping gains, the paper's gap gains.
   static TruckStackConfig ForTruck(std::uint32_t id);
