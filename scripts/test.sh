@@ -11,7 +11,7 @@ cd "$repo"
 export CYCLOPS_WERROR="${CYCLOPS_WERROR:-ON}"
 export FUZZ_SECONDS="${FUZZ_SECONDS:-60}"
 
-section() { printf '\n==== %s\n' "$*"; }
+section() { printf '\n==== %s  (at %d min %02d s)\n' "$*" $((SECONDS / 60)) $((SECONDS % 60)); }
 
 bash scripts/setup.sh
 
@@ -31,3 +31,4 @@ cmake --build --preset fuzz --target fuzz-smoke
 section "release: benchmark budgets and figures"
 cmake --workflow --preset release
 build/release/tests/bench_link --benchmark_min_time=0.2
+section "done"
