@@ -24,6 +24,8 @@ packages=(
   libserialport-dev libcli11-dev libyaml-cpp-dev
   # cyclops-truck: structured logs
   libspdlog-dev
+  # the platoon network (proto/platoon.idl, idlc, ddsperf) and cyclops-center's HTTP server
+  cyclonedds-dev cyclonedds-tools libcpp-httplib-dev
   # cameras, lane detection and the simulator's renderer; geometry
   libopencv-dev libeigen3-dev
   # simulation reports (summary.json)

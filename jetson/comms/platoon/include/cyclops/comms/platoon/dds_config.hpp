@@ -1,0 +1,31 @@
+#pragma once
+
+// Where a platoon node's Cyclone DDS configuration comes from.
+
+#include <cstdint>
+#include <string>
+
+#include "cyclops/common/status.hpp"
+
+namespace cyclops::comms::platoon {
+
+struct DdsOptions {
+  // Every truck and the centre of one platoon share a domain; two platoons on one network (or
+  // two tests on one machine) use two.
+  std::uint32_t domain_id = 0;
+  // A Cyclone DDS configuration: XML text, or a file path. Empty: config/dds/loopback.xml
+  // (built in), the platoon on one machine.
+  std::string config;
+};
+
+// config/dds/loopback.xml, as built in.
+const std::string& LoopbackConfig();
+
+// The configuration to give Cyclone: the built-in loopback one, the XML text as it is, or the
+// file's contents. An unreadable file is an error that names it.
+Result<std::string> ResolveConfig(const DdsOptions& options);
+
+// 0..232: the domains whose ports fit below 65536.
+Status ValidateDomain(std::uint32_t domain_id);
+
+}  // namespace cyclops::comms::platoon

@@ -1,0 +1,70 @@
+#pragma once
+
+// cyclops-truck's platoon network on DDS: its state out at every control cycle (and an event
+// at every mode change), the other trucks' states and the centre's commands in.
+//
+// The stack orders what it hears by sequence number, so the transport renumbers on arrival:
+// per truck, +1 for every state newer than the last (PeerTable), and +1 for every command
+// newer, by the issuer's stamp, than the last taken. A restarted truck or centre, or a second
+// issuer, is then ordered by what it sends, not by where its counter starts. Stamps handed to
+// the stack are the sending instant on this truck's own clock (its arrival less the latency
+// the two wall clocks show; clocks on a WiFi platoon want chrony).
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <vector>
+
+#include "cyclops/comms/platoon/dds_node.hpp"
+#include "cyclops/comms/platoon/peer_table.hpp"
+#include "cyclops/truck/sources.hpp"
+
+namespace cyclops::comms::platoon {
+
+// Nanoseconds of CLOCK_REALTIME.
+std::int64_t WallClockNs();
+
+struct TransportCounters {
+  std::uint64_t states_published = 0;
+  std::uint64_t events_published = 0;
+  std::uint64_t publish_errors = 0;
+  std::uint64_t states_accepted = 0;
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t rejected = 0;        // refused by FromWire: a broken or foreign sender
+  std::uint64_t stale_commands = 0;  // not newer than the last command taken
+  std::uint64_t stale_states = 0;    // out of order or repeated
+};
+
+class DdsPlatoonTransport final : public truck::PlatoonTransport {
+ public:
+  using WallClock = std::function<std::int64_t()>;
+  DdsPlatoonTransport(PlatoonNode& node, const Clock& clock, std::uint32_t truck_id,
+                      WallClock wall = WallClockNs);
+
+  void Publish(const truck::PlatoonState& state) override;
+  std::vector<truck::PlatoonMessage> Receive() override;
+
+  const TransportCounters& counters() const { return counters_; }
+  const PeerTable& peers() const { return peers_; }
+  // The last refusal's reason, for the log.
+  const std::string& last_rejection() const { return last_rejection_; }
+
+ private:
+  TimePoint SentAt(std::int64_t source_ns, std::int64_t wall_now_ns, TimePoint now) const;
+
+  PlatoonNode& node_;
+  const Clock& clock_;
+  std::uint32_t truck_id_;
+  WallClock wall_;
+  PeerTable peers_;
+  std::map<std::uint32_t, std::uint32_t> local_state_sequence_;
+  std::uint32_t local_command_sequence_ = 0;
+  std::int64_t newest_command_ns_ = 0;
+  bool published_ = false;
+  truck::Mode last_mode_ = truck::Mode::kNormal;
+  std::uint32_t event_sequence_ = 0;
+  TransportCounters counters_;
+  std::string last_rejection_;
+};
+
+}  // namespace cyclops::comms::platoon

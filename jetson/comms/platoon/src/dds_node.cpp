@@ -1,0 +1,263 @@
+#include "cyclops/comms/platoon/dds_node.hpp"
+
+#include <dds/dds.h>
+
+#include <array>
+#include <map>
+#include <mutex>
+
+namespace cyclops::comms::platoon {
+namespace {
+
+constexpr dds_duration_t kStateDeadline = DDS_MSECS(100);
+constexpr dds_duration_t kStateLease = DDS_SECS(1);
+constexpr dds_duration_t kReliableBlock = DDS_MSECS(100);
+constexpr std::int32_t kEventDepth = 32;
+constexpr std::uint32_t kTakeBatch = 16;
+
+Status DdsError(const std::string& what, dds_return_t rc) {
+  return {StatusCode::kUnavailable, "dds: " + what + ": " + dds_strretcode(rc)};
+}
+
+// Cyclone holds one configuration per domain and process. Nodes in one process (tests, a
+// centre with a monitor) share the domain, which is deleted with the last of them.
+class DomainRegistry {
+ public:
+  static DomainRegistry& Instance() {
+    static DomainRegistry registry;
+    return registry;
+  }
+  Result<dds_entity_t> Acquire(std::uint32_t id, const std::string& config) {
+    const std::lock_guard lock(mutex_);
+    auto it = domains_.find(id);
+    if (it == domains_.end()) {
+      const dds_entity_t domain = dds_create_domain(id, config.c_str());
+      if (domain < 0) {
+        return DdsError("domain " + std::to_string(id) + " (check the configuration)", domain);
+      }
+      it = domains_.emplace(id, Entry{domain, 0}).first;
+    }
+    ++it->second.users;
+    return it->second.domain;
+  }
+  void Release(std::uint32_t id) {
+    const std::lock_guard lock(mutex_);
+    const auto it = domains_.find(id);
+    if (it != domains_.end() && --it->second.users == 0) {
+      dds_delete(it->second.domain);
+      domains_.erase(it);
+    }
+  }
+
+ private:
+  struct Entry {
+    dds_entity_t domain;
+    int users;
+  };
+  std::mutex mutex_;
+  std::map<std::uint32_t, Entry> domains_;
+};
+
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using Qos = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+Qos StateQos() {
+  Qos q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_deadline(q.get(), kStateDeadline);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, kStateLease);
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP);
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
+
+Qos CommandQos() {
+  Qos q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kReliableBlock);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP);
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
+
+Qos EventQos() {
+  Qos q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kReliableBlock);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kEventDepth);
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<PlatoonNode>> PlatoonNode::Create(const DdsOptions& options) {
+  if (Status s = ValidateDomain(options.domain_id); !s.ok()) {
+    return s;
+  }
+  const auto config = ResolveConfig(options);
+  if (!config.ok()) {
+    return config.status();
+  }
+  std::unique_ptr<PlatoonNode> node(new PlatoonNode());
+  if (Status s = node->Open(options, *config); !s.ok()) {
+    return s;
+  }
+  return node;
+}
+
+Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
+  auto domain = DomainRegistry::Instance().Acquire(options.domain_id, config);
+  if (!domain.ok()) {
+    return domain.status();
+  }
+  domain_id_ = options.domain_id;
+  domain_ = *domain;
+  participant_ = dds_create_participant(options.domain_id, nullptr, nullptr);
+  if (participant_ < 0) {
+    return DdsError("participant", participant_);
+  }
+  struct Endpoint {
+    const dds_topic_descriptor_t* type;
+    const char* topic;
+    Qos qos;
+    dds_entity_t* writer;
+    dds_entity_t* reader;
+  };
+  std::array<Endpoint, 3> endpoints = {
+      Endpoint{&cyclops_msg_dds__TruckState__desc, kStateTopic, StateQos(), &state_writer_,
+               &state_reader_},
+      Endpoint{&cyclops_msg_dds__PlatoonCommand__desc, kCommandTopic, CommandQos(),
+               &command_writer_, &command_reader_},
+      Endpoint{&cyclops_msg_dds__PlatoonEvent__desc, kEventTopic, EventQos(), &event_writer_,
+               &event_reader_}};
+  for (Endpoint& e : endpoints) {
+    const dds_entity_t topic =
+        dds_create_topic(participant_, e.type, e.topic, e.qos.get(), nullptr);
+    if (topic < 0) {
+      return DdsError(std::string("topic ") + e.topic, topic);
+    }
+    *e.writer = dds_create_writer(participant_, topic, e.qos.get(), nullptr);
+    if (*e.writer < 0) {
+      return DdsError(std::string("writer on ") + e.topic, *e.writer);
+    }
+    *e.reader = dds_create_reader(participant_, topic, e.qos.get(), nullptr);
+    if (*e.reader < 0) {
+      return DdsError(std::string("reader on ") + e.topic, *e.reader);
+    }
+  }
+  return Status::Ok();
+}
+
+PlatoonNode::~PlatoonNode() {
+  if (participant_ > 0) {
+    dds_delete(participant_);
+  }
+  if (domain_ > 0) {
+    DomainRegistry::Instance().Release(domain_id_);
+  }
+}
+
+Status PlatoonNode::WriteSample(std::int32_t writer, const void* sample, std::int64_t stamp_ns,
+                                std::uint64_t& written) {
+  const dds_return_t rc = dds_write_ts(writer, sample, stamp_ns);
+  if (rc != DDS_RETCODE_OK) {
+    ++counters_.write_errors;
+    return DdsError("write", rc);
+  }
+  ++written;
+  return Status::Ok();
+}
+
+Status PlatoonNode::Write(const WireState& state) {
+  return WriteSample(state_writer_, &state, state.stamp_ns, counters_.states_written);
+}
+
+Status PlatoonNode::Write(const WireCommand& command) {
+  return WriteSample(command_writer_, &command, command.stamp_ns, counters_.commands_written);
+}
+
+Status PlatoonNode::Write(const WireEvent& event) {
+  return WriteSample(event_writer_, &event, event.stamp_ns, counters_.events_written);
+}
+
+template <class T>
+std::vector<Received<T>> PlatoonNode::Take(std::int32_t reader, std::uint64_t& taken) {
+  std::vector<Received<T>> out;
+  std::array<void*, kTakeBatch> samples{};
+  std::array<dds_sample_info_t, kTakeBatch> infos{};
+  for (;;) {
+    samples.fill(nullptr);  // null: Cyclone lends its own buffers
+    const dds_return_t n = dds_take(reader, samples.data(), infos.data(), kTakeBatch, kTakeBatch);
+    if (n <= 0) {
+      break;
+    }
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (infos[k].valid_data) {  // the rest are instance state changes (a writer gone)
+        out.push_back({*static_cast<const T*>(samples[k]), infos[k].source_timestamp});
+        ++taken;
+      }
+    }
+    dds_return_loan(reader, samples.data(), n);
+    if (static_cast<std::uint32_t>(n) < kTakeBatch) {
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<Received<WireState>> PlatoonNode::TakeStates() {
+  dds_requested_deadline_missed_status_t deadline{};
+  if (dds_get_requested_deadline_missed_status(state_reader_, &deadline) == DDS_RETCODE_OK &&
+      deadline.total_count_change > 0) {
+    counters_.state_deadlines_missed += static_cast<std::uint64_t>(deadline.total_count_change);
+  }
+  dds_liveliness_changed_status_t liveliness{};
+  if (dds_get_liveliness_changed_status(state_reader_, &liveliness) == DDS_RETCODE_OK &&
+      liveliness.not_alive_count_change > 0) {
+    counters_.writers_lost += static_cast<std::uint64_t>(liveliness.not_alive_count_change);
+  }
+  return Take<WireState>(state_reader_, counters_.states_taken);
+}
+
+std::vector<Received<WireCommand>> PlatoonNode::TakeCommands() {
+  return Take<WireCommand>(command_reader_, counters_.commands_taken);
+}
+
+std::vector<Received<WireEvent>> PlatoonNode::TakeEvents() {
+  return Take<WireEvent>(event_reader_, counters_.events_taken);
+}
+
+Matched PlatoonNode::matched() const {
+  Matched m;
+  dds_publication_matched_status_t pub{};
+  dds_subscription_matched_status_t sub{};
+  if (dds_get_publication_matched_status(state_writer_, &pub) == DDS_RETCODE_OK) {
+    m.state_readers = pub.current_count;
+  }
+  if (dds_get_subscription_matched_status(state_reader_, &sub) == DDS_RETCODE_OK) {
+    m.state_writers = sub.current_count;
+  }
+  if (dds_get_publication_matched_status(command_writer_, &pub) == DDS_RETCODE_OK) {
+    m.command_readers = pub.current_count;
+  }
+  if (dds_get_subscription_matched_status(command_reader_, &sub) == DDS_RETCODE_OK) {
+    m.command_writers = sub.current_count;
+  }
+  if (dds_get_publication_matched_status(event_writer_, &pub) == DDS_RETCODE_OK) {
+    m.event_readers = pub.current_count;
+  }
+  return m;
+}
+
+NodeCounters PlatoonNode::counters() const {
+  return counters_;
+}
+
+}  // namespace cyclops::comms::platoon

@@ -1,0 +1,88 @@
+#include "cyclops/comms/platoon/dds_transport.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace cyclops::comms::platoon {
+
+std::int64_t WallClockNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+DdsPlatoonTransport::DdsPlatoonTransport(PlatoonNode& node, const Clock& clock,
+                                         std::uint32_t truck_id, WallClock wall)
+    : node_(node), clock_(clock), truck_id_(truck_id), wall_(std::move(wall)) {}
+
+TimePoint DdsPlatoonTransport::SentAt(std::int64_t source_ns, std::int64_t wall_now_ns,
+                                      TimePoint now) const {
+  // A sender whose clock runs ahead would seem to send from the future: never after now.
+  return now - Duration(std::max<std::int64_t>(0, wall_now_ns - source_ns));
+}
+
+void DdsPlatoonTransport::Publish(const truck::PlatoonState& state) {
+  const std::int64_t now_ns = wall_();
+  WireState wire = ToWire(state, now_ns);
+  wire.truck_id = truck_id_;
+  if (node_.Write(wire).ok()) {
+    ++counters_.states_published;
+  } else {
+    ++counters_.publish_errors;
+  }
+  if (!published_ || state.mode != last_mode_) {
+    // The first state is an event too: a centre started late learns every truck's mode.
+    const truck::Mode from = published_ ? last_mode_ : state.mode;
+    if (node_.Write(ModeChangeEvent(truck_id_, ++event_sequence_, now_ns, from, state)).ok()) {
+      ++counters_.events_published;
+    } else {
+      ++counters_.publish_errors;
+    }
+    published_ = true;
+    last_mode_ = state.mode;
+  }
+}
+
+std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
+  std::vector<truck::PlatoonMessage> out;
+  const TimePoint now = clock_.Now();
+  const std::int64_t wall_now = wall_();
+  for (const Received<WireState>& r : node_.TakeStates()) {
+    if (r.data.truck_id == truck_id_) {
+      continue;  // another node claiming this truck's id: its permissions should forbid it
+    }
+    auto state = FromWire(r.data, SentAt(r.source_ns, wall_now, now));
+    if (!state.ok()) {
+      ++counters_.rejected;
+      last_rejection_ = state.status().message();
+      continue;
+    }
+    if (!peers_.Update(r.data, r.source_ns, wall_now, now)) {
+      ++counters_.stale_states;
+      continue;
+    }
+    state->sequence = ++local_state_sequence_[r.data.truck_id];
+    ++counters_.states_accepted;
+    out.emplace_back(*state);
+  }
+  for (const Received<WireCommand>& r : node_.TakeCommands()) {
+    if (r.source_ns <= newest_command_ns_) {
+      ++counters_.stale_commands;
+      continue;
+    }
+    auto command =
+        FromWire(r.data, local_command_sequence_ + 1, SentAt(r.source_ns, wall_now, now));
+    if (!command.ok()) {
+      ++counters_.rejected;
+      last_rejection_ = command.status().message();
+      continue;
+    }
+    newest_command_ns_ = r.source_ns;
+    ++local_command_sequence_;
+    ++counters_.commands_accepted;
+    out.emplace_back(*command);
+  }
+  return out;
+}
+
+}  // namespace cyclops::comms::platoon
