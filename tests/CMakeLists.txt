@@ -140,6 +140,15 @@ add_test(NAME truck_program
 set_tests_properties(truck_program PROPERTIES LABELS "distributed" TIMEOUT 120
   ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
 
+# cyclops-center and cyclops-truck as processes on the platoon network (DDS over loopback).
+add_test(NAME center_platoon
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/center_platoon.sh" "$<TARGET_FILE:cyclops-center>"
+          "$<TARGET_FILE:cyclops-truck>" "$<TARGET_FILE:cyclops-opencr-host>"
+          "$<TARGET_FILE:cyclops-sim>" "$<TARGET_FILE:cyclops-rplidar-emu>" "${PROJECT_SOURCE_DIR}"
+          203)
+set_tests_properties(center_platoon PROPERTIES LABELS "distributed" TIMEOUT 120
+  ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+
 # Firmware in the loop: the cross-built images (opencr preset) on QEMU's mps2-an500. The host
 # build builds them first, through the opencr preset, so one `cmake --workflow --preset host`
 # runs these too.

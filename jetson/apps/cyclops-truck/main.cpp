@@ -22,6 +22,7 @@
 #include <variant>
 
 #include "cyclops/comms/opencr_link.hpp"
+#include "cyclops/comms/platoon/dds_transport.hpp"
 #include "cyclops/drivers/camera.hpp"
 #include "cyclops/drivers/serial_port.hpp"
 #include "cyclops/truck/file_record_sink.hpp"
@@ -61,6 +62,8 @@ struct Options {
   std::string log_format = "text";
   std::string record;
   std::string replay;
+  std::string platoon;
+  int dds_domain = -1;
 };
 
 // The configuration files and their CRCs, as a recording's metadata names them.
@@ -211,6 +214,15 @@ int Run(const Options& o) {
     config.lidar_driver = "rplidar";
     config.lidar_port = o.lidar;
   }
+  if (!o.platoon.empty()) {
+    config.platoon_transport = o.platoon;
+    if (o.platoon == "dds") {
+      config.local_center.reset();  // the centre is cyclops-center now
+    }
+  }
+  if (o.dds_domain >= 0) {
+    config.dds.domain_id = static_cast<std::uint32_t>(o.dds_domain);
+  }
   if (config.port.empty()) {
     std::fprintf(stderr, "cyclops-truck: %s: link.port: required (or --port)\n", o.config.c_str());
     return 2;
@@ -279,7 +291,24 @@ int Run(const Options& o) {
   } else {
     lidar = std::make_unique<truck::NoLidar>();
   }
-  truck::StandalonePlatoon platoon(clock, config.local_center);
+  std::unique_ptr<cyclops::comms::platoon::PlatoonNode> dds_node;
+  std::unique_ptr<truck::PlatoonTransport> platoon_transport;
+  const cyclops::comms::platoon::DdsPlatoonTransport* dds = nullptr;
+  if (config.platoon_transport == "dds") {
+    auto node = cyclops::comms::platoon::PlatoonNode::Create(config.dds);
+    if (!node.ok()) {
+      std::fprintf(stderr, "cyclops-truck: platoon: %s\n", node.status().message().c_str());
+      return 3;
+    }
+    dds_node = std::move(node).value();
+    auto transport = std::make_unique<cyclops::comms::platoon::DdsPlatoonTransport>(
+        *dds_node, clock, config.stack.truck_id);
+    dds = transport.get();
+    platoon_transport = std::move(transport);
+  } else {
+    platoon_transport = std::make_unique<truck::StandalonePlatoon>(clock, config.local_center);
+  }
+  truck::PlatoonTransport& platoon = *platoon_transport;
   truck::TruckProgram program(config.stack, std::move(perception).value(), **port, clock,
                               recording.get());
   const truck::TruckStack& stack = program.stack();
@@ -303,7 +332,9 @@ int Run(const Options& o) {
                      {"port", config.port},
                      {"camera", config.camera_source},
                      {"lidar", config.lidar_driver},
-                     {"platoon", config.platoon_transport}});
+                     {"platoon", config.platoon_transport == "dds"
+                                     ? "dds domain " + std::to_string(config.dds.domain_id)
+                                     : config.platoon_transport}});
   if (config.lidar_driver == "none") {
     log.Warn("no_lidar", {{"effect", "the supervisor sees a lost lidar: the truck stays stopped"}});
   }
@@ -398,15 +429,19 @@ int Run(const Options& o) {
       status_at = now + std::chrono::duration_cast<Duration>(
                             std::chrono::duration<double>(o.status_period_s));
       const truck::CameraCounters frames = (*camera)->counters();
-      log.Info("status",
-               {{"mode", truck::ToString(d.mode)},
-                {"cause", truck::FaultNames(d.cause)},
-                {"faults", truck::FaultNames(d.faults)},
-                {"speed_mps", std::to_string(stack.measured_speed_mps())},
-                {"lane", cyclops::perception::ToString(program.perception()->lane().state)},
-                {"frames", std::to_string(frames.delivered)},
-                {"frames_skipped", std::to_string(frames.skipped)},
-                {"frames_dropped", std::to_string(frames.dropped)}});
+      log.Info(
+          "status",
+          {{"mode", truck::ToString(d.mode)},
+           {"cause", truck::FaultNames(d.cause)},
+           {"faults", truck::FaultNames(d.faults)},
+           {"speed_mps", std::to_string(stack.measured_speed_mps())},
+           {"lane", cyclops::perception::ToString(program.perception()->lane().state)},
+           {"frames", std::to_string(frames.delivered)},
+           {"frames_skipped", std::to_string(frames.skipped)},
+           {"frames_dropped", std::to_string(frames.dropped)},
+           {"v2v_in", std::to_string(dds != nullptr ? dds->counters().states_accepted : 0)},
+           {"commands_in", std::to_string(dds != nullptr ? dds->counters().commands_accepted : 0)},
+           {"v2v_rejected", std::to_string(dds != nullptr ? dds->counters().rejected : 0)}});
     }
     const auto& transitions = stack.transitions();
     for (; transitions_logged < transitions.size(); ++transitions_logged) {
@@ -448,6 +483,12 @@ int Main(int argc, char** argv) {
                  "Replay a recording offline (no port, no camera) and check every output bit for "
                  "bit; exit 5 if one differs")
       ->check(CLI::ExistingFile);
+  app.add_option("--platoon", o.platoon,
+                 "The platoon network: none or dds (overrides platoon.transport)")
+      ->check(CLI::IsMember({"none", "dds"}));
+  app.add_option("--dds-domain", o.dds_domain,
+                 "The DDS domain of this platoon, 0..232 (overrides platoon.domain_id)")
+      ->check(CLI::Range(0, 232));
   app.add_option("--log-format", o.log_format, "text or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));

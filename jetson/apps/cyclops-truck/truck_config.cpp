@@ -94,9 +94,16 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   if (const auto platoon = r.Child("platoon", true)) {
     ConfigReader k(*platoon);
     c.platoon_transport = k.String("transport");
-    if (k.ok() && c.platoon_transport != "none") {
-      k.Fail("transport",
-             "'" + c.platoon_transport + "' is not available: only 'none' (DDS is not built yet)");
+    if (k.ok() && c.platoon_transport == "dds") {
+      c.dds.domain_id = static_cast<std::uint32_t>(k.NumberOr("domain_id", 0, 0, 232));
+      if (const auto file = k.OptionalString("dds_config")) {
+        c.dds.config = (std::filesystem::path(path).parent_path() / *file).lexically_normal();
+        if (!std::filesystem::is_regular_file(c.dds.config)) {
+          k.Fail("dds_config", c.dds.config + " is not a file");
+        }
+      }
+    } else if (k.ok() && c.platoon_transport != "none") {
+      k.Fail("transport", "'" + c.platoon_transport + "': none or dds");
     }
     r.Absorb(k.Finish());
   }
@@ -107,6 +114,11 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
     command.target_gap_m = k.NumberOr("gap_m", command.target_gap_m, 0.2, 5.0);
     if (k.ok() && id != 0) {
       k.Fail("speed_mps", "only the leader (truck_id 0) takes a local centre");
+    }
+    if (k.ok() && c.platoon_transport != "none") {
+      k.Fail("speed_mps",
+             "a local centre is for a truck without the platoon network; the "
+             "centre is cyclops-center");
     }
     r.Absorb(k.Finish());
     c.local_center = command;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cyclops/common/status.hpp"
+#include "cyclops/comms/platoon/dds_config.hpp"
 #include "cyclops/drivers/rplidar.hpp"
 #include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_stack.hpp"
@@ -27,7 +28,8 @@ struct TruckProgramConfig {
   std::string lidar_port;
   int lidar_baud_rate = 256000;
   drivers::RplidarConfig rplidar;
-  std::string platoon_transport = "none";
+  std::string platoon_transport = "none";  // none, or dds
+  comms::platoon::DdsOptions dds;          // dds_config: relative to this file
   double control_rate_hz = 30.0;
   // A leader without the platoon network may command itself (bench runs).
   std::optional<truck::CenterCommand> local_center;

@@ -1,0 +1,58 @@
+#include "http_api.hpp"
+
+#include "dashboard_html.hpp"
+
+namespace cyclops::apps {
+namespace {
+
+void Reply(httplib::Response& res, int status, const nlohmann::json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+}  // namespace
+
+void AddRoutes(httplib::Server& server, CenterService& center, const Clock& clock) {
+  server.Get("/", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(kDashboardHtml, "text/html; charset=utf-8");
+  });
+  server.Get("/api/status", [&](const httplib::Request&, httplib::Response& res) {
+    Reply(res, 200, center.Snapshot(clock.Now()));
+  });
+  server.Post("/api/targets", [&](const httplib::Request& req, httplib::Response& res) {
+    const nlohmann::json body = nlohmann::json::parse(req.body, nullptr, false);
+    if (body.is_discarded() || !body.is_object()) {
+      Reply(res, 400, {{"error", "the body is not a JSON object"}});
+      return;
+    }
+    const nlohmann::json now = center.Snapshot(clock.Now())["targets"];
+    double speed = now["speed_mps"].get<double>();
+    double gap = now["gap_m"].get<double>();
+    for (const auto& [key, value] : body.items()) {
+      if (key != "speed_mps" && key != "gap_m") {
+        Reply(res, 400, {{"error", key + ": unknown; speed_mps or gap_m"}});
+        return;
+      }
+      if (!value.is_number()) {
+        Reply(res, 400, {{"error", key + ": not a number"}});
+        return;
+      }
+      (key == "speed_mps" ? speed : gap) = value.get<double>();
+    }
+    if (const Status s = center.SetTargets(speed, gap); !s.ok()) {
+      Reply(res, 400, {{"error", s.message()}});
+      return;
+    }
+    Reply(res, 200, {{"speed_mps", speed}, {"gap_m", gap}});
+  });
+  server.Post("/api/estop", [&](const httplib::Request&, httplib::Response& res) {
+    center.EmergencyStop();
+    Reply(res, 200, {{"emergency_stop", true}});
+  });
+  server.Post("/api/clear", [&](const httplib::Request&, httplib::Response& res) {
+    center.Clear();
+    Reply(res, 200, {{"emergency_stop", false}});
+  });
+}
+
+}  // namespace cyclops::apps
