@@ -31,4 +31,5 @@ cmake --build --preset fuzz --target fuzz-smoke
 section "release: benchmark budgets and figures"
 cmake --workflow --preset release
 build/release/tests/bench_link --benchmark_min_time=0.2
+bash tests/bench/platoon_latency.sh build/release/tests/bench_platoon_latency config/dds/loopback.xml
 section "done"

@@ -87,6 +87,9 @@ if(CYCLOPS_BENCHMARKS)
   target_link_libraries(bench_sim_rtf PRIVATE cyclops_sim_runner)
   target_compile_definitions(bench_sim_rtf PRIVATE CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   cyclops_set_warnings(bench_sim_rtf)
+  add_executable(bench_platoon_latency bench/bench_platoon_latency.cpp)
+  target_link_libraries(bench_platoon_latency PRIVATE cyclops_platoon)
+  cyclops_set_warnings(bench_platoon_latency)
 
   # Instruction counts are deterministic, so their budgets are tests, not timings.
   foreach(cost IN ITEMS fw_frame_cost fw_tick_cost)

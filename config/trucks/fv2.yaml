@@ -4,5 +4,5 @@ link: {port: /dev/ttyTHS0, baud: 921600}   # the UART wired to the OpenCR (or cy
 perception: ../perception/sim_wide_lens.yaml
 camera: {source: "0", fps: 30, fourcc: YUYV}  # a device, a video file, a pipeline or images:DIR
 lidar: {driver: rplidar, port: /dev/ttyUSB0, baud: 256000, scan_mode: express, mounting_yaw_deg: 180}
-platoon: {transport: none}                 # DDS is not built yet: the truck hears no one
+platoon: {transport: dds, domain_id: 0, dds_config: ../dds/wifi.xml}   # docs/platoon-network.md
 control_rate_hz: 30

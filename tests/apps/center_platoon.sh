@@ -59,7 +59,7 @@ YAML
 "$sim" run "$work/frames.yaml" --out "$work/sim" >/dev/null || fail "rendering frames"
 mkdir -p "$work/frames" && cp "$work"/sim/camera_LV_*.png "$work/frames/" || fail "no frames"
 sed -e "s#perception: ../perception/#perception: $src/config/perception/#" \
-  "$src/config/trucks/lv.yaml" >"$work/lv.yaml"
+  -e "s#dds_config: ../dds/#dds_config: $src/config/dds/#" "$src/config/trucks/lv.yaml" >"$work/lv.yaml"
 
 "$host" --link "$work/opencr0" --truck-id 0 --duration 90 >"$work/host.log" 2>&1 &
 pids+=($!)
@@ -74,7 +74,7 @@ for _ in $(seq 50); do [ -e "$work/opencr0" ] && [ -e "$work/lidar0" ] && break;
 center_pid=$!
 pids+=($center_pid)
 "$truck" --config "$work/lv.yaml" --port "$work/opencr0" --camera "images:$work/frames" \
-  --lidar "$work/lidar0" --platoon dds --dds-domain "$domain" --status-period 1 \
+  --lidar "$work/lidar0" --platoon dds --dds-domain "$domain" --dds-config "$src/config/dds/loopback.xml" --status-period 1 \
   --duration 40 >"$work/truck.log" 2>&1 &
 truck_pid=$!
 pids+=($truck_pid)

@@ -48,7 +48,7 @@ mkdir -p "$work/frames" && cp "$work"/sim/camera_LV_*.png "$work/frames/" || fai
 
 # A leader with a local centre (no platoon network).
 sed -e "s#perception: ../perception/#perception: $src/config/perception/#" \
-  "$src/config/trucks/lv.yaml" >"$work/lv.yaml"
+  -e "s#^platoon: .*#platoon: {transport: none}#" "$src/config/trucks/lv.yaml" >"$work/lv.yaml"
 echo "local_center: {speed_mps: 0.5, gap_m: 1.0}" >>"$work/lv.yaml"
 
 "$host" --link "$work/opencr0" --truck-id 0 --duration 60 >"$work/host.log" 2>&1 &

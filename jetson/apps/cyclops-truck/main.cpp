@@ -64,6 +64,7 @@ struct Options {
   std::string replay;
   std::string platoon;
   int dds_domain = -1;
+  std::string dds_config;
 };
 
 // The configuration files and their CRCs, as a recording's metadata names them.
@@ -222,6 +223,9 @@ int Run(const Options& o) {
   }
   if (o.dds_domain >= 0) {
     config.dds.domain_id = static_cast<std::uint32_t>(o.dds_domain);
+  }
+  if (!o.dds_config.empty()) {
+    config.dds.config = o.dds_config;
   }
   if (config.port.empty()) {
     std::fprintf(stderr, "cyclops-truck: %s: link.port: required (or --port)\n", o.config.c_str());
@@ -489,6 +493,9 @@ int Main(int argc, char** argv) {
   app.add_option("--dds-domain", o.dds_domain,
                  "The DDS domain of this platoon, 0..232 (overrides platoon.domain_id)")
       ->check(CLI::Range(0, 232));
+  app.add_option("--dds-config", o.dds_config,
+                 "A Cyclone DDS configuration file (overrides platoon.dds_config)")
+      ->check(CLI::ExistingFile);
   app.add_option("--log-format", o.log_format, "text or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));

@@ -151,6 +151,19 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
       return DdsError(std::string("reader on ") + e.topic, *e.reader);
     }
   }
+  waitset_ = dds_create_waitset(participant_);
+  if (waitset_ < 0) {
+    return DdsError("waitset", waitset_);
+  }
+  for (const dds_entity_t reader : {state_reader_, command_reader_, event_reader_}) {
+    const dds_entity_t condition = dds_create_readcondition(reader, DDS_ANY_STATE);
+    if (condition < 0) {
+      return DdsError("read condition", condition);
+    }
+    if (const dds_return_t rc = dds_waitset_attach(waitset_, condition, reader); rc < 0) {
+      return DdsError("waitset", rc);
+    }
+  }
   return Status::Ok();
 }
 
@@ -232,6 +245,10 @@ std::vector<Received<WireCommand>> PlatoonNode::TakeCommands() {
 
 std::vector<Received<WireEvent>> PlatoonNode::TakeEvents() {
   return Take<WireEvent>(event_reader_, counters_.events_taken);
+}
+
+bool PlatoonNode::WaitForData(Duration timeout) {
+  return dds_waitset_wait(waitset_, nullptr, 0, timeout.count()) > 0;
 }
 
 Matched PlatoonNode::matched() const {

@@ -68,6 +68,9 @@ class PlatoonNode {
   std::vector<Received<WireCommand>> TakeCommands();
   std::vector<Received<WireEvent>> TakeEvents();
 
+  // Blocks until a sample has arrived on any topic, or `timeout` passes; true if one has.
+  bool WaitForData(Duration timeout);
+
   Matched matched() const;
   NodeCounters counters() const;
   std::uint32_t domain_id() const { return domain_id_; }
@@ -89,6 +92,7 @@ class PlatoonNode {
   std::int32_t command_reader_ = 0;
   std::int32_t event_writer_ = 0;
   std::int32_t event_reader_ = 0;
+  std::int32_t waitset_ = 0;
   NodeCounters counters_;
 };
 
