@@ -1,0 +1,77 @@
+# Sourced by the tests that run a platoon as processes: the virtual OpenCR and an emulated
+# RPLidar on ptys, frames a simulated leader's camera saw, cyclops-center serving on the
+# test's DDS domain, and cyclops-truck driving the leader on all of it over DDS.
+#   set before sourcing: center truck host sim emu src domain
+#   gives: work url fail leader wait_for leader_mode_is leader_faster_than leader_slower_than
+#          start_platoon (sets center_pid truck_pid)
+url="http://127.0.0.1:$((18000 + domain))"
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in center truck browser; do
+    [ -f "$work/$f.log" ] && { echo "--- $f.log" >&2; tail -n 40 "$work/$f.log" >&2; }
+  done
+  exit 1
+}
+# A field of the leader's state in the centre's status: leader <python expression on t>.
+leader() {
+  "$center" status --json --url "$url" 2>/dev/null | python3 -c "
+import json, sys
+s = json.load(sys.stdin)
+t = next((t for t in s['trucks'] if t['name'] == 'LV'), None)
+print('' if t is None else $1)"
+}
+wait_for() {  # wait_for <seconds> <description> <command...>: the command is run each time
+  local limit=$1 what=$2
+  shift 2
+  for _ in $(seq $((limit * 10))); do "$@" && return 0; sleep 0.1; done
+  fail "$what"
+}
+leader_mode_is() { [ "$(leader "t['mode']")" = "$1" ]; }
+leader_speed_beyond() {  # leader_speed_beyond <above|below> <m/s>
+  python3 -c "import sys; v = float('$(leader "t['speed_mps']")' or 'nan'); \
+sys.exit(0 if (v > $2 if '$1' == 'above' else abs(v) < $2) else 1)"
+}
+
+start_platoon() {
+  cat >"$work/frames.yaml" <<YAML
+name: frames
+duration_s: 1.2
+track: $src/config/tracks/k_track_oval.yaml
+start_s_m: 2.0
+trucks: [{name: LV, id: 0}]
+center: {schedule: [{t_s: 0, speed_mps: 0.0, gap_m: 1.2}]}
+camera: {render: true, snapshots_s: [0.2, 0.4, 0.6, 0.8, 1.0]}
+YAML
+  "$sim" run "$work/frames.yaml" --out "$work/sim" >/dev/null || fail "rendering frames"
+  mkdir -p "$work/frames" && cp "$work"/sim/camera_LV_*.png "$work/frames/" || fail "no frames"
+  sed -e "s#perception: ../perception/#perception: $src/config/perception/#" \
+    -e "s#dds_config: ../dds/#dds_config: $src/config/dds/#" \
+    "$src/config/trucks/lv.yaml" >"$work/lv.yaml"
+
+  "$host" --link "$work/opencr0" --truck-id 0 --duration 120 >"$work/host.log" 2>&1 &
+  pids+=($!)
+  "$emu" --link "$work/lidar0" --scene box --box-distance-m 1.5 --box-lateral-m 2.0 \
+    --duration 120 >"$work/emu.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 50); do [ -e "$work/opencr0" ] && [ -e "$work/lidar0" ] && break; sleep 0.1; done
+  [ -e "$work/opencr0" ] && [ -e "$work/lidar0" ] || fail "the virtual OpenCR or lidar did not come up"
+
+  "$center" serve --dds-domain "$domain" --listen "127.0.0.1:$((18000 + domain))" --speed 0 \
+    --gap 1.0 >"$work/center.log" 2>&1 &
+  center_pid=$!
+  pids+=($center_pid)
+  "$truck" --config "$work/lv.yaml" --port "$work/opencr0" --camera "images:$work/frames" \
+    --lidar "$work/lidar0" --platoon dds --dds-domain "$domain" \
+    --dds-config "$src/config/dds/loopback.xml" --status-period 1 --duration 60 \
+    >"$work/truck.log" 2>&1 &
+  truck_pid=$!
+  pids+=($truck_pid)
+  wait_for 20 "the centre never saw the leader in NORMAL" leader_mode_is NORMAL
+}
