@@ -1,7 +1,8 @@
 # Sourced by the tests that run a platoon as processes: the virtual OpenCR and an emulated
 # RPLidar on ptys, frames a simulated leader's camera saw, cyclops-center serving on the
 # test's DDS domain, and cyclops-truck driving the leader on all of it over DDS.
-#   set before sourcing: center truck host sim emu src domain
+#   set before sourcing: center truck host sim emu src domain; optionally credentials (a
+#   directory from scripts/platoon-credentials.sh, given to the centre and the truck)
 #   gives: work url fail leader wait_for leader_mode_is leader_faster_than leader_slower_than
 #          start_platoon (sets center_pid truck_pid)
 url="http://127.0.0.1:$((18000 + domain))"
@@ -63,13 +64,15 @@ YAML
   for _ in $(seq 50); do [ -e "$work/opencr0" ] && [ -e "$work/lidar0" ] && break; sleep 0.1; done
   [ -e "$work/opencr0" ] && [ -e "$work/lidar0" ] || fail "the virtual OpenCR or lidar did not come up"
 
+  local secure=()
+  [ -n "${credentials:-}" ] && secure=(--credentials "$credentials")
   "$center" serve --dds-domain "$domain" --listen "127.0.0.1:$((18000 + domain))" --speed 0 \
-    --gap 1.0 >"$work/center.log" 2>&1 &
+    --gap 1.0 "${secure[@]}" >"$work/center.log" 2>&1 &
   center_pid=$!
   pids+=($center_pid)
   "$truck" --config "$work/lv.yaml" --port "$work/opencr0" --camera "images:$work/frames" \
     --lidar "$work/lidar0" --platoon dds --dds-domain "$domain" \
-    --dds-config "$src/config/dds/loopback.xml" --status-period 1 --duration 60 \
+    --dds-config "$src/config/dds/loopback.xml" "${secure[@]}" --status-period 1 --duration 60 \
     >"$work/truck.log" 2>&1 &
   truck_pid=$!
   pids+=($truck_pid)

@@ -22,8 +22,13 @@ const char* ModeName(std::uint8_t mode) {
 
 }  // namespace
 
-CenterService::CenterService(const CenterConfig& config, comms::platoon::PlatoonNode& node)
-    : config_(config), node_(node), speed_mps_(config.speed_mps), gap_m_(config.gap_m) {}
+CenterService::CenterService(const CenterConfig& config, comms::platoon::PlatoonNode& node,
+                             std::shared_ptr<const comms::platoon::PlatoonCredentials> credentials)
+    : config_(config),
+      node_(node),
+      credentials_(std::move(credentials)),
+      speed_mps_(config.speed_mps),
+      gap_m_(config.gap_m) {}
 
 Status CenterService::SetTargets(double speed_mps, double gap_m) {
   if (!std::isfinite(speed_mps) || speed_mps < 0.0 || speed_mps > config_.max_speed_mps) {
@@ -72,9 +77,17 @@ void CenterService::Tick(TimePoint now, std::int64_t wall_ns) {
     c.target_gap_m = gap_m_;
     c.emergency_stop = estop_;
     c.clear_emergency_stop = clear_until_ && now < *clear_until_;
-    (void)node_.Write(comms::platoon::ToWire(c, config_.issuer, wall_ns));
+    comms::platoon::WireCommand wire = comms::platoon::ToWire(c, config_.issuer, wall_ns);
+    if (credentials_) {
+      comms::platoon::SignInPlace(*credentials_, wire);
+    }
+    (void)node_.Write(wire);
   }
   for (const auto& r : node_.TakeStates()) {
+    if (credentials_ && !comms::platoon::Authentic(*credentials_, r.data)) {
+      ++unauthenticated_;
+      continue;
+    }
     peers_.Update(r.data, r.source_ns, wall_ns, now);
   }
   for (const auto& r : node_.TakeEvents()) {
@@ -123,7 +136,9 @@ nlohmann::json CenterService::Snapshot(TimePoint now) const {
           {"command_readers", m.command_readers},
           {"trucks", trucks},
           {"events", events_},
-          {"events_total", events_total_}};
+          {"events_total", events_total_},
+          {"authenticated", credentials_ != nullptr},
+          {"unauthenticated_states", unauthenticated_}};
 }
 
 }  // namespace cyclops::apps

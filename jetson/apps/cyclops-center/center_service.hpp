@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_node.hpp"
 #include "cyclops/comms/platoon/peer_table.hpp"
 
@@ -32,7 +33,9 @@ struct CenterConfig {
 
 class CenterService {
  public:
-  CenterService(const CenterConfig& config, comms::platoon::PlatoonNode& node);
+  // With `credentials`, commands are signed and only authentic truck states are shown.
+  CenterService(const CenterConfig& config, comms::platoon::PlatoonNode& node,
+                std::shared_ptr<const comms::platoon::PlatoonCredentials> credentials = nullptr);
 
   // Targets outside the limits are refused with the reason, and nothing changes.
   Status SetTargets(double speed_mps, double gap_m);
@@ -50,6 +53,8 @@ class CenterService {
 
   CenterConfig config_;
   comms::platoon::PlatoonNode& node_;
+  std::shared_ptr<const comms::platoon::PlatoonCredentials> credentials_;
+  std::uint64_t unauthenticated_ = 0;
   mutable std::mutex mutex_;
   double speed_mps_;
   double gap_m_;

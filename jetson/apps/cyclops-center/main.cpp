@@ -26,6 +26,7 @@ struct ServeOptions {
   std::string listen = "127.0.0.1:8470";
   std::uint32_t domain_id = 0;
   std::string dds_config;
+  std::string credentials;
   double duration_s = 0.0;
   cyclops::apps::CenterConfig center;
 };
@@ -53,7 +54,16 @@ int Serve(const ServeOptions& o) {
     std::fprintf(stderr, "cyclops-center: platoon: %s\n", node.status().message().c_str());
     return 3;
   }
-  cyclops::apps::CenterService center(o.center, **node);
+  std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
+  if (!o.credentials.empty()) {
+    auto loaded = cyclops::comms::platoon::PlatoonCredentials::Load(o.credentials, "center");
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "cyclops-center: %s\n", loaded.status().message().c_str());
+      return 2;
+    }
+    credentials = *loaded;
+  }
+  cyclops::apps::CenterService center(o.center, **node, credentials);
   if (const cyclops::Status s = center.SetTargets(o.center.speed_mps, o.center.gap_m); !s.ok()) {
     std::fprintf(stderr, "cyclops-center: %s\n", s.message().c_str());
     return 2;
@@ -160,6 +170,10 @@ int Main(int argc, char** argv) {
   s->add_option("--dds-config", serve.dds_config,
                 "A Cyclone DDS configuration file (default: loopback only)")
       ->check(CLI::ExistingFile);
+  s->add_option("--credentials", serve.credentials,
+                "The platoon's credentials (scripts/platoon-credentials.sh): sign the commands, "
+                "show only authentic trucks")
+      ->check(CLI::ExistingDirectory);
   s->add_option("--speed", serve.center.speed_mps, "Initial target speed, m/s")
       ->capture_default_str();
   s->add_option("--gap", serve.center.gap_m, "Initial target gap, m")->capture_default_str();

@@ -65,6 +65,7 @@ struct Options {
   std::string platoon;
   int dds_domain = -1;
   std::string dds_config;
+  std::string credentials;
 };
 
 // The configuration files and their CRCs, as a recording's metadata names them.
@@ -227,6 +228,9 @@ int Run(const Options& o) {
   if (!o.dds_config.empty()) {
     config.dds.config = o.dds_config;
   }
+  if (!o.credentials.empty()) {
+    config.credentials = o.credentials;
+  }
   if (config.port.empty()) {
     std::fprintf(stderr, "cyclops-truck: %s: link.port: required (or --port)\n", o.config.c_str());
     return 2;
@@ -305,8 +309,18 @@ int Run(const Options& o) {
       return 3;
     }
     dds_node = std::move(node).value();
+    std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
+    if (!config.credentials.empty()) {
+      auto own = cyclops::comms::platoon::PlatoonCredentials::Load(
+          config.credentials, cyclops::comms::platoon::TruckName(config.stack.truck_id));
+      if (!own.ok()) {
+        std::fprintf(stderr, "cyclops-truck: platoon: %s\n", own.status().message().c_str());
+        return 2;
+      }
+      credentials = *own;
+    }
     auto transport = std::make_unique<cyclops::comms::platoon::DdsPlatoonTransport>(
-        *dds_node, clock, config.stack.truck_id);
+        *dds_node, clock, config.stack.truck_id, credentials);
     dds = transport.get();
     platoon_transport = std::move(transport);
   } else {
@@ -445,7 +459,9 @@ int Run(const Options& o) {
            {"frames_dropped", std::to_string(frames.dropped)},
            {"v2v_in", std::to_string(dds != nullptr ? dds->counters().states_accepted : 0)},
            {"commands_in", std::to_string(dds != nullptr ? dds->counters().commands_accepted : 0)},
-           {"v2v_rejected", std::to_string(dds != nullptr ? dds->counters().rejected : 0)}});
+           {"v2v_rejected", std::to_string(dds != nullptr ? dds->counters().rejected : 0)},
+           {"unauthenticated",
+            std::to_string(dds != nullptr ? dds->counters().unauthenticated : 0)}});
     }
     const auto& transitions = stack.transitions();
     for (; transitions_logged < transitions.size(); ++transitions_logged) {
@@ -496,6 +512,10 @@ int Main(int argc, char** argv) {
   app.add_option("--dds-config", o.dds_config,
                  "A Cyclone DDS configuration file (overrides platoon.dds_config)")
       ->check(CLI::ExistingFile);
+  app.add_option("--credentials", o.credentials,
+                 "The platoon's credentials directory (overrides platoon.credentials): sign "
+                 "this truck's state, accept only authentic states and commands")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--log-format", o.log_format, "text or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));

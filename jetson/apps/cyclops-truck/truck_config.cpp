@@ -102,6 +102,9 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
           k.Fail("dds_config", c.dds.config + " is not a file");
         }
       }
+      if (const auto dir = k.OptionalString("credentials")) {
+        c.credentials = (std::filesystem::path(path).parent_path() / *dir).lexically_normal();
+      }
     } else if (k.ok() && c.platoon_transport != "none") {
       k.Fail("transport", "'" + c.platoon_transport + "': none or dds");
     }

@@ -30,6 +30,7 @@ struct TruckProgramConfig {
   drivers::RplidarConfig rplidar;
   std::string platoon_transport = "none";  // none, or dds
   comms::platoon::DdsOptions dds;          // dds_config: relative to this file
+  std::string credentials;                 // a directory (scripts/platoon-credentials.sh)
   double control_rate_hz = 30.0;
   // A leader without the platoon network may command itself (bench runs).
   std::optional<truck::CenterCommand> local_center;

@@ -12,8 +12,14 @@ std::int64_t WallClockNs() {
 }
 
 DdsPlatoonTransport::DdsPlatoonTransport(PlatoonNode& node, const Clock& clock,
-                                         std::uint32_t truck_id, WallClock wall)
-    : node_(node), clock_(clock), truck_id_(truck_id), wall_(std::move(wall)) {}
+                                         std::uint32_t truck_id,
+                                         std::shared_ptr<const PlatoonCredentials> credentials,
+                                         WallClock wall)
+    : node_(node),
+      clock_(clock),
+      truck_id_(truck_id),
+      credentials_(std::move(credentials)),
+      wall_(std::move(wall)) {}
 
 TimePoint DdsPlatoonTransport::SentAt(std::int64_t source_ns, std::int64_t wall_now_ns,
                                       TimePoint now) const {
@@ -25,6 +31,9 @@ void DdsPlatoonTransport::Publish(const truck::PlatoonState& state) {
   const std::int64_t now_ns = wall_();
   WireState wire = ToWire(state, now_ns);
   wire.truck_id = truck_id_;
+  if (credentials_) {
+    SignInPlace(*credentials_, wire);
+  }
   if (node_.Write(wire).ok()) {
     ++counters_.states_published;
   } else {
@@ -49,7 +58,12 @@ std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
   const std::int64_t wall_now = wall_();
   for (const Received<WireState>& r : node_.TakeStates()) {
     if (r.data.truck_id == truck_id_) {
-      continue;  // another node claiming this truck's id: its permissions should forbid it
+      continue;  // another node claiming this truck's id
+    }
+    if (credentials_ && !Authentic(*credentials_, r.data)) {
+      ++counters_.unauthenticated;
+      last_rejection_ = TruckName(r.data.truck_id) + "'s state: not signed by its certificate";
+      continue;
     }
     auto state = FromWire(r.data, SentAt(r.source_ns, wall_now, now));
     if (!state.ok()) {
@@ -66,7 +80,14 @@ std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
     out.emplace_back(*state);
   }
   for (const Received<WireCommand>& r : node_.TakeCommands()) {
-    if (r.source_ns <= newest_command_ns_) {
+    if (credentials_ && !Authentic(*credentials_, r.data)) {
+      ++counters_.unauthenticated;
+      last_rejection_ = "a command from '" + WireString(r.data.issuer, sizeof r.data.issuer) +
+                        "': not signed by the centre's certificate";
+      continue;
+    }
+    // Ordered by the signed stamp: the DDS source timestamp is the sender's to set.
+    if (r.data.stamp_ns <= newest_command_ns_) {
       ++counters_.stale_commands;
       continue;
     }
@@ -77,7 +98,7 @@ std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
       last_rejection_ = command.status().message();
       continue;
     }
-    newest_command_ns_ = r.source_ns;
+    newest_command_ns_ = r.data.stamp_ns;
     ++local_command_sequence_;
     ++counters_.commands_accepted;
     out.emplace_back(*command);

@@ -36,8 +36,8 @@ TEST(DdsPlatoonTransport, TrucksHearEachOtherRenumberedAndStampedOnTheirOwnClock
   FixedClock clock;
   std::int64_t wall_ns = 5'000'000'000;
   const auto wall = [&] { return wall_ns; };
-  DdsPlatoonTransport lv(*node_lv, clock, 0, wall);
-  DdsPlatoonTransport fv1(*node_fv1, clock, 1, wall);
+  DdsPlatoonTransport lv(*node_lv, clock, 0, nullptr, wall);
+  DdsPlatoonTransport fv1(*node_fv1, clock, 1, nullptr, wall);
   ASSERT_TRUE(WaitFor([&] { return node_lv->matched().state_readers >= 1; }));
 
   truck::PlatoonState s;

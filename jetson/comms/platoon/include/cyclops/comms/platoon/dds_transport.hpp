@@ -15,6 +15,7 @@
 #include <map>
 #include <vector>
 
+#include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_node.hpp"
 #include "cyclops/comms/platoon/peer_table.hpp"
 #include "cyclops/truck/sources.hpp"
@@ -33,12 +34,17 @@ struct TransportCounters {
   std::uint64_t rejected = 0;        // refused by FromWire: a broken or foreign sender
   std::uint64_t stale_commands = 0;  // not newer than the last command taken
   std::uint64_t stale_states = 0;    // out of order or repeated
+  // With credentials: states not signed by their truck, commands not signed by the centre.
+  std::uint64_t unauthenticated = 0;
 };
 
 class DdsPlatoonTransport final : public truck::PlatoonTransport {
  public:
   using WallClock = std::function<std::int64_t()>;
+  // With `credentials`, everything published is signed and everything received must be
+  // authentic; without, nothing is signed or checked (a platoon on one machine).
   DdsPlatoonTransport(PlatoonNode& node, const Clock& clock, std::uint32_t truck_id,
+                      std::shared_ptr<const PlatoonCredentials> credentials = nullptr,
                       WallClock wall = WallClockNs);
 
   void Publish(const truck::PlatoonState& state) override;
@@ -55,6 +61,7 @@ class DdsPlatoonTransport final : public truck::PlatoonTransport {
   PlatoonNode& node_;
   const Clock& clock_;
   std::uint32_t truck_id_;
+  std::shared_ptr<const PlatoonCredentials> credentials_;
   WallClock wall_;
   PeerTable peers_;
   std::map<std::uint32_t, std::uint32_t> local_state_sequence_;
