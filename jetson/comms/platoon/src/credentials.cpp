@@ -93,7 +93,7 @@ Result<std::shared_ptr<const PlatoonCredentials>> PlatoonCredentials::Load(
 
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const fs::path p = entry.path();
+    const fs::path& p = entry.path();
     if (p.extension() != ".pem" || p.filename() == "ca.pem") {
       continue;
     }
