@@ -131,7 +131,7 @@ TEST(CenterService, ShowsEveryTruckAndItsEvents) {
   EXPECT_EQ(truck["mode"], "DEGRADED");
   EXPECT_EQ(truck["speed_mps"].get<double>(), 0.7);
   EXPECT_FALSE(truck["stale"].get<bool>());
-  EXPECT_EQ(st["events"][0]["text"].get<std::string>().rfind("FV1 DEGRADED -> DEGRADED", 0), 0u);
+  EXPECT_EQ(st["events"][0]["text"].get<std::string>().rfind("FV1 in DEGRADED", 0), 0u);
   EXPECT_TRUE(centre.Snapshot(t + milliseconds(600))["trucks"][0]["stale"].get<bool>());
 }
 

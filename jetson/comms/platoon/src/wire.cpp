@@ -139,8 +139,10 @@ WireEvent ModeChangeEvent(std::uint32_t truck_id, std::uint32_t sequence, std::i
   e.previous_mode = static_cast<std::uint8_t>(from);
   e.faults = now.faults;
   e.cause = now.cause;
-  std::string text =
-      TruckName(truck_id) + " " + truck::ToString(from) + " -> " + truck::ToString(now.mode);
+  // From a mode to itself: the truck's first state, which says where it starts.
+  std::string text = from == now.mode ? TruckName(truck_id) + " in " + truck::ToString(now.mode)
+                                      : TruckName(truck_id) + " " + truck::ToString(from) + " -> " +
+                                            truck::ToString(now.mode);
   if (now.cause != truck::kFaultNone) {
     text += " (" + truck::FaultNames(now.cause) + ")";
   }

@@ -90,7 +90,7 @@ TEST(DdsPlatoonTransport, ModeChangesArePublishedAsEvents) {
     return events.size() >= 2;
   }));
   ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(WireString(events[0].data.text, sizeof events[0].data.text), "FV2 NORMAL -> NORMAL");
+  EXPECT_EQ(WireString(events[0].data.text, sizeof events[0].data.text), "FV2 in NORMAL");
   EXPECT_EQ(WireString(events[1].data.text, sizeof events[1].data.text),
             "FV2 NORMAL -> EMERGENCY_STOP (" + truck::FaultNames(truck::kFaultLidarLost) + ")");
 }

@@ -100,6 +100,15 @@ TEST(PlatoonWire, ModeChangeEventSaysWhoWhatAndWhy) {
             "FV1 NORMAL -> DEGRADED (" + truck::FaultNames(truck::kFaultCameraUnhealthy) + ")");
 }
 
+TEST(PlatoonWire, TheFirstStateSaysWhereTheTruckStarts) {
+  truck::PlatoonState s;
+  s.mode = truck::Mode::kSafeStop;
+  s.cause = truck::kFaultFirmwareLink;
+  const WireEvent e = ModeChangeEvent(0, 1, 0, truck::Mode::kSafeStop, s);
+  EXPECT_EQ(WireString(e.text, sizeof e.text),
+            "LV in SAFE_STOP (" + truck::FaultNames(truck::kFaultFirmwareLink) + ")");
+}
+
 TEST(PlatoonWire, TruckNames) {
   EXPECT_EQ(TruckName(0), "LV");
   EXPECT_EQ(TruckName(2), "FV2");

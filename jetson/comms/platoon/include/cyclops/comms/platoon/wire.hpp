@@ -32,7 +32,8 @@ WireCommand ToWire(const truck::CenterCommand& command, std::string_view issuer,
 Result<truck::CenterCommand> FromWire(const WireCommand& wire, std::uint32_t local_sequence,
                                       TimePoint local_stamp);
 
-// A mode change of one truck, with its text: "FV1 NORMAL -> DEGRADED (camera_unhealthy)".
+// A mode change of one truck, with its text: "FV1 NORMAL -> DEGRADED (camera_unhealthy)";
+// with `from` the mode itself, the truck's first state: "FV1 in SAFE_STOP (firmware_link)".
 WireEvent ModeChangeEvent(std::uint32_t truck_id, std::uint32_t sequence, std::int64_t stamp_ns,
                           truck::Mode from, const truck::PlatoonState& now);
 Result<truck::Mode> ModeFromWire(std::uint8_t mode);
