@@ -199,6 +199,11 @@ add_test(NAME fil_tick_cost
           "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-tick-cost.elf" 2000 6500)
 set_tests_properties(fil_tick_cost PROPERTIES LABELS "fil;bench" TIMEOUT 60)
 
+# The tests that run programs against each other in real time (ptys, DDS, a browser, QEMU)
+# take turns, so that `ctest -j` runs them beside the unit tests but never beside each other.
+set_tests_properties(truck_program center_platoon dashboard_browser fil_link_test fil_selftest
+  PROPERTIES RESOURCE_LOCK real_time_processes)
+
 # The shipped simulation scenarios, run in lock step.
 cyclops_add_gtest(shipped_scenarios_test
   SOURCES scenario/shipped_scenarios_test.cpp

@@ -9,13 +9,6 @@
 #   usage: center_platoon.sh <cyclops-center> <cyclops-truck> <cyclops-opencr-host> <cyclops-sim>
 #          <cyclops-rplidar-emu> <source dir> <dds domain>
 set -uo pipefail
-center=$1
-truck=$2
-host=$3
-sim=$4
-emu=$5
-src=$6
-domain=$7
 source "$(dirname "${BASH_SOURCE[0]}")/platoon_fixture.sh"
 credentials="$work/credentials"
 bash "$src/scripts/platoon-credentials.sh" "$credentials" 2 >/dev/null || fail "credentials"
@@ -40,11 +33,11 @@ rogue_url="http://127.0.0.1:$((18000 + domain + 1))"
 pids+=($!)
 wait_for 5 "the stranger's centre did not come up" "$center" status --url "$rogue_url"
 "$center" estop --url "$rogue_url" >/dev/null || fail "the stranger's estop request"
-sleep 2
+stranger_refused() { grep 'event=status' "$work/truck.log" | tail -n 1 | grep -q 'unauthenticated=[1-9]'; }
+wait_for 10 "the leader did not count the stranger's commands as unauthenticated" stranger_refused
+sleep 1  # a few more of the stranger's commands
 leader_mode_is NORMAL || fail "a stranger's e-stop reached the leader"
 [ "$(leader "t['target_speed_mps']")" = 0.5 ] || fail "a stranger's target reached the leader"
-grep 'event=status' "$work/truck.log" | tail -n 1 | grep -q 'unauthenticated=[1-9]' ||
-  fail "the leader did not count the stranger's commands as unauthenticated"
 [ "$("$center" status --json --url "$rogue_url" | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["trucks"]))')" -ge 1 ] ||
   fail "the stranger should still see the platoon: credentials sign, they do not encrypt"
 

@@ -5,13 +5,6 @@
 #   usage: dashboard_browser.sh <cyclops-center> <cyclops-truck> <cyclops-opencr-host>
 #          <cyclops-sim> <cyclops-rplidar-emu> <source dir> <dds domain>
 set -uo pipefail
-center=$1
-truck=$2
-host=$3
-sim=$4
-emu=$5
-src=$6
-domain=$7
 source "$(dirname "${BASH_SOURCE[0]}")/platoon_fixture.sh"
 command -v chromium >/dev/null && command -v chromedriver >/dev/null ||
   fail "chromium and chromedriver are needed (scripts/setup.sh installs them)"

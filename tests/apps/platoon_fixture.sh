@@ -1,8 +1,17 @@
 # Sourced by the tests that run a platoon as processes: the virtual OpenCR and an emulated
 # RPLidar on ptys, frames a simulated leader's camera saw, cyclops-center serving on the
 # test's DDS domain, and cyclops-truck driving the leader on all of it over DDS.
-#   set before sourcing: center truck host sim emu src domain; optionally credentials (a
-#   directory from scripts/platoon-credentials.sh, given to the centre and the truck)
+#   the sourcing script's arguments: <cyclops-center> <cyclops-truck> <cyclops-opencr-host>
+#     <cyclops-sim> <cyclops-rplidar-emu> <source dir> <dds domain>
+#   set after sourcing, before start_platoon: credentials (optional; a directory from
+#   scripts/platoon-credentials.sh, given to the centre and the truck)
+center=$1
+truck=$2
+host=$3
+sim=$4
+emu=$5
+src=$6
+domain=$7
 #   gives: work url fail leader wait_for leader_mode_is leader_faster_than leader_slower_than
 #          start_platoon (sets center_pid truck_pid)
 url="http://127.0.0.1:$((18000 + domain))"
@@ -40,18 +49,10 @@ leader_speed_beyond() {  # leader_speed_beyond <above|below> <m/s>
 sys.exit(0 if (v > $2 if '$1' == 'above' else abs(v) < $2) else 1)"
 }
 
+source "$(dirname "${BASH_SOURCE[0]}")/render_frames.sh"
+
 start_platoon() {
-  cat >"$work/frames.yaml" <<YAML
-name: frames
-duration_s: 1.2
-track: $src/config/tracks/k_track_oval.yaml
-start_s_m: 2.0
-trucks: [{name: LV, id: 0}]
-center: {schedule: [{t_s: 0, speed_mps: 0.0, gap_m: 1.2}]}
-camera: {render: true, snapshots_s: [0.2, 0.4, 0.6, 0.8, 1.0]}
-YAML
-  "$sim" run "$work/frames.yaml" --out "$work/sim" >/dev/null || fail "rendering frames"
-  mkdir -p "$work/frames" && cp "$work"/sim/camera_LV_*.png "$work/frames/" || fail "no frames"
+  render_frames "$sim" "$src" "$work"
   sed -e "s#perception: ../perception/#perception: $src/config/perception/#" \
     -e "s#dds_config: ../dds/#dds_config: $src/config/dds/#" \
     "$src/config/trucks/lv.yaml" >"$work/lv.yaml"

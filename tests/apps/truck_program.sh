@@ -34,17 +34,8 @@ fail() {
 "$truck" --help >/dev/null || fail "cyclops-truck --help"
 
 # Frames from the leader's camera, standing in its lane on the oval.
-cat >"$work/frames.yaml" <<YAML
-name: frames
-duration_s: 1.2
-track: $src/config/tracks/k_track_oval.yaml
-start_s_m: 2.0
-trucks: [{name: LV, id: 0}]
-center: {schedule: [{t_s: 0, speed_mps: 0.0, gap_m: 1.2}]}
-camera: {render: true, snapshots_s: [0.2, 0.4, 0.6, 0.8, 1.0]}
-YAML
-"$sim" run "$work/frames.yaml" --out "$work/sim" >/dev/null || fail "rendering frames"
-mkdir -p "$work/frames" && cp "$work"/sim/camera_LV_*.png "$work/frames/" || fail "no frames"
+source "$(dirname "${BASH_SOURCE[0]}")/render_frames.sh"
+render_frames "$sim" "$src" "$work"
 
 # A leader with a local centre (no platoon network).
 sed -e "s#perception: ../perception/#perception: $src/config/perception/#" \
@@ -59,7 +50,12 @@ for _ in $(seq 50); do [ -e "$work/opencr0" ] && break; sleep 0.1; done
 "$truck" --config "$work/lv.yaml" --port "$work/opencr0" --camera "images:$work/frames" \
   --lidar none --status-period 1 --record "$work/lv.cyrec" >"$work/truck.log" 2>&1 &
 truck_pid=$!
-sleep 3
+# Three status lines (one a second): it is up, connected and has run a while, however loaded
+# the machine is.
+for _ in $(seq 300); do
+  [ "$(grep -c 'event=status' "$work/truck.log" 2>/dev/null)" -ge 3 ] && break
+  sleep 0.1
+done
 kill -TERM "$truck_pid"
 wait "$truck_pid"
 rc=$?

@@ -32,24 +32,23 @@ TEST(CenterService, RepublishesItsTargetsAndTheEstopUntilCleared) {
 
   // Ticks 10 ms apart over 0.5 s: a command every 100 ms, so 5 reach the leader.
   std::vector<truck::CenterCommand> heard;
+  const auto hear = [&] {  // always true, so that it can lead a condition
+    for (auto& m : lv.Receive()) {
+      heard.push_back(std::get<truck::CenterCommand>(m));
+    }
+    return true;
+  };
   TimePoint t = clock.now;
   const auto run = [&](int ticks) {
     for (int i = 0; i < ticks; ++i) {
       centre.Tick(t, comms::platoon::WallClockNs());
       t += milliseconds(10);
       std::this_thread::sleep_for(milliseconds(1));
-      for (auto& m : lv.Receive()) {
-        heard.push_back(std::get<truck::CenterCommand>(m));
-      }
+      hear();
     }
   };
   run(50);
-  ASSERT_TRUE(WaitFor([&] {
-    for (auto& m : lv.Receive()) {
-      heard.push_back(std::get<truck::CenterCommand>(m));
-    }
-    return heard.size() >= 5;
-  }));
+  ASSERT_TRUE(WaitFor([&] { return hear() && heard.size() >= 5; }));
   EXPECT_EQ(heard.size(), 5u);
   EXPECT_EQ(heard.back().target_speed_mps, 0.8);
   EXPECT_EQ(heard.back().target_gap_m, 1.0);
@@ -58,37 +57,20 @@ TEST(CenterService, RepublishesItsTargetsAndTheEstopUntilCleared) {
   centre.EmergencyStop();
   heard.clear();
   run(1);
-  ASSERT_TRUE(WaitFor([&] {
-    for (auto& m : lv.Receive()) {
-      heard.push_back(std::get<truck::CenterCommand>(m));
-    }
-    return !heard.empty();
-  }));
+  ASSERT_TRUE(WaitFor([&] { return hear() && !heard.empty(); }));
   EXPECT_TRUE(heard.back().emergency_stop);  // at once, not at the next period
   EXPECT_TRUE(centre.Snapshot(t)["emergency_stop"].get<bool>());
 
   centre.Clear();
   heard.clear();
   run(1);
-  ASSERT_TRUE(WaitFor([&] {
-    for (auto& m : lv.Receive()) {
-      heard.push_back(std::get<truck::CenterCommand>(m));
-    }
-    return !heard.empty();
-  }));
+  ASSERT_TRUE(WaitFor([&] { return hear() && !heard.empty(); }));
   EXPECT_FALSE(heard.back().emergency_stop);
   EXPECT_TRUE(heard.back().clear_emergency_stop);
   // The clear is repeated for a second, then dropped.
   heard.clear();
   run(120);
-  WaitFor(
-      [&] {
-        for (auto& m : lv.Receive()) {
-          heard.push_back(std::get<truck::CenterCommand>(m));
-        }
-        return false;
-      },
-      milliseconds(100));
+  WaitFor([&] { return !hear(); }, milliseconds(100));
   ASSERT_FALSE(heard.empty());
   EXPECT_FALSE(heard.back().clear_emergency_stop);
 }
