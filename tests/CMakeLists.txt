@@ -152,14 +152,11 @@ add_test(NAME center_platoon
 set_tests_properties(center_platoon PROPERTIES LABELS "distributed" TIMEOUT 120
   ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
 
-# The dashboard in headless Chromium, driving and e-stopping the leader from the page.
+# The dashboard in headless Chromium, driving and e-stopping a live simulated platoon.
 add_test(NAME dashboard_browser
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/dashboard_browser.sh" "$<TARGET_FILE:cyclops-center>"
-          "$<TARGET_FILE:cyclops-truck>" "$<TARGET_FILE:cyclops-opencr-host>"
-          "$<TARGET_FILE:cyclops-sim>" "$<TARGET_FILE:cyclops-rplidar-emu>" "${PROJECT_SOURCE_DIR}"
-          204)
-set_tests_properties(dashboard_browser PROPERTIES LABELS "browser;distributed" TIMEOUT 120
-  ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+          "$<TARGET_FILE:cyclops-sim>" "${PROJECT_SOURCE_DIR}" 204)
+set_tests_properties(dashboard_browser PROPERTIES LABELS "browser;distributed" TIMEOUT 120)
 
 # Firmware in the loop: the cross-built images (opencr preset) on QEMU's mps2-an500. The host
 # build builds them first, through the opencr preset, so one `cmake --workflow --preset host`

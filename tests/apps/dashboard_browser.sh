@@ -1,16 +1,47 @@
 #!/usr/bin/env bash
 # The dashboard end to end in headless Chromium (Debian's chromium and chromedriver): a
-# cyclops-center and a leader over DDS (platoon_fixture.sh), driven and e-stopped from the
-# page (tests/browser/dashboard_test.py).
-#   usage: dashboard_browser.sh <cyclops-center> <cyclops-truck> <cyclops-opencr-host>
-#          <cyclops-sim> <cyclops-rplidar-emu> <source dir> <dds domain>
+# simulated three-truck platoon running live on the platoon network (`cyclops-sim run --live`,
+# DDS over loopback) and cyclops-center serving the dashboard; the page shows the trucks, its
+# values update, a speed set on the page drives them and a click on E-STOP stops them all
+# (tests/browser/dashboard_test.py).
+#   usage: dashboard_browser.sh <cyclops-center> <cyclops-sim> <source dir> <dds domain>
 set -uo pipefail
-source "$(dirname "${BASH_SOURCE[0]}")/platoon_fixture.sh"
+center=$1
+sim=$2
+src=$3
+domain=$4
+url="http://127.0.0.1:$((18000 + domain))"
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in center sim browser; do
+    [ -f "$work/$f.log" ] && { echo "--- $f.log" >&2; tail -n 30 "$work/$f.log" >&2; }
+  done
+  exit 1
+}
 command -v chromium >/dev/null && command -v chromedriver >/dev/null ||
   fail "chromium and chromedriver are needed (scripts/setup.sh installs them)"
 
-start_platoon
-env -u LD_PRELOAD -u ASAN_OPTIONS python3 "$src/tests/browser/dashboard_test.py" "$url" "$work/browser.log" ||
-  fail "the dashboard test failed"
+cat >"$work/live.yaml" <<YAML
+name: live-platoon
+duration_s: 100
+track: $src/config/tracks/k_track_oval.yaml
+trucks: [{name: LV, id: 0}, {name: FV1, id: 1}, {name: FV2, id: 2}]
+center: {schedule: [{t_s: 0, speed_mps: 0.0, gap_m: 1.2}]}
+YAML
+"$center" serve --dds-domain "$domain" --listen "127.0.0.1:$((18000 + domain))" --speed 0.6 \
+  --gap 1.2 >"$work/center.log" 2>&1 &
+pids+=($!)
+"$sim" run "$work/live.yaml" --live --dds-domain "$domain" --quiet >"$work/sim.log" 2>&1 &
+pids+=($!)
+
+python3 "$src/tests/browser/dashboard_test.py" "$url" \
+  "$work/browser.log" LV FV1 FV2 || fail "the dashboard test failed"
 "$center" status --url "$url" | grep -q "EMERGENCY STOP" || fail "the centre did not take the e-stop"
-echo "PASS: dashboard in Chromium: loaded, values updating, driven and e-stopped from the page"
+echo "PASS: dashboard in Chromium: three simulated trucks shown, updating, driven and e-stopped from the page"

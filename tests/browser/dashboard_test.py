@@ -1,8 +1,8 @@
-"""The dashboard in headless Chromium against a running cyclops-center and a leader on the
-platoon network: the page loads, the leader's card appears and its values update, a speed
-set on the page drives the leader, and a click on E-STOP stops it.
+"""The dashboard in headless Chromium against a running cyclops-center and a platoon on the
+platoon network: the page loads, every truck's card appears and its values update, a speed
+set on the page drives the platoon, and a click on E-STOP stops every truck.
 
-usage: dashboard_test.py <centre url> [chromedriver log]"""
+usage: dashboard_test.py <centre url> <chromedriver log> <truck name>..."""
 
 import sys
 import time
@@ -10,7 +10,7 @@ import time
 from webdriver import Browser
 
 
-def wait_for(what, check, limit_s=15.0):
+def wait_for(what, check, limit_s=20.0):
     deadline = time.time() + limit_s
     while time.time() < deadline:
         value = check()
@@ -28,35 +28,38 @@ def number(text):
 
 
 def main():
-    url = sys.argv[1]
-    browser = Browser(log_path=sys.argv[2] if len(sys.argv) > 2 else None)
+    url, log, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+    browser = Browser(log_path=log)
+    card = lambda name: f'.truck[data-name="{name}"]'
     try:
         browser.open(url)
         assert browser.title() == "Cyclops control centre", browser.title()
-        card = '.truck[data-name="LV"]'
-        wait_for("the leader's card never showed NORMAL",
-                 lambda: browser.text(f"{card} .mode") == "NORMAL")
-        # Values update: the state's age is refreshed with every poll, never frozen.
+        for name in names:
+            wait_for(f"{name}'s card never showed NORMAL",
+                     lambda: browser.text(f"{card(name)} .mode") == "NORMAL")
+        # Values update: a state's age is refreshed with every poll, never frozen.
         ages = set()
-        wait_for("the leader's values did not update",
-                 lambda: ages.add(browser.text(f"{card} .age")) or len(ages) >= 3)
+        wait_for("the values did not update",
+                 lambda: ages.add(browser.text(f"{card(names[-1])} .age")) or len(ages) >= 3)
 
-        browser.type("#speed", "0.5")
+        browser.type("#speed", "1.0")
         browser.type("#gap", "1.0")
         browser.click("#set")
-        wait_for("the speed set on the page did not drive the leader",
-                 lambda: (number(browser.text(f"{card} .speed")) or 0) > 0.2)
-        print("dashboard: leader driving at", browser.text(f"{card} .speed"), "m/s")
+        for name in names:
+            wait_for(f"the speed set on the page did not drive {name}",
+                     lambda: (number(browser.text(f"{card(name)} .speed")) or 0) > 0.9)
+        print("dashboard: driving at", [browser.text(f"{card(n)} .speed") for n in names])
 
         browser.click("#estop")
-        wait_for("the leader's card never showed EMERGENCY_STOP",
-                 lambda: browser.text(f"{card} .mode") == "EMERGENCY_STOP")
-        wait_for("the leader did not stop after the e-stop click",
-                 lambda: number(browser.text(f"{card} .speed")) == 0.0)
+        for name in names:
+            wait_for(f"{name}'s card never showed EMERGENCY_STOP",
+                     lambda: browser.text(f"{card(name)} .mode") == "EMERGENCY_STOP")
+            wait_for(f"{name} did not stop after the e-stop click",
+                     lambda: number(browser.text(f"{card(name)} .speed")) == 0.0)
         assert browser.text("#banner") == "EMERGENCY STOP", browser.text("#banner")
-        wait_for("the e-stop event is not listed",
-                 lambda: "-> EMERGENCY_STOP" in (browser.text("#events") or ""))
-        print("dashboard: e-stop clicked, leader stopped")
+        wait_for("the e-stop events are not listed",
+                 lambda: (browser.text("#events") or "").count("-> EMERGENCY_STOP") >= len(names))
+        print("dashboard: e-stop clicked, every truck stopped")
     finally:
         browser.close()
 

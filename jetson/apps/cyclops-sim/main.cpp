@@ -17,6 +17,7 @@
 #include "cyclops/sim/report.hpp"
 #include "cyclops/sim/runner.hpp"
 #include "cyclops/sim/scenario.hpp"
+#include "live_platoon.hpp"
 #include "progress.hpp"
 #include "sweep_command.hpp"
 
@@ -63,18 +64,31 @@ void PrintReport(const RunRecord& r, const std::string& out_dir) {
   }
 }
 
-int RunCommand(const std::string& path, const std::string& out_dir, const std::string& seed,
-               double duration_s, bool quiet, const std::string& record_dir) {
-  cyclops::Result<Scenario> scenario = Scenario::Load(path);
+struct RunArgs {
+  std::string scenario;
+  std::string out_dir;
+  std::string seed;
+  double duration_s = 0.0;
+  bool quiet = false;
+  std::string record_dir;
+  bool live = false;
+  cyclops::comms::platoon::DdsOptions dds;
+};
+
+int RunCommand(const RunArgs& a) {
+  const std::string& out_dir = a.out_dir;
+  const std::string& record_dir = a.record_dir;
+  const bool quiet = a.quiet;
+  cyclops::Result<Scenario> scenario = Scenario::Load(a.scenario);
   if (!scenario.ok()) {
     std::fprintf(stderr, "cyclops-sim: %s\n", scenario.status().message().c_str());
     return 2;
   }
-  if (!seed.empty()) {
-    scenario->seed = std::stoull(seed);
+  if (!a.seed.empty()) {
+    scenario->seed = std::stoull(a.seed);
   }
-  if (duration_s > 0.0) {
-    scenario->duration_s = duration_s;
+  if (a.duration_s > 0.0) {
+    scenario->duration_s = a.duration_s;
   }
   if (!out_dir.empty()) {
     std::error_code ec;
@@ -87,6 +101,23 @@ int RunCommand(const std::string& path, const std::string& out_dir, const std::s
   cyclops::tools::ProgressBar bar(stderr);
   cyclops::sim::RunOptions options;
   options.record_dir = record_dir;
+  std::unique_ptr<cyclops::apps::LivePlatoon> live;
+  if (a.live) {
+    std::vector<std::uint32_t> ids;
+    for (const auto& t : scenario->trucks) {
+      ids.push_back(t.id);
+    }
+    auto created = cyclops::apps::LivePlatoon::Create(a.dds, ids);
+    if (!created.ok()) {
+      std::fprintf(stderr, "cyclops-sim: platoon: %s\n", created.status().message().c_str());
+      return 3;
+    }
+    live = std::move(created).value();
+    options.live = live.get();
+    std::printf("live on DDS domain %u: the trucks publish, the centre commands\n",
+                a.dds.domain_id);
+    std::fflush(stdout);
+  }
   if (!quiet) {
     options.progress = [&bar](double done, double total) { bar.Update(done, total); };
   }
@@ -181,23 +212,27 @@ int Main(int argc, char** argv) {
   CLI::App app{"The Cyclops proving-ground simulator.", "cyclops-sim"};
   app.require_subcommand(1);
 
-  std::string scenario;
-  std::string out_dir;
-  std::string seed;
-  double duration_s = 0.0;
-  bool quiet = false;
+  RunArgs run_args;
   auto* run = app.add_subcommand("run", "Run a scenario in lock step and write its report");
-  run->add_option("scenario", scenario, "Scenario file (YAML)")
+  run->add_option("scenario", run_args.scenario, "Scenario file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "Directory for the CSVs, summary.json and figures");
-  run->add_option("--seed", seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
-  run->add_option("--duration", duration_s, "Override the scenario's duration, s")
+  run->add_option("--out", run_args.out_dir, "Directory for the CSVs, summary.json and figures");
+  run->add_option("--seed", run_args.seed, "Override the scenario's seed")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--duration", run_args.duration_s, "Override the scenario's duration, s")
       ->check(CLI::PositiveNumber);
-  run->add_flag("--quiet", quiet, "No progress bar");
-  std::string record_dir;
-  run->add_option("--record", record_dir,
+  run->add_flag("--quiet", run_args.quiet, "No progress bar");
+  run->add_option("--record", run_args.record_dir,
                   "Record every truck program's inputs and outputs in DIR/<truck>.cyrec");
+  run->add_flag("--live", run_args.live,
+                "Run in real time on the platoon network: cyclops-center sees the trucks and "
+                "its commands replace the scenario's schedule");
+  run->add_option("--dds-domain", run_args.dds.domain_id, "With --live: the DDS domain, 0..232")
+      ->check(CLI::Range(0, 232));
+  run->add_option("--dds-config", run_args.dds.config,
+                  "With --live: a Cyclone DDS configuration file (default: loopback only)")
+      ->check(CLI::ExistingFile);
 
   std::vector<std::string> recordings;
   auto* replay = app.add_subcommand(
@@ -231,7 +266,7 @@ int Main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (run->parsed()) {
-    return RunCommand(scenario, out_dir, seed, duration_s, quiet, record_dir);
+    return RunCommand(run_args);
   }
   if (replay->parsed()) {
     return ReplayCommand(recordings);

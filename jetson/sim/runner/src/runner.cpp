@@ -152,7 +152,15 @@ class Run {
     for (std::int64_t ms = 0; ms < steps; ++ms) {
       const double t = static_cast<double>(ms) * 1e-3;
       ApplyFaults(t);
+      if (options.live != nullptr) {
+        options.live->Pace(t);
+      }
       if (ms % center_period_ms == 0) {
+        if (options.live != nullptr) {
+          if (auto command = options.live->TakeCommand()) {
+            outside_command_ = command;
+          }
+        }
         SendCenterCommand(t);
       }
       Deliver(t);
@@ -168,6 +176,9 @@ class Run {
           FeedLane(i, t);
           programs_[i]->ControlStep(static_cast<double>(control_period_ms) * 1e-3);
           network_.BroadcastState(i, programs_[i]->stack().state(), t);
+          if (options.live != nullptr) {
+            options.live->OnState(i, programs_[i]->stack().state());
+          }
         }
       }
       world_.Step();
@@ -351,8 +362,15 @@ class Run {
   }
 
   void SendCenterCommand(double t) {
-    const Scenario::Targets targets = scenario_.TargetsAt(t);
     truck::CenterCommand c;
+    if (outside_command_) {
+      c = *outside_command_;  // a live run's centre, renumbered and stamped on the sim's clock
+      c.sequence = ++center_sequence_;
+      c.stamp = world_.clock().Now();
+      network_.SendCommand(c, t);
+      return;
+    }
+    const Scenario::Targets targets = scenario_.TargetsAt(t);
     c.sequence = ++center_sequence_;
     c.stamp = world_.clock().Now();
     c.target_speed_mps = targets.speed_mps;
@@ -777,6 +795,7 @@ class Run {
   std::vector<cv::Mat> frozen_;
   std::optional<cv::RNG> sensor_noise_;
   std::uint32_t center_sequence_ = 0;
+  std::optional<truck::CenterCommand> outside_command_;
   bool ever_stopped_ = false;
   bool ready_ = false;
   std::vector<std::pair<double, double>> manoeuvres_ = Manoeuvres();

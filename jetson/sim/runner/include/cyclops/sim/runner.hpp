@@ -25,12 +25,29 @@
 
 namespace cyclops::sim {
 
+// A run watched and steered from outside (`cyclops-sim run --live`: the platoon network, so that
+// cyclops-center and its dashboard see the simulated trucks and command them). The runner
+// paces itself to it, tells it every truck's state after each control cycle, and asks it for
+// the centre's command at each of the centre's periods: from the first one it gives, the
+// outside centre replaces the scenario's schedule. A live run is as deterministic as what
+// comes in from outside.
+class LiveLink {
+ public:
+  virtual ~LiveLink() = default;
+  // Called at every step: returns once the wall clock has caught up with `sim_s`.
+  virtual void Pace(double sim_s) = 0;
+  virtual void OnState(std::size_t truck, const truck::PlatoonState& state) = 0;
+  // The newest command since the last call, if any.
+  virtual std::optional<truck::CenterCommand> TakeCommand() = 0;
+};
+
 struct RunOptions {
   // Called about once per simulated second with the simulated time done so far.
   std::function<void(double sim_s, double total_s)> progress;
   // Records every truck program's inputs and outputs in DIR/<truck>.cyrec
   // (truck/recording.hpp), for `cyclops-sim replay`.
   std::string record_dir;
+  LiveLink* live = nullptr;
 };
 
 // The program a scenario's truck runs: its stack's configuration and, when the scenario's

@@ -1,0 +1,42 @@
+#pragma once
+
+// `cyclops-sim run --live`: a lock-step run paced to the wall clock and joined to the platoon
+// network, so that cyclops-center and its dashboard watch the simulated trucks (their states
+// and mode changes, as a real truck publishes them) and command them (the centre's commands
+// replace the scenario's schedule from the first one).
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "cyclops/common/clock.hpp"
+#include "cyclops/comms/platoon/dds_transport.hpp"
+#include "cyclops/sim/runner.hpp"
+
+namespace cyclops::apps {
+
+class LivePlatoon final : public sim::LiveLink {
+ public:
+  // `truck_ids`: the scenario's, in its order.
+  static Result<std::unique_ptr<LivePlatoon>> Create(const comms::platoon::DdsOptions& options,
+                                                     const std::vector<std::uint32_t>& truck_ids);
+
+  void Pace(double sim_s) override;
+  void OnState(std::size_t truck, const truck::PlatoonState& state) override;
+  std::optional<truck::CenterCommand> TakeCommand() override;
+
+  std::uint64_t commands_taken() const { return commands_taken_; }
+
+ private:
+  explicit LivePlatoon(std::unique_ptr<comms::platoon::PlatoonNode> node);
+
+  std::unique_ptr<comms::platoon::PlatoonNode> node_;
+  SteadyClock clock_;
+  std::vector<std::unique_ptr<comms::platoon::DdsPlatoonTransport>> trucks_;
+  std::optional<std::chrono::steady_clock::time_point> origin_;
+  std::int64_t newest_command_ns_ = 0;
+  std::uint64_t commands_taken_ = 0;
+};
+
+}  // namespace cyclops::apps
