@@ -107,5 +107,6 @@ if(BUILD_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/test/motor_port.sh" ${_tool}
             "$<TARGET_FILE:cyclops-opencr-host>" "$<TARGET_FILE:cyclops-link>")
   set_tests_properties(cyclops_calibrate_motor_port PROPERTIES LABELS "protocol" TIMEOUT 60
+    RESOURCE_LOCK real_time_processes
     ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
 endif()
