@@ -11,20 +11,8 @@ sim=$2
 src=$3
 domain=$4
 url="http://127.0.0.1:$((18000 + domain))"
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  for f in center sim browser; do
-    [ -f "$work/$f.log" ] && { echo "--- $f.log" >&2; tail -n 30 "$work/$f.log" >&2; }
-  done
-  exit 1
-}
+source "$(dirname "${BASH_SOURCE[0]}")/process_test.sh"
+logs=(center sim browser)
 command -v chromium >/dev/null && command -v chromedriver >/dev/null ||
   fail "chromium and chromedriver are needed (scripts/setup.sh installs them)"
 

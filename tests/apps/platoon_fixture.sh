@@ -5,6 +5,8 @@
 #     <cyclops-sim> <cyclops-rplidar-emu> <source dir> <dds domain>
 #   set after sourcing, before start_platoon: credentials (optional; a directory from
 #   scripts/platoon-credentials.sh, given to the centre and the truck)
+#   gives: work url pids fail (process_test.sh), leader wait_for leader_mode_is
+#     leader_speed_beyond, and start_platoon (which sets center_pid and truck_pid)
 center=$1
 truck=$2
 host=$3
@@ -12,23 +14,9 @@ sim=$4
 emu=$5
 src=$6
 domain=$7
-#   gives: work url fail leader wait_for leader_mode_is leader_faster_than leader_slower_than
-#          start_platoon (sets center_pid truck_pid)
 url="http://127.0.0.1:$((18000 + domain))"
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  for f in center truck browser; do
-    [ -f "$work/$f.log" ] && { echo "--- $f.log" >&2; tail -n 40 "$work/$f.log" >&2; }
-  done
-  exit 1
-}
+source "$(dirname "${BASH_SOURCE[0]}")/process_test.sh"
+logs=(center truck rogue)
 # A field of the leader's state in the centre's status: leader <python expression on t>.
 leader() {
   "$center" status --json --url "$url" 2>/dev/null | python3 -c "
