@@ -26,6 +26,8 @@ packages=(
   libspdlog-dev
   # the platoon network (proto/platoon.idl, idlc, ddsperf) and cyclops-center's HTTP server
   cyclonedds-dev cyclonedds-tools libcpp-httplib-dev
+  # the platoon's credentials: signatures (libcrypto) and the script that makes them
+  libssl-dev openssl
   # the dashboard's browser test: headless Chromium through WebDriver
   chromium chromium-driver
   # cameras, lane detection and the simulator's renderer; geometry

@@ -63,8 +63,14 @@ void CenterService::Clear() {
   next_publish_.reset();
 }
 
-void CenterService::Tick(TimePoint now, std::int64_t wall_ns) {
+CenterService::Targets CenterService::targets() const {
   const std::lock_guard lock(mutex_);
+  return {speed_mps_, gap_m_};
+}
+
+std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns) {
+  const std::lock_guard lock(mutex_);
+  std::vector<std::string> texts;
   if (clear_requested_) {
     clear_until_ = now + SecondsToDuration(config_.clear_for_s);
     clear_requested_ = false;
@@ -92,18 +98,20 @@ void CenterService::Tick(TimePoint now, std::int64_t wall_ns) {
   }
   for (const auto& r : node_.TakeEvents()) {
     const auto& e = r.data;
+    texts.push_back(comms::platoon::WireString(e.text, sizeof e.text));
     events_.push_back({{"truck", TruckName(e.truck_id)},
                        {"truck_id", e.truck_id},
                        {"stamp_ns", e.stamp_ns},
                        {"mode", ModeName(e.mode)},
                        {"previous_mode", ModeName(e.previous_mode)},
                        {"cause", truck::FaultNames(e.cause)},
-                       {"text", comms::platoon::WireString(e.text, sizeof e.text)}});
+                       {"text", texts.back()}});
     ++events_total_;
     if (events_.size() > kEventsKept) {
       events_.pop_front();
     }
   }
+  return texts;
 }
 
 nlohmann::json CenterService::Snapshot(TimePoint now) const {

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_node.hpp"
@@ -42,8 +43,15 @@ class CenterService {
   void EmergencyStop();
   void Clear();
 
-  // Publishes the command when due and takes what has arrived. `now`: the steady clock.
-  void Tick(TimePoint now, std::int64_t wall_ns);
+  // Publishes the command when due and takes what has arrived; returns the texts of the events
+  // that came, for the console. `now`: the steady clock.
+  std::vector<std::string> Tick(TimePoint now, std::int64_t wall_ns);
+
+  struct Targets {
+    double speed_mps;
+    double gap_m;
+  };
+  Targets targets() const;
 
   // Targets, e-stop, trucks (with their age and whether stale) and the last events.
   nlohmann::json Snapshot(TimePoint now) const;

@@ -25,9 +25,7 @@ void AddRoutes(httplib::Server& server, CenterService& center, const Clock& cloc
       Reply(res, 400, {{"error", "the body is not a JSON object"}});
       return;
     }
-    const nlohmann::json now = center.Snapshot(clock.Now())["targets"];
-    double speed = now["speed_mps"].get<double>();
-    double gap = now["gap_m"].get<double>();
+    auto [speed, gap] = center.targets();
     for (const auto& [key, value] : body.items()) {
       if (key != "speed_mps" && key != "gap_m") {
         Reply(res, 400, {{"error", key + ": unknown; speed_mps or gap_m"}});

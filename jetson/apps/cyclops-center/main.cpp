@@ -87,23 +87,16 @@ int Serve(const ServeOptions& o) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const auto start = clock.Now();
-  std::uint64_t events_printed = 0;
   while (!g_stop) {
     const auto now = clock.Now();
     if (o.duration_s > 0.0 && now - start >= std::chrono::duration<double>(o.duration_s)) {
       break;
     }
-    center.Tick(now, cyclops::comms::platoon::WallClockNs());
     // Every event on the console too, for a log of the run.
-    const nlohmann::json status = center.Snapshot(now);
-    const auto total = status["events_total"].get<std::uint64_t>();
-    const auto& events = status["events"];
-    const std::uint64_t shown = std::min<std::uint64_t>(total - events_printed, events.size());
-    for (std::size_t i = events.size() - shown; i < events.size(); ++i) {
-      std::printf("event: %s\n", events[i]["text"].get<std::string>().c_str());
+    for (const std::string& text : center.Tick(now, cyclops::comms::platoon::WallClockNs())) {
+      std::printf("event: %s\n", text.c_str());
+      std::fflush(stdout);
     }
-    events_printed = total;
-    std::fflush(stdout);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   server.stop();

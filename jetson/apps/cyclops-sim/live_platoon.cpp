@@ -1,5 +1,6 @@
 #include "live_platoon.hpp"
 
+#include <cstdio>
 #include <thread>
 
 namespace cyclops::apps {
@@ -49,11 +50,15 @@ std::optional<truck::CenterCommand> LivePlatoon::TakeCommand() {
       continue;
     }
     auto command = comms::platoon::FromWire(r.data, 0, clock_.Now());
-    if (command.ok()) {
-      newest_command_ns_ = r.data.stamp_ns;
-      newest = *command;
-      ++commands_taken_;
+    if (!command.ok()) {
+      // Not silent: a centre sending what no truck would take should hear of it in the log.
+      std::fprintf(stderr, "cyclops-sim: live: a command refused: %s\n",
+                   command.status().message().c_str());
+      continue;
     }
+    newest_command_ns_ = r.data.stamp_ns;
+    newest = *command;
+    ++commands_taken_;
   }
   (void)node_->TakeStates();  // the simulated trucks hear each other in the simulator
   (void)node_->TakeEvents();
