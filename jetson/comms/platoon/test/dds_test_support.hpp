@@ -5,6 +5,7 @@
 // not hear each other) and waiting, with a deadline, for discovery or delivery.
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -34,9 +35,14 @@ inline bool WaitFor(const std::function<bool()>& done,
   return done();
 }
 
+// A node on the test's domain, or null with the reason on stderr.
 inline std::unique_ptr<PlatoonNode> MakeNode() {
   auto node = PlatoonNode::Create(TestDomain());
-  return node.ok() ? std::move(node).value() : nullptr;
+  if (!node.ok()) {
+    std::fprintf(stderr, "MakeNode: %s\n", node.status().message().c_str());
+    return nullptr;
+  }
+  return std::move(node).value();
 }
 
 }  // namespace cyclops::comms::platoon::testing
