@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cyclops/drivers/sim_camera.hpp"
+
 namespace cyclops::drivers {
 namespace {
 
@@ -207,6 +209,15 @@ Result<std::unique_ptr<truck::CameraSource>> OpenCamera(const std::string& sourc
         std::chrono::duration_cast<Duration>(std::chrono::duration<double>(1.0 / options.fps));
     auto camera = ImageSequenceCamera::Open(source.substr(kImages.size()), options.width_px,
                                             options.height_px, period, clock);
+    if (!camera.ok()) {
+      return camera.status();
+    }
+    return std::unique_ptr<truck::CameraSource>(std::move(camera).value());
+  }
+  constexpr std::string_view kSim = "sim:";
+  if (source.starts_with(kSim)) {
+    auto camera =
+        SimCamera::Open(source.substr(kSim.size()), options.width_px, options.height_px, clock);
     if (!camera.ok()) {
       return camera.status();
     }

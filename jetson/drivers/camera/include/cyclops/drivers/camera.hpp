@@ -91,8 +91,9 @@ class ImageSequenceCamera final : public truck::CameraSource {
   truck::CameraCounters counters_;
 };
 
-// "images:DIR" opens an ImageSequenceCamera at the options' frame rate, anything else a
-// VideoCamera.
+// "images:DIR" opens an ImageSequenceCamera at the options' frame rate, "sim:PATH" a SimCamera
+// on the Unix socket PATH of `cyclops-sim serve` (sim_camera.hpp; the simulator sets the
+// rate), anything else a VideoCamera.
 Result<std::unique_ptr<truck::CameraSource>> OpenCamera(const std::string& source,
                                                         const CaptureOptions& options,
                                                         const Clock& clock);
