@@ -127,6 +127,7 @@ nlohmann::json CenterService::Snapshot(TimePoint now) const {
                       {"speed_mps", s.speed_mps},
                       {"reference_mps", s.reference_mps},
                       {"gap_m", s.gap_m},
+                      {"gap_reference_m", s.gap_reference_m},
                       {"lateral_error_m", s.lateral_error_m},
                       {"target_speed_mps", s.target_speed_mps},
                       {"target_gap_m", s.target_gap_m},

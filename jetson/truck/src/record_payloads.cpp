@@ -130,6 +130,7 @@ void Put(PayloadWriter& w, const PlatoonState& v) {
   w.F64(v.speed_mps);
   w.F64(v.reference_mps);
   w.F64(v.gap_m);
+  w.F64(v.gap_reference_m);
   w.F64(v.lateral_error_m);
   w.F64(v.target_speed_mps);
   w.F64(v.target_gap_m);
@@ -193,6 +194,7 @@ PlatoonState GetPlatoonState(PayloadReader& r) {
   v.speed_mps = r.F64();
   v.reference_mps = r.F64();
   v.gap_m = r.F64();
+  v.gap_reference_m = r.F64();
   v.lateral_error_m = r.F64();
   v.target_speed_mps = r.F64();
   v.target_gap_m = r.F64();

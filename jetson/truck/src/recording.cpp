@@ -11,7 +11,8 @@ namespace cyclops::truck {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kMagic = {'C', 'Y', 'C', 'R', 'E', 'C', '\r', '\n'};
-constexpr std::uint32_t kVersion = 1;
+// 2: a V2V state carries the gap reference.
+constexpr std::uint32_t kVersion = 2;
 // kind, time, length
 constexpr std::size_t kRecordHeaderBytes = 1 + 8 + 4;
 // A record larger than this is corruption, not data (a raw 4K frame is 25 MB).

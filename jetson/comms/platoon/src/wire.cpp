@@ -50,6 +50,7 @@ WireState ToWire(const truck::PlatoonState& state, std::int64_t stamp_ns) {
   w.speed_mps = state.speed_mps;
   w.reference_mps = state.reference_mps;
   w.gap_m = state.gap_m;
+  w.gap_reference_m = state.gap_reference_m;
   w.lateral_error_m = state.lateral_error_m;
   w.target_speed_mps = state.target_speed_mps;
   w.target_gap_m = state.target_gap_m;
@@ -67,6 +68,7 @@ Result<truck::PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) 
       {"speed_mps", w.speed_mps},
       {"reference_mps", w.reference_mps},
       {"gap_m", w.gap_m},
+      {"gap_reference_m", w.gap_reference_m},
       {"lateral_error_m", w.lateral_error_m},
       {"target_speed_mps", w.target_speed_mps},
       {"target_gap_m", w.target_gap_m},
@@ -86,6 +88,7 @@ Result<truck::PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) 
   s.speed_mps = w.speed_mps;
   s.reference_mps = w.reference_mps;
   s.gap_m = w.gap_m;
+  s.gap_reference_m = w.gap_reference_m;
   s.lateral_error_m = w.lateral_error_m;
   s.target_speed_mps = w.target_speed_mps;
   s.target_gap_m = w.target_gap_m;

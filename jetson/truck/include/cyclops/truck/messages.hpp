@@ -61,6 +61,8 @@ struct PlatoonState {
   double speed_mps = 0.0;
   double reference_mps = 0.0;  // v̄_r,i
   double gap_m = 0.0;          // to the predecessor; 0 for the leader
+  // The gap it keeps now: the target, widened while V2V is lost, rate-limited in changes.
+  double gap_reference_m = 0.0;
   double lateral_error_m = 0.0;
   // The centre's targets relayed down the platoon (LV -> FV1 -> FV2, as in the paper).
   double target_speed_mps = 0.0;
