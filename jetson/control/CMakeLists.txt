@@ -8,6 +8,7 @@ add_library(cyclops_control STATIC
   src/lateral/gain_schedule.cpp
   src/lateral/lane_keeping.cpp
   src/lateral/trailer_follow.cpp
+  src/supervisor/link_quality.cpp
   src/supervisor/modes.cpp
   src/supervisor/supervisor.cpp)
 target_include_directories(cyclops_control PUBLIC include)
@@ -23,6 +24,7 @@ if(BUILD_TESTING)
       test/lateral/gain_schedule_test.cpp
       test/lateral/lane_keeping_test.cpp
       test/lateral/trailer_follow_test.cpp
+      test/supervisor/link_quality_test.cpp
       test/supervisor/supervisor_test.cpp
     LIBS cyclops_control
     LABELS unit)

@@ -4,6 +4,7 @@
 // real perception in the loop, as shipped, are perception_scenarios_test.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
 
 #include "cyclops/sim/runner.hpp"
@@ -11,13 +12,18 @@
 namespace cyclops::sim {
 namespace {
 
-RunRecord RunShipped(const std::string& name) {
+// `adjust`: a variation on the shipped scenario.
+RunRecord RunShipped(const std::string& name,
+                     const std::function<void(Scenario&)>& adjust = nullptr) {
   const Result<Scenario> scenario =
       Scenario::Load(std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/" + name);
   EXPECT_TRUE(scenario.ok()) << scenario.status().message();
   Scenario truth = *scenario;
   truth.perception.mode = PerceptionMode::kGroundTruth;
   truth.camera.render = false;
+  if (adjust) {
+    adjust(truth);
+  }
   Result<RunRecord> run = RunScenario(truth);
   EXPECT_TRUE(run.ok()) << run.status().message();
   return std::move(run).value();
@@ -74,6 +80,28 @@ TEST(ShippedScenarios, V2vLossWidensTheGapThenRecovers) {
   EXPECT_GT(widest, 0.95);
   EXPECT_NEAR(run.samples[1].back().gap_m, 0.8, 0.03);
   EXPECT_EQ(run.samples[1].back().mode, truck::Mode::kNormal);
+}
+
+// A lossy network, never silent for the 500 ms timeout: each follower reports its link lossy
+// (DEGRADED, v2v_lossy) within about a second and drives on, on the wider gap; the leader,
+// which has no predecessor, is unaffected.
+TEST(ShippedScenarios, TwentyPercentV2vLossIsReportedAndDrivenOnAWiderGap) {
+  const RunRecord run = RunShipped("v2v_loss_fv1.yaml", [](Scenario& s) {
+    s.network.loss = 0.2;
+    s.faults.clear();
+  });
+  ExpectSafe(run);
+  EXPECT_EQ(run.trucks[0].mode_changes.size(), 1u);  // booted to NORMAL, and stayed
+  EXPECT_EQ(run.samples[0].back().mode, truck::Mode::kNormal);
+  for (std::size_t i = 1; i < run.trucks.size(); ++i) {
+    const TruckMetrics& m = run.trucks[i];
+    ASSERT_EQ(m.mode_changes.size(), 2u) << m.name;  // boot, then degraded for good
+    EXPECT_EQ(m.mode_changes[1].to, truck::Mode::kDegraded) << m.name;
+    EXPECT_EQ(m.mode_changes[1].cause, truck::kFaultV2vLossy) << m.name;
+    EXPECT_LT(m.mode_changes[1].t_s, 2.0) << m.name;
+    EXPECT_GT(m.min_gap_m, 0.75) << m.name;
+    EXPECT_NEAR(run.samples[i].back().gap_m, 0.8 * 1.5, 0.05) << m.name;
+  }
 }
 
 // A graceful platoon stop: every truck at standstill in its lane, no collision, gaps well

@@ -447,11 +447,16 @@ int Run(const Options& o) {
       status_at = now + std::chrono::duration_cast<Duration>(
                             std::chrono::duration<double>(o.status_period_s));
       const truck::CameraCounters frames = (*camera)->counters();
+      std::string stop_asked_by;
+      for (const std::uint32_t member : stack.stop_requesters()) {
+        stop_asked_by += (stop_asked_by.empty() ? "" : ",") + std::to_string(member);
+      }
       log.Info(
           "status",
           {{"mode", truck::ToString(d.mode)},
            {"cause", truck::FaultNames(d.cause)},
            {"faults", truck::FaultNames(d.faults)},
+           {"stop_asked_by", stop_asked_by.empty() ? "-" : stop_asked_by},
            {"speed_mps", std::to_string(stack.measured_speed_mps())},
            {"lane", cyclops::perception::ToString(program.perception()->lane().state)},
            {"frames", std::to_string(frames.delivered)},
@@ -484,7 +489,8 @@ int Main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--port", o.port, "The OpenCR's serial port (overrides link.port)");
   app.add_option("--camera", o.camera,
-                 "Camera: a device number, a video file, a GStreamer pipeline or images:DIR "
+                 "Camera: a device number, a video file, a GStreamer pipeline, images:DIR, or "
+                 "sim:SOCKET (cyclops-sim serve) "
                  "(overrides camera.source)");
   app.add_option("--lidar", o.lidar,
                  "The RPLidar's serial port (overrides lidar.port), or none to run without");

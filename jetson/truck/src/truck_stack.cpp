@@ -38,7 +38,9 @@ TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& c
       gap_(config_.gap),
       profile_(config_.profile),
       braking_(config_.braking),
-      supervisor_(config_.supervisor) {
+      supervisor_(config_.supervisor),
+      predecessor_link_(config_.predecessor_link,
+                        std::chrono::duration<double>(config_.predecessor_timeout).count()) {
   state_.truck_id = config_.truck_id;
   state_.mode = Mode::kSafeStop;
 }
@@ -60,6 +62,11 @@ void TruckStack::OnPlatoonState(const PlatoonState& state) {
   if (state.truck_id == config_.truck_id) {
     return;
   }
+  const bool from_predecessor = !config_.leader() && state.truck_id == config_.predecessor_id;
+  if (from_predecessor) {
+    // Every delivery, late and repeated ones too: the link's loss is what never arrives.
+    predecessor_link_.OnSample(state.sequence, Seconds(clock_.Now()));
+  }
   // Late or repeated deliveries (the network may reorder) never replace a newer state.
   auto member = std::find_if(members_.begin(), members_.end(),
                              [&](const Member& m) { return m.id == state.truck_id; });
@@ -73,10 +80,20 @@ void TruckStack::OnPlatoonState(const PlatoonState& state) {
     // silent (crashed, cut off) has not said it is well again.
     member->stop_platoon = state.stop_platoon;
   }
-  if (!config_.leader() && state.truck_id == config_.predecessor_id) {
+  if (from_predecessor) {
     predecessor_ = state;
     predecessor_received_ = clock_.Now();
   }
+}
+
+std::vector<std::uint32_t> TruckStack::stop_requesters() const {
+  std::vector<std::uint32_t> ids;
+  for (const Member& m : members_) {
+    if (m.stop_platoon) {
+      ids.push_back(m.id);
+    }
+  }
+  return ids;
 }
 
 void TruckStack::OnCenter(const CenterCommand& command) {
@@ -110,6 +127,7 @@ control::SupervisorInputs TruckStack::Monitor(TimePoint now, double speed_mps) {
   in.trailer_fresh = !in.leader && ahead_fresh;
   in.predecessor_fresh =
       !in.leader && Fresh(predecessor_received_, config_.predecessor_timeout, now);
+  in.predecessor_lossy = in.predecessor_fresh && predecessor_link_.lossy();
   in.predecessor_emergency = in.predecessor_fresh && predecessor_->mode == Mode::kEmergencyStop;
   in.platoon_stop_requested =
       std::any_of(members_.begin(), members_.end(), [](const Member& m) { return m.stop_platoon; });
@@ -164,7 +182,14 @@ double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap
   } else if ((d.faults & kFaultTrailerLost) != 0) {
     reference = 0.0;
   } else {
-    reference = gap_.Reference(d.feed_forward ? predecessor_->reference_mps : 0.0);
+    // Without V2V the predecessor's speed is what the lidar shows: this truck's speed less the
+    // rate at which the gap closes. Planning on 0 instead brakes the follower towards a stop
+    // and opens a gap wider than the one it means to keep, which in a curve takes the trailer
+    // out of the tracker's lane gate.
+    const double feed_forward = d.feed_forward
+                                    ? predecessor_->reference_mps
+                                    : std::max(0.0, speed_mps - gap_.gap_error_rate_mps());
+    reference = gap_.Reference(feed_forward);
   }
   if (d.stop == control::StopKind::kControlled) {
     // Down at the stop's rate, and never faster than the gap allows.
@@ -286,6 +311,7 @@ void TruckStack::ControlStep(double dt_s) {
   state_.speed_mps = speed;
   state_.reference_mps = reference;
   state_.gap_m = ahead_ && !config_.leader() ? ahead_->gap_m : 0.0;
+  state_.gap_reference_m = config_.leader() ? 0.0 : gap_reference_m_;
   state_.lateral_error_m = lateral_error_m_;
   state_.target_speed_mps = target_speed;
   state_.target_gap_m = target_gap;

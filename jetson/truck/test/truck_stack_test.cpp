@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
+#include <random>
 
 #include "cyclops/sim/world.hpp"
 
@@ -208,8 +211,11 @@ TEST(TruckStack, AFollowerThatLosesItsPredecessorHoldsAWiderGapOnItsLidar) {
   EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
   EXPECT_NE(rig.stack.state().faults & kFaultPredecessorLost, 0u);
   EXPECT_DOUBLE_EQ(rig.stack.gap_reference_m(), 1.8);
-  // Sensor only, the P term alone holds the leader's 0.6 m/s: the gap settles 1.2 m wider.
-  EXPECT_NEAR(rig.stack.state().gap_m, 1.8 + 0.6 / 0.5, 0.1);
+  // Sensor only, the feed-forward is the leader's speed as the lidar shows it (this truck's
+  // speed less the gap's closing rate), so the gap settles on its reference; with a feed-forward
+  // of 0 the P term alone would hold 0.6 m/s only 1.2 m wider still.
+  EXPECT_NEAR(rig.stack.state().gap_m, 1.8, 0.1);
+  EXPECT_NEAR(rig.stack.state().speed_mps, 0.6, 0.05);
 }
 
 TEST(TruckStack, AFollowerFeedsItsPredecessorsReferenceForwardAndIgnoresStaleStates) {
@@ -264,6 +270,54 @@ TEST(TruckStack, AFollowerWhoseCameraFailsFollowsTheTrailerAndAsksThePlatoonToSt
   EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
   ASSERT_FALSE(rig.stack.transitions().empty());
   EXPECT_EQ(rig.stack.transitions().back().to, Mode::kDegraded);
+}
+
+TEST(TruckStack, AFollowerOnALossyV2vLinkReportsItAndHoldsAWiderGap) {
+  Rig rig(1);
+  double leader_x = 2.2;
+  Follow(rig, leader_x, 8.0, [] {});
+  ASSERT_EQ(rig.stack.mode(), Mode::kNormal);
+  ASSERT_NEAR(rig.stack.state().gap_m, 1.0, 0.03);
+
+  // 20 % of the predecessor's states lost at random: never silent for the 500 ms timeout.
+  std::mt19937 rng(11);
+  double min_gap_m = rig.stack.state().gap_m;
+  const auto lossy = [&] {
+    rig.FeedLane();
+    leader_x += 0.7 * 0.033;
+    rig.FeedGap(leader_x);
+    const PlatoonState lv = rig.Leader(0.7, 1.0);  // sent, and numbered, either way
+    if (rng() >= static_cast<std::uint32_t>(0.2 * 4294967296.0)) {
+      rig.stack.OnPlatoonState(lv);
+    }
+    min_gap_m = std::min(min_gap_m, rig.stack.state().gap_m);
+  };
+  rig.Run(2.5, lossy);
+  EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
+  EXPECT_EQ(rig.stack.decision().cause, kFaultV2vLossy);
+  EXPECT_EQ(FaultNames(rig.stack.state().cause), "v2v_lossy");
+  EXPECT_NEAR(rig.stack.predecessor_link().loss_fraction(), 0.2, 0.1);
+  rig.Run(10.0, lossy);
+  EXPECT_EQ(rig.stack.mode(), Mode::kDegraded);
+  EXPECT_EQ(rig.stack.decision().cause, kFaultV2vLossy);
+  EXPECT_TRUE(rig.stack.decision().feed_forward);
+  // The wider gap, reached gently; with the feed-forward on, the truck keeps the leader's pace.
+  EXPECT_DOUBLE_EQ(rig.stack.gap_reference_m(), 1.5);
+  EXPECT_NEAR(rig.stack.state().gap_m, 1.5, 0.05);
+  EXPECT_NEAR(rig.speed(), 0.7, 0.03);
+  EXPECT_GT(min_gap_m, 0.95);
+  // One degradation, for this cause only: the link never counted as lost.
+  ASSERT_EQ(rig.stack.transitions().size(), 2u);
+  EXPECT_EQ(rig.stack.transitions().back().to, Mode::kDegraded);
+  EXPECT_EQ(rig.stack.transitions().back().cause, kFaultV2vLossy);
+
+  // The link is good again: NORMAL once the losses have slid out of the window (~2 s).
+  Follow(rig, leader_x, 2.5, [] {});
+  EXPECT_EQ(rig.stack.mode(), Mode::kNormal) << FaultNames(rig.stack.state().faults);
+  EXPECT_EQ(rig.stack.state().faults, kFaultNone);
+  Follow(rig, leader_x, 8.0, [] {});
+  EXPECT_DOUBLE_EQ(rig.stack.gap_reference_m(), 1.0);
+  EXPECT_NEAR(rig.stack.state().gap_m, 1.0, 0.03);
 }
 
 TEST(TruckStack, AFollowerThatLosesItsLidarWhileMovingStopsHard) {

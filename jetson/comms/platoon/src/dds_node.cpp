@@ -13,6 +13,11 @@ constexpr dds_duration_t kStateDeadline = DDS_MSECS(100);
 constexpr dds_duration_t kStateLease = DDS_SECS(1);
 constexpr dds_duration_t kReliableBlock = DDS_MSECS(100);
 constexpr std::int32_t kEventDepth = 32;
+// States are taken once per control cycle, at about the rate they are sent: with one sample of
+// history, two of a truck's states landing between two takes (the cycles in phase, latency
+// jitter) would drop the older in this node's own cache, and the follower's loss monitor
+// (v2v_lossy) would count it as lost on the way.
+constexpr std::int32_t kStateReaderDepth = 4;
 constexpr std::uint32_t kTakeBatch = 16;
 
 Status DdsError(const std::string& what, dds_return_t rc) {
@@ -75,6 +80,12 @@ Qos StateQos() {
   return q;
 }
 
+Qos StateReaderQos() {
+  Qos q = StateQos();
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kStateReaderDepth);
+  return q;
+}
+
 Qos CommandQos() {
   Qos q(dds_create_qos());
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kReliableBlock);
@@ -126,16 +137,17 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
     const dds_topic_descriptor_t* type;
     const char* topic;
     Qos qos;
+    Qos reader_qos;
     dds_entity_t* writer;
     dds_entity_t* reader;
   };
   std::array<Endpoint, 3> endpoints = {
-      Endpoint{&cyclops_msg_dds__TruckState__desc, kStateTopic, StateQos(), &state_writer_,
-               &state_reader_},
-      Endpoint{&cyclops_msg_dds__PlatoonCommand__desc, kCommandTopic, CommandQos(),
+      Endpoint{&cyclops_msg_dds__TruckState__desc, kStateTopic, StateQos(), StateReaderQos(),
+               &state_writer_, &state_reader_},
+      Endpoint{&cyclops_msg_dds__PlatoonCommand__desc, kCommandTopic, CommandQos(), CommandQos(),
                &command_writer_, &command_reader_},
-      Endpoint{&cyclops_msg_dds__PlatoonEvent__desc, kEventTopic, EventQos(), &event_writer_,
-               &event_reader_}};
+      Endpoint{&cyclops_msg_dds__PlatoonEvent__desc, kEventTopic, EventQos(), EventQos(),
+               &event_writer_, &event_reader_}};
   for (Endpoint& e : endpoints) {
     const dds_entity_t topic =
         dds_create_topic(participant_, e.type, e.topic, e.qos.get(), nullptr);
@@ -146,7 +158,7 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
     if (*e.writer < 0) {
       return DdsError(std::string("writer on ") + e.topic, *e.writer);
     }
-    *e.reader = dds_create_reader(participant_, topic, e.qos.get(), nullptr);
+    *e.reader = dds_create_reader(participant_, topic, e.reader_qos.get(), nullptr);
     if (*e.reader < 0) {
       return DdsError(std::string("reader on ") + e.topic, *e.reader);
     }

@@ -71,11 +71,20 @@ std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
       last_rejection_ = state.status().message();
       continue;
     }
+    const PeerRecord* peer = peers_.Find(r.data.truck_id);
+    const std::uint64_t missing_before = peer != nullptr ? peer->missing : 0;
     if (!peers_.Update(r.data, r.source_ns, wall_now, now)) {
       ++counters_.stale_states;
       continue;
     }
-    state->sequence = ++local_state_sequence_[r.data.truck_id];
+    // The numbers lost on the way are skipped here too: the stack measures the link's loss
+    // from the gaps (control::LinkQuality). Capped, since a jump beyond any loss window says
+    // nothing more and must not run the counter towards its wrap.
+    const std::uint64_t skipped =
+        std::min<std::uint64_t>(peers_.Find(r.data.truck_id)->missing - missing_before, 255);
+    std::uint32_t& local = local_state_sequence_[r.data.truck_id];
+    local += 1 + static_cast<std::uint32_t>(skipped);
+    state->sequence = local;
     ++counters_.states_accepted;
     out.emplace_back(*state);
   }

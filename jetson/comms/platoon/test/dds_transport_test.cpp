@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "cyclops/common/clock.hpp"
 #include "dds_test_support.hpp"
 
@@ -66,6 +69,27 @@ TEST(DdsPlatoonTransport, TrucksHearEachOtherRenumberedAndStampedOnTheirOwnClock
   EXPECT_EQ(state->stamp, clock.now - std::chrono::milliseconds(20));
   EXPECT_EQ(fv1.counters().states_accepted, 2u);
   EXPECT_EQ(lv.counters().states_published, 2u);
+
+  // Two states lost on the way: the renumbering keeps the gap, for the follower's loss monitor.
+  s.sequence = 504;
+  lv.Publish(s);
+  got = ReceiveSome(fv1, 1);
+  ASSERT_EQ(got.size(), 1u);
+  state = std::get_if<truck::PlatoonState>(&got[0]);
+  ASSERT_NE(state, nullptr);
+  EXPECT_EQ(state->sequence, 5u);
+
+  // Two states between two takes (the cycles in phase): both are handed over, none is lost in
+  // the reader's own cache.
+  s.sequence = 505;
+  lv.Publish(s);
+  s.sequence = 506;
+  lv.Publish(s);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // loopback: both arrived
+  got = fv1.Receive();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(std::get<truck::PlatoonState>(got[0]).sequence, 6u);
+  EXPECT_EQ(std::get<truck::PlatoonState>(got[1]).sequence, 7u);
 }
 
 TEST(DdsPlatoonTransport, ModeChangesArePublishedAsEvents) {

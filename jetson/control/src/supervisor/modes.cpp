@@ -20,7 +20,7 @@ const char* ToString(Mode mode) {
 }
 
 std::string FaultNames(std::uint32_t faults) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 12> kNames = {{
+  static constexpr std::array<std::pair<std::uint32_t, const char*>, 13> kNames = {{
       {kFaultLaneLost, "lane_lost"},
       {kFaultTrailerLost, "trailer_lost"},
       {kFaultPredecessorLost, "predecessor_lost"},
@@ -33,6 +33,7 @@ std::string FaultNames(std::uint32_t faults) {
       {kFaultLidarLost, "lidar_lost"},
       {kFaultSpeedMismatch, "speed_mismatch"},
       {kFaultShutdown, "shutdown"},
+      {kFaultV2vLossy, "v2v_lossy"},
   }};
   std::string out;
   for (const auto& [bit, name] : kNames) {

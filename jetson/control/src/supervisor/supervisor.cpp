@@ -9,6 +9,8 @@ namespace {
 constexpr std::uint32_t kCameraFaults = kFaultCameraUnhealthy | kFaultLaneLost;
 // Causes that come from elsewhere: every truck hears them itself, so none relays them.
 constexpr std::uint32_t kForeignCauses = kFaultPlatoonStop | kFaultEmergencyStop;
+// A follower's V2V, lost or lossy: it drives on, on a wider gap.
+constexpr std::uint32_t kV2vFaults = kFaultPredecessorLost | kFaultV2vLossy;
 
 }  // namespace
 
@@ -48,6 +50,8 @@ std::uint32_t Supervisor::Faults(const SupervisorInputs& in, bool moving, double
     }
     if (!in.predecessor_fresh) {
       f |= kFaultPredecessorLost;
+    } else if (in.predecessor_lossy) {
+      f |= kFaultV2vLossy;  // a lost link is not also a lossy one
     }
   }
 
@@ -116,7 +120,7 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
   SupervisorDecision d;
   d.faults = faults;
   d.feed_forward = !in.leader && in.predecessor_fresh;
-  d.gap_factor = !in.leader && !in.predecessor_fresh ? params_.sensor_only_gap_factor : 1.0;
+  d.gap_factor = (faults & kV2vFaults) != 0 ? params_.sensor_only_gap_factor : 1.0;
   if (emergency_latch_ != kFaultNone) {
     d.mode = Mode::kEmergencyStop;
     d.cause = emergency_latch_;
@@ -131,9 +135,9 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
     d.cause = stop_cause_;
     d.stop = StopKind::kControlled;
     d.stop_decel_mps2 = params_.controlled_decel_mps2;
-  } else if ((faults & kFaultPredecessorLost) != 0) {
+  } else if ((faults & kV2vFaults) != 0) {
     d.mode = Mode::kDegraded;
-    d.cause = kFaultPredecessorLost;
+    d.cause = faults & kV2vFaults;
     d.stop = StopKind::kNone;
   } else {
     d.mode = Mode::kNormal;
@@ -148,8 +152,15 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
     d.lateral = LateralSource::kHoldStraight;
   }
 
-  // Only its own causes: the V2V-degraded follower drives on and asks nothing.
-  d.request_platoon_stop = d.stop != StopKind::kNone && (d.cause & ~kForeignCauses) != kFaultNone;
+  // Only its own causes: the V2V-degraded follower drives on and asks nothing. While it moves,
+  // every cause it stops for asks, until it stands; once it stands, only the causes it still
+  // has. Otherwise two trucks, each held stopped by the other's request, would hold each other
+  // for good: trucks that boot at different times do exactly that (each boots without its
+  // firmware link and asks the platoon to stop, and each then hears the other's request).
+  const std::uint32_t own_now =
+      (emergency | stop_causes | (camera_latch_ ? camera_lost : kFaultNone)) & ~kForeignCauses;
+  const std::uint32_t own = moving ? d.cause & ~kForeignCauses : own_now;
+  d.request_platoon_stop = d.stop != StopKind::kNone && own != kFaultNone;
 
   if (d.mode != mode_) {
     d.transition = ModeTransition{t_s, mode_, d.mode, d.cause};

@@ -145,6 +145,45 @@ TEST(Supervisor, V2vLossRunsSensorOnlyOnAWiderGapWithoutStopping) {
   EXPECT_DOUBLE_EQ(d.gap_factor, 1.0);
 }
 
+TEST(Supervisor, ALossyV2vLinkDegradesOnAWiderGapKeepingTheFeedForward) {
+  Supervisor s = Booted(HealthyFollower());
+  SupervisorInputs in = HealthyFollower();
+  in.predecessor_lossy = true;
+  SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kDegraded);
+  EXPECT_EQ(d.cause, kFaultV2vLossy);
+  EXPECT_EQ(d.faults & kFaultPredecessorLost, 0u);
+  EXPECT_EQ(d.stop, StopKind::kNone);
+  EXPECT_TRUE(d.feed_forward);  // what does arrive is fresh
+  EXPECT_DOUBLE_EQ(d.gap_factor, s.params().sensor_only_gap_factor);
+  EXPECT_FALSE(d.request_platoon_stop);
+  ASSERT_TRUE(d.transition.has_value());
+  EXPECT_EQ(d.transition->cause, kFaultV2vLossy);
+
+  // Silent now: lost, and a lost link is not also called lossy.
+  in.predecessor_fresh = false;
+  d = s.Step(in, 2.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kDegraded);
+  EXPECT_EQ(d.cause, kFaultPredecessorLost);
+  EXPECT_FALSE(d.feed_forward);
+  EXPECT_DOUBLE_EQ(d.gap_factor, s.params().sensor_only_gap_factor);
+
+  in.predecessor_fresh = true;
+  in.predecessor_lossy = false;
+  d = s.Step(in, 3.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+  EXPECT_DOUBLE_EQ(d.gap_factor, 1.0);
+}
+
+TEST(Supervisor, TheLeaderHasNoPredecessorLinkToJudge) {
+  Supervisor s = Booted(HealthyLeader());
+  SupervisorInputs in = HealthyLeader();
+  in.predecessor_lossy = true;
+  const SupervisorDecision d = s.Step(in, 1.0, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+  EXPECT_EQ(d.faults, kFaultNone);
+}
+
 TEST(Supervisor, AnotherTrucksRequestStopsThisOneWithoutRelayingIt) {
   Supervisor s = Booted(HealthyLeader());
   SupervisorInputs in = HealthyLeader();
@@ -158,6 +197,48 @@ TEST(Supervisor, AnotherTrucksRequestStopsThisOneWithoutRelayingIt) {
   EXPECT_EQ(s.Step(in, 2.0, kDt).mode, Mode::kSafeStop);
   in.speed_mps = in.commanded_mps = 0.0;
   EXPECT_EQ(s.Step(in, 4.0, kDt).mode, Mode::kNormal);
+}
+
+// Two trucks boot at different times, each without its firmware link at first: each asks the
+// platoon to stop and hears the other ask. Once its own cause has gone, a standing truck asks no
+// more, so both come up once both are whole instead of holding each other stopped for good.
+TEST(Supervisor, StandingTrucksDoNotHoldEachOtherStoppedWithOldRequests) {
+  Supervisor a;
+  Supervisor b;
+  SupervisorInputs in_a = HealthyLeader(0.0);
+  SupervisorInputs in_b = HealthyFollower(0.0);
+  in_a.link_connected = false;
+  in_b.link_connected = false;
+  SupervisorDecision da = a.Step(in_a, 0.0, kDt);
+  SupervisorDecision db = b.Step(in_b, 0.0, kDt);
+  EXPECT_TRUE(da.request_platoon_stop);
+  EXPECT_TRUE(db.request_platoon_stop);
+  in_a.link_connected = in_b.link_connected = true;
+  for (int k = 1; k <= 5; ++k) {
+    in_a.platoon_stop_requested = db.request_platoon_stop;
+    in_b.platoon_stop_requested = da.request_platoon_stop;
+    da = a.Step(in_a, k * kDt, kDt);
+    db = b.Step(in_b, k * kDt, kDt);
+  }
+  EXPECT_FALSE(da.request_platoon_stop);
+  EXPECT_FALSE(db.request_platoon_stop);
+  EXPECT_EQ(da.mode, Mode::kNormal) << FaultNames(da.cause);
+  EXPECT_EQ(db.mode, Mode::kNormal) << FaultNames(db.cause);
+}
+
+// While it still moves, a truck stopping for a cause of its own keeps asking until it stands,
+// even if the cause clears on the way (the others may have missed a sample).
+TEST(Supervisor, AMovingTruckAsksUntilItStands) {
+  Supervisor s = Booted(HealthyLeader());
+  SupervisorInputs in = HealthyLeader();
+  in.lidar_fresh = false;
+  EXPECT_TRUE(s.Step(in, 1.0, kDt).request_platoon_stop);
+  in.lidar_fresh = true;
+  EXPECT_TRUE(s.Step(in, 1.1, kDt).request_platoon_stop);
+  in.speed_mps = in.commanded_mps = 0.0;
+  const SupervisorDecision d = s.Step(in, 3.0, kDt);
+  EXPECT_FALSE(d.request_platoon_stop);
+  EXPECT_EQ(d.mode, Mode::kNormal);
 }
 
 TEST(Supervisor, TheLeaderStopsForItsOwnFaultsAndAsksThePlatoonToo) {
@@ -206,13 +287,15 @@ TEST(Supervisor, ASpeedThatDoesNotFollowTheCommandStopsTheTruck) {
   in.commanded_mps = 0.8;
   in.speed_mps = 0.2;  // a blocked drive
   SupervisorDecision d;
-  double t = 0.0;
-  for (; t < 1.9; t += kDt) {
-    d = s.Step(in, t, kDt);
+  int cycle = 0;
+  // 1.9 s: lag and transients are not faults.
+  for (; cycle < 57; ++cycle) {
+    d = s.Step(in, cycle * kDt, kDt);
   }
-  EXPECT_EQ(d.mode, Mode::kNormal);  // lag and transients are not faults
-  for (; t < 2.2; t += kDt) {
-    d = s.Step(in, t, kDt);
+  EXPECT_EQ(d.mode, Mode::kNormal);
+  // 2.2 s: past the 2 s it allows.
+  for (; cycle < 66; ++cycle) {
+    d = s.Step(in, cycle * kDt, kDt);
   }
   EXPECT_EQ(d.mode, Mode::kSafeStop);
   EXPECT_NE(d.cause & kFaultSpeedMismatch, 0u);
@@ -221,6 +304,8 @@ TEST(Supervisor, ASpeedThatDoesNotFollowTheCommandStopsTheTruck) {
 TEST(Supervisor, FaultNamesListEveryBit) {
   EXPECT_EQ(FaultNames(kFaultLaneLost | kFaultObstacle), "lane_lost|obstacle");
   EXPECT_EQ(FaultNames(kFaultNone), "");
+  EXPECT_EQ(FaultNames(kFaultPredecessorLost | kFaultShutdown | kFaultV2vLossy),
+            "predecessor_lost|shutdown|v2v_lossy");
   EXPECT_STREQ(ToString(Mode::kDegraded), "DEGRADED");
 }
 

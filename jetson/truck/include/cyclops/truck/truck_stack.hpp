@@ -20,6 +20,7 @@
 #include "cyclops/control/longitudinal/emergency_braking.hpp"
 #include "cyclops/control/longitudinal/gap_controller.hpp"
 #include "cyclops/control/longitudinal/speed_profile.hpp"
+#include "cyclops/control/supervisor/link_quality.hpp"
 #include "cyclops/control/supervisor/supervisor.hpp"
 #include "cyclops/truck/messages.hpp"
 
@@ -41,6 +42,9 @@ struct TruckStackConfig {
   Duration lidar_timeout = std::chrono::milliseconds(350);
   Duration trailer_timeout = std::chrono::milliseconds(350);
   Duration predecessor_timeout = std::chrono::milliseconds(500);
+  // The predecessor's V2V loss rate, from its sequence numbers; a silence beyond
+  // predecessor_timeout is an outage, not loss.
+  control::LinkQualityParams predecessor_link;
   Duration center_timeout = std::chrono::milliseconds(1500);
   double min_lane_confidence = 0.2;
   // The gap reference moves at most this fast (a V2V loss widening it, a new target), so
@@ -76,10 +80,13 @@ class TruckStack {
   const PlatoonState& state() const { return state_; }
   Mode mode() const { return state_.mode; }
   const control::SupervisorDecision& decision() const { return decision_; }
+  const control::LinkQuality& predecessor_link() const { return predecessor_link_; }
   // Every mode change since start, with its cause.
   const std::vector<control::ModeTransition>& transitions() const { return transitions_; }
   double steer_rad() const { return steer_rad_; }
   double gap_reference_m() const { return gap_reference_m_; }
+  // The members asking the platoon to stop now, by truck id: who a platoon_stop fault is for.
+  std::vector<std::uint32_t> stop_requesters() const;
   const comms::OpencrLink& link() const { return link_; }
   const TruckStackConfig& config() const { return config_; }
   // Speed from the firmware's latest telemetry; 0 while none has arrived.
@@ -107,6 +114,7 @@ class TruckStack {
   control::SpeedProfile profile_;
   control::EmergencyBraking braking_;
   control::Supervisor supervisor_;
+  control::LinkQuality predecessor_link_;
 
   std::optional<LaneEstimate> lane_;
   std::optional<CameraReport> camera_;

@@ -15,6 +15,8 @@
 //                   truck's stop request, a shutdown, or a lane lost with no trailer to
 //                   follow;
 //   DEGRADED        V2V from the predecessor lost: sensor-only gap control on a wider gap;
+//                   or lossy (fresh, but many states missing): the same wider gap, with the
+//                   feed-forward kept, since a link that drops states may soon drop out;
 //   NORMAL.
 // A stop, once begun, is finished: the truck leaves it only at standstill with its cause
 // gone, so a fault that flickers cannot make it lurch. A truck boots stopped, and a follower
@@ -33,8 +35,8 @@ namespace cyclops::control {
 
 struct SupervisorParams {
   double standstill_mps = 0.05;
-  double controlled_decel_mps2 = 0.5;  // SAFE_STOP and the camera-lost DEGRADED stop
-  double sensor_only_gap_factor = 1.5;
+  double controlled_decel_mps2 = 0.5;   // SAFE_STOP and the camera-lost DEGRADED stop
+  double sensor_only_gap_factor = 1.5;  // V2V lost or lossy
   // The speed-consistency monitor: measured against commanded speed, beyond this for this
   // long while the truck is driving (a blocked wheel, a slipping drive, a wrong encoder).
   double speed_mismatch_mps = 0.3;
@@ -51,6 +53,7 @@ struct SupervisorInputs {
   bool lidar_fresh = false;        // scans arriving
   bool trailer_fresh = false;      // followers: the predecessor's trailer tracked
   bool predecessor_fresh = false;  // followers: its V2V state
+  bool predecessor_lossy = false;  // followers: its V2V loses too many states (LinkQuality)
   bool predecessor_emergency = false;
   bool platoon_stop_requested = false;  // another member asks the platoon to stop
   bool link_connected = false;

@@ -4,7 +4,8 @@
 // a writer and a reader for each. Samples are written with their stamp as the DDS source
 // timestamp; readers hand back what has arrived since the last take, never blocking.
 //
-//   rt/cyclops/truck_state      best effort, keep last 1 per truck, 100 ms deadline,
+//   rt/cyclops/truck_state      best effort, keep last 1 per truck (the reader 4: states
+//                               between two takes are all taken), 100 ms deadline,
 //                               automatic liveliness with a 1 s lease
 //   rt/cyclops/platoon_command  reliable, transient local, keep last 1
 //   rt/cyclops/platoon_event    reliable, transient local, keep last 32 per truck

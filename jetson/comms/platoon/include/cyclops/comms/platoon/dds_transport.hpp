@@ -4,7 +4,8 @@
 // at every mode change), the other trucks' states and the centre's commands in.
 //
 // The stack orders what it hears by sequence number, so the transport renumbers on arrival:
-// per truck, +1 for every state newer than the last (PeerTable), and +1 for every command
+// per truck, +1 for every state newer than the last (PeerTable) plus the numbers it skipped
+// (lost on the way: the stack's loss monitor counts them), and +1 for every command
 // newer, by the issuer's stamp, than the last taken. A restarted truck or centre, or a second
 // issuer, is then ordered by what it sends, not by where its counter starts. Stamps handed to
 // the stack are the sending instant on this truck's own clock (its arrival less the latency
