@@ -1,7 +1,6 @@
 #include "live_platoon.hpp"
 
 #include <cstdio>
-#include <thread>
 
 namespace cyclops::apps {
 
@@ -24,17 +23,7 @@ Result<std::unique_ptr<LivePlatoon>> LivePlatoon::Create(
 }
 
 void LivePlatoon::Pace(double sim_s) {
-  const auto now = std::chrono::steady_clock::now();
-  if (!origin_) {
-    origin_ = now - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(sim_s));
-  }
-  const auto due = *origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(sim_s));
-  // Ahead by more than a millisecond: wait. Behind: run on, the run is slower than real time.
-  if (due - now > std::chrono::milliseconds(1)) {
-    std::this_thread::sleep_until(due);
-  }
+  pacer_.Pace(sim_s);
 }
 
 void LivePlatoon::OnState(std::size_t truck, const truck::PlatoonState& state) {

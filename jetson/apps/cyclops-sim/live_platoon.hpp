@@ -5,7 +5,6 @@
 // and mode changes, as a real truck publishes them) and command them (the centre's commands
 // replace the scenario's schedule from the first one).
 
-#include <chrono>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "cyclops/common/clock.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
 #include "cyclops/sim/runner.hpp"
+#include "wall_pacer.hpp"
 
 namespace cyclops::apps {
 
@@ -34,7 +34,7 @@ class LivePlatoon final : public sim::LiveLink {
   std::unique_ptr<comms::platoon::PlatoonNode> node_;
   SteadyClock clock_;
   std::vector<std::unique_ptr<comms::platoon::DdsPlatoonTransport>> trucks_;
-  std::optional<std::chrono::steady_clock::time_point> origin_;
+  WallPacer pacer_;
   std::int64_t newest_command_ns_ = 0;
   std::uint64_t commands_taken_ = 0;
 };

@@ -1,7 +1,8 @@
 // cyclops-sim: the proving-ground simulator. `run` plays a scenario in lock step (every
 // truck's real firmware core and truck stack) and writes its report; `list` shows the
 // scenarios shipped with Cyclops; `replay` replays a truck's recording (`run --record`) and
-// checks that it reproduces every output bit for bit.
+// checks that it reproduces every output bit for bit; `serve` plays a scenario in real time with
+// each truck's program a cyclops-truck process of its own (served_platoon.hpp).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "cyclops/sim/scenario.hpp"
 #include "live_platoon.hpp"
 #include "progress.hpp"
+#include "served_platoon.hpp"
 #include "sweep_command.hpp"
 
 namespace {
@@ -57,11 +59,40 @@ void PrintReport(const RunRecord& r, const std::string& out_dir) {
         r.trucks[i + 2].name.c_str(), r.trucks[i + 1].name.c_str(), r.string_stability_ratios[i],
         r.peak_gap_error_ratios[i]);
   }
-  std::printf("V2V: %llu sent, %llu lost\n", static_cast<unsigned long long>(r.v2v_sent),
-              static_cast<unsigned long long>(r.v2v_lost));
+  if (r.v2v_sent > 0) {  // a served run's trucks talk over the real network, not the model
+    std::printf("V2V: %llu sent, %llu lost\n", static_cast<unsigned long long>(r.v2v_sent),
+                static_cast<unsigned long long>(r.v2v_lost));
+  }
   if (!out_dir.empty()) {
     std::printf("outputs in %s\n", out_dir.c_str());
   }
+}
+
+bool WriteOutputs(const Scenario& scenario, const RunRecord& run, const std::string& out_dir) {
+  if (out_dir.empty()) {
+    return true;
+  }
+  for (const cyclops::Status& s :
+       {scenario.write_csv ? cyclops::sim::WriteCsv(run, out_dir) : cyclops::Status::Ok(),
+        scenario.write_json ? cyclops::sim::WriteSummary(run, out_dir + "/summary.json")
+                            : cyclops::Status::Ok(),
+        scenario.write_png ? cyclops::sim::WriteFigures(run, out_dir) : cyclops::Status::Ok()}) {
+    if (!s.ok()) {
+      std::fprintf(stderr, "cyclops-sim: %s\n", s.message().c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+bool MakeDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "cyclops-sim: %s: %s\n", dir.c_str(), ec.message().c_str());
+    return false;
+  }
+  return true;
 }
 
 struct RunArgs {
@@ -90,13 +121,8 @@ int RunCommand(const RunArgs& a) {
   if (a.duration_s > 0.0) {
     scenario->duration_s = a.duration_s;
   }
-  if (!out_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(out_dir, ec);
-    if (ec) {
-      std::fprintf(stderr, "cyclops-sim: %s: %s\n", out_dir.c_str(), ec.message().c_str());
-      return 2;
-    }
+  if (!out_dir.empty() && !MakeDirectory(out_dir)) {
+    return 2;
   }
   cyclops::tools::ProgressBar bar(stderr);
   cyclops::sim::RunOptions options;
@@ -129,23 +155,72 @@ int RunCommand(const RunArgs& a) {
     std::fprintf(stderr, "cyclops-sim: %s\n", run.status().message().c_str());
     return 2;
   }
-  if (!out_dir.empty()) {
-    for (const cyclops::Status& s :
-         {scenario->write_csv ? cyclops::sim::WriteCsv(*run, out_dir) : cyclops::Status::Ok(),
-          scenario->write_json ? cyclops::sim::WriteSummary(*run, out_dir + "/summary.json")
-                               : cyclops::Status::Ok(),
-          scenario->write_png ? cyclops::sim::WriteFigures(*run, out_dir)
-                              : cyclops::Status::Ok()}) {
-      if (!s.ok()) {
-        std::fprintf(stderr, "cyclops-sim: %s\n", s.message().c_str());
-        return 1;
-      }
-    }
+  if (!WriteOutputs(*scenario, *run, out_dir)) {
+    return 1;
   }
   PrintReport(*run, out_dir);
   if (!record_dir.empty()) {
     std::printf("recordings in %s (cyclops-sim replay %s/*.cyrec)\n", record_dir.c_str(),
                 record_dir.c_str());
+  }
+  return 0;
+}
+
+struct ServeArgs {
+  std::string scenario;
+  std::string out_dir;
+  std::string seed;
+  double duration_s = 0.0;
+  double wait_s = 60.0;
+  cyclops::apps::ServeOptions served;
+};
+
+// Exit codes: 0 the run ran, 2 bad input, 3 the platoon network or the trucks did not come up.
+int ServeCommand(const ServeArgs& a) {
+  cyclops::Result<Scenario> scenario = Scenario::Load(a.scenario);
+  if (!scenario.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", scenario.status().message().c_str());
+    return 2;
+  }
+  if (!a.seed.empty()) {
+    scenario->seed = std::stoull(a.seed);
+  }
+  if (a.duration_s > 0.0) {
+    scenario->duration_s = a.duration_s;
+  }
+  if (!a.out_dir.empty() && !MakeDirectory(a.out_dir)) {
+    return 2;
+  }
+  auto served = cyclops::apps::ServedPlatoon::Create(a.served, *scenario);
+  if (!served.ok()) {
+    std::fprintf(stderr, "cyclops-sim: serve: %s\n", served.status().message().c_str());
+    return 3;
+  }
+  std::printf("serving %s on DDS domain %u; point each truck at its endpoints:\n",
+              scenario->name.c_str(), a.served.dds.domain_id);
+  for (const std::string& line : (*served)->Endpoints()) {
+    std::printf("  %s\n", line.c_str());
+  }
+  std::fflush(stdout);
+  if (const cyclops::Status up = (*served)->WaitForTrucks(a.wait_s); !up.ok()) {
+    std::fprintf(stderr, "cyclops-sim: serve: %s\n", up.message().c_str());
+    return 3;
+  }
+  std::printf("every truck is up: the world starts\n");
+  std::fflush(stdout);
+  cyclops::sim::RunOptions options;
+  options.host = served->get();
+  cyclops::Result<RunRecord> run = cyclops::sim::RunScenario(*scenario, options);
+  if (!run.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", run.status().message().c_str());
+    return 2;
+  }
+  if (!WriteOutputs(*scenario, *run, a.out_dir)) {
+    return 1;
+  }
+  PrintReport(*run, a.out_dir);
+  for (const std::string& line : (*served)->Summary()) {
+    std::printf("%s\n", line.c_str());
   }
   return 0;
 }
@@ -234,6 +309,41 @@ int Main(int argc, char** argv) {
                   "With --live: a Cyclone DDS configuration file (default: loopback only)")
       ->check(CLI::ExistingFile);
 
+  ServeArgs serve_args;
+  auto* serve = app.add_subcommand(
+      "serve",
+      "Serve a scenario's world in real time to one cyclops-truck process per truck (a virtual "
+      "OpenCR and an emulated RPLidar on ptys, the camera on a socket, the centre on DDS)");
+  serve->add_option("scenario", serve_args.scenario, "Scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  serve->add_option("--dir", serve_args.served.dir, "Directory for the trucks' endpoints")
+      ->required();
+  serve->add_option("--out", serve_args.out_dir, "Directory for the CSVs, summary.json, figures");
+  serve->add_option("--seed", serve_args.seed, "Override the scenario's seed")
+      ->check(CLI::NonNegativeNumber);
+  serve->add_option("--duration", serve_args.duration_s, "Override the scenario's duration, s")
+      ->check(CLI::PositiveNumber);
+  serve->add_option("--wait", serve_args.wait_s, "How long to wait for the trucks to come up, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve->add_option("--dds-domain", serve_args.served.dds.domain_id, "The DDS domain, 0..232")
+      ->check(CLI::Range(0, 232));
+  serve
+      ->add_option("--dds-config", serve_args.served.dds.config,
+                   "A Cyclone DDS configuration file (default: loopback only)")
+      ->check(CLI::ExistingFile);
+  serve
+      ->add_option("--credentials", serve_args.served.credentials,
+                   "Sign the centre's commands with DIR/center.key "
+                   "(scripts/platoon-credentials.sh)")
+      ->check(CLI::ExistingDirectory);
+  serve
+      ->add_option("--lidar-yaw", serve_args.served.lidar_mounting_yaw_deg,
+                   "Where the lidars' 0 direction points, degrees (the trucks' "
+                   "lidar.mounting_yaw_deg)")
+      ->capture_default_str();
+
   std::vector<std::string> recordings;
   auto* replay = app.add_subcommand(
       "replay", "Replay truck recordings (run --record) and check every output bit for bit");
@@ -267,6 +377,9 @@ int Main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (run->parsed()) {
     return RunCommand(run_args);
+  }
+  if (serve->parsed()) {
+    return ServeCommand(serve_args);
   }
   if (replay->parsed()) {
     return ReplayCommand(recordings);

@@ -16,10 +16,17 @@ target_include_directories(cyclops_rplidar_emulator PUBLIC emulator)
 target_link_libraries(cyclops_rplidar_emulator PUBLIC cyclops_rplidar_protocol cyclops_common)
 cyclops_set_warnings(cyclops_rplidar_emulator)
 
+# An emulated device's end of the cable (a pty): the emulator program's, and the served
+# simulator's for its trucks' lidars and OpenCR links.
+add_library(cyclops_pty_link STATIC emulator/pty_link.cpp)
+target_include_directories(cyclops_pty_link PUBLIC emulator)
+target_link_libraries(cyclops_pty_link PUBLIC cyclops_common)
+cyclops_set_warnings(cyclops_pty_link)
+
 find_package(CLI11 REQUIRED)
-add_executable(cyclops-rplidar-emu emulator/main.cpp emulator/box_scene.cpp emulator/pty_link.cpp)
-target_link_libraries(cyclops-rplidar-emu PRIVATE cyclops_rplidar_emulator cyclops_sim_sensors
-  CLI11::CLI11)
+add_executable(cyclops-rplidar-emu emulator/main.cpp emulator/box_scene.cpp)
+target_link_libraries(cyclops-rplidar-emu PRIVATE cyclops_rplidar_emulator cyclops_pty_link
+  cyclops_sim_sensors CLI11::CLI11)
 cyclops_set_warnings(cyclops-rplidar-emu)
 
 if(BUILD_TESTING)

@@ -81,27 +81,35 @@ class Run {
         road_(road),
         lane_(lane),
         world_(std::move(track), Specs(scenario, road, lane), scenario.seed),
-        network_(scenario.network, scenario.trucks.size(), scenario.seed) {
+        network_(scenario.network, scenario.trucks.size(), scenario.seed),
+        host_(options.host) {
     const std::size_t n = scenario.trucks.size();
+    if (host_ != nullptr) {
+      status_ = CheckServable();
+      if (!status_.ok()) {
+        return;
+      }
+    }
     for (const ObstacleSpec& o : scenario.obstacles) {
       world_.SetObstacleActive(world_.AddObstacle(ObstacleFootprint(o, road_, lane_), o.height_m),
                                false);  // ApplyFaults sets it by its time
     }
     programs_.resize(n);
-    sensing_ = scenario.camera.render && scenario.perception.mode == PerceptionMode::kSensors;
+    sensing_ = host_ == nullptr && scenario.camera.render &&
+               scenario.perception.mode == PerceptionMode::kSensors;
     if (!options.record_dir.empty()) {
       status_ = OpenRecordings(options.record_dir);
       if (!status_.ok()) {
         return;
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; host_ == nullptr && i < n; ++i) {
       status_ = StartStack(i);
       if (!status_.ok()) {
         return;
       }
     }
-    if (scenario.camera.render) {
+    if (scenario.camera.render || host_ != nullptr) {
       paint_ = std::make_unique<PaintMap>(world_.track());
       for (std::size_t i = 0; i < n; ++i) {
         const CameraConfig config = CameraConfigFor(scenario, i);
@@ -110,6 +118,18 @@ class Run {
         if (sensing_) {
           // Only the pixels perception reads are drawn; snapshots are drawn whole.
           cameras_.back()->SetRegion(programs_[i]->perception()->PixelsRead());
+        } else if (host_ != nullptr) {
+          // The truck's process reads what its own perception would here (it runs the same
+          // configuration); drawing only that keeps three cameras in real time.
+          const TruckSpec spec =
+              TruckSpec::ForTruck(scenario.trucks[i].id, scenario.trucks[i].name);
+          Result<truck::TruckPerception> reads =
+              truck::TruckPerception::Create(PerceptionOf(scenario, config, spec));
+          if (!reads.ok()) {
+            status_ = reads.status();
+            return;
+          }
+          cameras_.back()->SetRegion(reads->PixelsRead());
         }
       }
       frames_.resize(n);
@@ -155,6 +175,9 @@ class Run {
       if (options.live != nullptr) {
         options.live->Pace(t);
       }
+      if (host_ != nullptr) {
+        host_->Pace(t);
+      }
       if (ms % center_period_ms == 0) {
         if (options.live != nullptr) {
           if (auto command = options.live->TakeCommand()) {
@@ -164,6 +187,14 @@ class Run {
         SendCenterCommand(t);
       }
       Deliver(t);
+      for (std::size_t i = 0; host_ != nullptr && i < programs_.size(); ++i) {
+        host_->Exchange(i, world_.truck(i).link());
+        const auto phase = static_cast<std::int64_t>(7 * i) % control_period_ms;
+        if (ms % control_period_ms == phase) {
+          RenderCamera(i, t, static_cast<double>(control_period_ms) * 1e-3);
+          host_->OnFrame(i, frames_[i], t);
+        }
+      }
       for (std::size_t i = 0; i < programs_.size(); ++i) {
         if (programs_[i] == nullptr) {
           continue;
@@ -183,6 +214,9 @@ class Run {
       }
       world_.Step();
       FeedTrailers();
+      if (host_ != nullptr) {
+        host_->OnWorld(world_, lidar_out_);
+      }
       if (ms % metrics_period_ms == 0) {
         Measure(world_.time_s() - kStartS);
       }
@@ -233,8 +267,47 @@ class Run {
     return specs;
   }
 
-  const truck::TruckStack* Stack(std::size_t i) const {
-    return programs_[i] != nullptr ? &programs_[i]->stack() : nullptr;
+  // What the report needs of a truck's program.
+  struct ProgramView {
+    truck::Mode mode = truck::Mode::kSafeStop;
+    double reference_mps = 0.0;
+    double gap_reference_m = 0.0;
+    double steer_rad = kNan;  // not on the platoon network: unknown for a served truck
+    std::uint32_t faults = 0;
+    std::uint32_t cause = 0;
+  };
+
+  // Nothing while the truck runs no program (crashed, or not heard from yet).
+  std::optional<ProgramView> View(std::size_t i) const {
+    if (host_ != nullptr) {
+      const std::optional<truck::PlatoonState> s = host_->Reported(i);
+      if (!s) {
+        return std::nullopt;
+      }
+      return ProgramView{s->mode, s->reference_mps, s->gap_reference_m, kNan, s->faults, s->cause};
+    }
+    if (programs_[i] == nullptr) {
+      return std::nullopt;
+    }
+    const truck::TruckStack& stack = programs_[i]->stack();
+    return ProgramView{stack.mode(),      stack.state().reference_mps, stack.gap_reference_m(),
+                       stack.steer_rad(), stack.state().faults,        stack.decision().cause};
+  }
+
+  // What a served run cannot do: the trucks' processes and their network are not the
+  // runner's to crash or to cut.
+  Status CheckServable() const {
+    for (const FaultSpec& f : scenario_.faults) {
+      if (f.kind == FaultKind::kV2vLoss || f.kind == FaultKind::kV2vDelay ||
+          f.kind == FaultKind::kJetsonCrash) {
+        return Status(StatusCode::kInvalidArgument,
+                      scenario_.file + ": faults: " + f.truck +
+                          ": a served run cannot inject V2V or Jetson faults (the network and "
+                          "the processes are outside it: scripts/distributed-sim.sh injects "
+                          "loss and blackouts)");
+      }
+    }
+    return Status::Ok();
   }
 
   Status OpenRecordings(const std::string& dir) {
@@ -378,6 +451,10 @@ class Run {
     c.emergency_stop = targets.emergency_stop;
     ever_stopped_ = ever_stopped_ || targets.emergency_stop;
     c.clear_emergency_stop = ever_stopped_ && !targets.emergency_stop;
+    if (host_ != nullptr) {
+      host_->OnCenter(c);
+      return;
+    }
     network_.SendCommand(c, t);
   }
 
@@ -603,9 +680,11 @@ class Run {
     // Tracking errors count from the moment the whole platoon is first up (every stack in
     // NORMAL): before that the trucks stand, waiting for their inputs.
     if (!ready_) {
-      ready_ = std::all_of(programs_.begin(), programs_.end(), [](const auto& p) {
-        return p != nullptr && p->stack().mode() == truck::Mode::kNormal;
-      });
+      ready_ = true;
+      for (std::size_t i = 0; i < programs_.size(); ++i) {
+        const std::optional<ProgramView> view = View(i);
+        ready_ = ready_ && view && view->mode == truck::Mode::kNormal;
+      }
       if (ready_) {
         record_.startup_s = t;
       }
@@ -642,12 +721,12 @@ class Run {
         m.decel_max_mps2 = std::max(m.decel_max_mps2, (sum.last_speed - speed) / kMetricsPeriodS);
       }
       sum.last_speed = speed;
-      const truck::TruckStack* stack = Stack(i);
+      const std::optional<ProgramView> view = View(i);
       if (i > 0) {
         const double gap = TrueGap(i);
         m.min_gap_m = std::min(m.min_gap_m, gap);
-        if (ready_ && stack != nullptr) {
-          const double error = gap - stack->gap_reference_m();
+        if (ready_ && view) {
+          const double error = gap - view->gap_reference_m;
           sum.gap_sq += error * error;
           sum.gap_n += 1;
           m.gap_error_max_m = std::max(m.gap_error_max_m, std::fabs(error));
@@ -656,12 +735,11 @@ class Run {
           }
         }
       }
-      const truck::Mode mode = stack != nullptr ? stack->mode() : truck::Mode::kSafeStop;
+      const truck::Mode mode = view ? view->mode : truck::Mode::kSafeStop;
       if (sum.n == 1) {
         last_mode_[i] = mode;  // where it starts is not a change
       } else if (mode != last_mode_[i]) {
-        m.mode_changes.push_back(
-            {t, last_mode_[i], mode, stack != nullptr ? stack->decision().cause : 0u});
+        m.mode_changes.push_back({t, last_mode_[i], mode, view ? view->cause : 0u});
         last_mode_[i] = mode;
       }
     }
@@ -670,7 +748,7 @@ class Run {
   void SampleAll(double t) {
     for (std::size_t i = 0; i < programs_.size(); ++i) {
       const SimTruck& tr = world_.truck(i);
-      const truck::TruckStack* stack = Stack(i);
+      const std::optional<ProgramView> view = View(i);
       Sample s;
       s.t_s = t;
       s.x_m = tr.state().rear_axle.x_m;
@@ -678,17 +756,15 @@ class Run {
       s.heading_rad = tr.state().tractor_heading_rad;
       s.trailer_heading_rad = tr.state().trailer_heading_rad;
       s.speed_mps = static_cast<double>(tr.plant().speed_mps());
-      s.speed_ref_mps = stack != nullptr ? stack->state().reference_mps : 0.0;
+      s.speed_ref_mps = view ? view->reference_mps : 0.0;
       s.gap_m = i > 0 ? TrueGap(i) : kNan;
-      s.gap_ref_m = i > 0 && stack != nullptr && stack->gap_reference_m() > 0.0
-                        ? stack->gap_reference_m()
-                        : kNan;
+      s.gap_ref_m = i > 0 && view && view->gap_reference_m > 0.0 ? view->gap_reference_m : kNan;
       s.lateral_error_m = LateralError(tr.state().rear_axle);
       s.trailer_lateral_error_m = LateralError(tr.body().TrailerAxle(tr.state()));
-      s.steer_cmd_rad = stack != nullptr ? stack->steer_rad() : 0.0;
+      s.steer_cmd_rad = view ? view->steer_rad : 0.0;
       s.steer_rad = static_cast<double>(tr.plant().steering_rad());
-      s.mode = stack != nullptr ? stack->mode() : truck::Mode::kSafeStop;
-      s.faults = stack != nullptr ? stack->state().faults : 0u;
+      s.mode = view ? view->mode : truck::Mode::kSafeStop;
+      s.faults = view ? view->faults : 0u;
       s.in_curve = road_.LocateInLane({tr.state().rear_axle, 0.0}, lane_).in_curve;
       record_.samples[i].push_back(s);
     }
@@ -775,6 +851,7 @@ class Run {
   const Lane& lane_;
   World world_;
   PlatoonNetwork network_;
+  TruckHost* host_;
   std::vector<std::unique_ptr<truck::TruckProgram>> programs_;
   // With a recording: each truck's file, which its program writes through.
   std::vector<std::unique_ptr<truck::FileRecordSink>> sinks_;

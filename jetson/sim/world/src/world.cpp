@@ -59,20 +59,22 @@ World::World(Track track, const std::vector<TruckSpec>& trucks, std::uint64_t se
 
 void World::Step() {
   for (std::size_t i = 0; i < trucks_.size(); ++i) {
-    // A truck's lidar sees every other truck, its own trailer (it sits in its own cabin) and the
-    // active obstacles.
     obstacles_.clear();
-    for (std::size_t j = 0; j < trucks_.size(); ++j) {
-      if (j != i) {
-        trucks_[j]->AppendOutline(obstacles_);
-      }
-    }
-    const SimTruck& self = *trucks_[i];
-    AppendEdges(self.body().TrailerBox(self.state()), obstacles_);
-    obstacles_.insert(obstacles_.end(), static_outlines_.begin(), static_outlines_.end());
+    AppendSeenBy(i, obstacles_);
     trucks_[i]->Step(kStepUs, obstacles_);
   }
   clock_.Advance(kStepUs);
+}
+
+void World::AppendSeenBy(std::size_t i, std::vector<Segment2>& out) const {
+  for (std::size_t j = 0; j < trucks_.size(); ++j) {
+    if (j != i) {
+      trucks_[j]->AppendOutline(out);
+    }
+  }
+  const SimTruck& self = *trucks_[i];
+  AppendEdges(self.body().TrailerBox(self.state()), out);
+  out.insert(out.end(), static_outlines_.begin(), static_outlines_.end());
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> World::Collisions() const {

@@ -15,15 +15,20 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <opencv2/core/mat.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "cyclops/common/byte_stream.hpp"
 #include "cyclops/sim/run_record.hpp"
 #include "cyclops/sim/scenario.hpp"
 #include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_stack.hpp"
 
 namespace cyclops::sim {
+
+class World;
 
 // A run watched and steered from outside (`cyclops-sim run --live`: the platoon network, so that
 // cyclops-center and its dashboard see the simulated trucks and command them). The runner
@@ -41,6 +46,31 @@ class LiveLink {
   virtual std::optional<truck::CenterCommand> TakeCommand() = 0;
 };
 
+// A run whose trucks' programs are processes of their own (`cyclops-sim serve`: ARCHITECTURE.md
+// 5, level 3). The runner keeps the world with every truck's firmware core, the scenario's
+// centre, obstacles and sensor faults, and judges the run from the world's truth as a lock-step
+// run is judged; the host carries each truck's cable, camera frames and lidar to its process and
+// the centre's commands onto the platoon network, and tells the runner what each truck says of
+// itself there. The trucks hear each other over the network, not through the runner's model of
+// it: V2V faults are the network's to inject.
+class TruckHost {
+ public:
+  virtual ~TruckHost() = default;
+  // Called at every step: returns once the wall clock has caught up with `sim_s`.
+  virtual void Pace(double sim_s) = 0;
+  // Moves the bytes waiting either way between the world's end of truck `truck`'s cable and
+  // its process.
+  virtual void Exchange(std::size_t truck, ByteStream& link) = 0;
+  // The frame truck `truck`'s camera took at `sim_s` (only the pixels its perception reads).
+  virtual void OnFrame(std::size_t truck, const cv::Mat& frame, double sim_s) = 0;
+  // After every step: the lidars sweep the world as it is now; a truck with `lidar_out` set
+  // (a lidar dropout fault) returns nothing.
+  virtual void OnWorld(const World& world, const std::vector<bool>& lidar_out) = 0;
+  virtual void OnCenter(const truck::CenterCommand& command) = 0;
+  // The newest state truck `truck` published of itself, if any yet.
+  virtual std::optional<truck::PlatoonState> Reported(std::size_t truck) const = 0;
+};
+
 struct RunOptions {
   // Called about once per simulated second with the simulated time done so far.
   std::function<void(double sim_s, double total_s)> progress;
@@ -48,6 +78,8 @@ struct RunOptions {
   // (truck/recording.hpp), for `cyclops-sim replay`.
   std::string record_dir;
   LiveLink* live = nullptr;
+  // The trucks run elsewhere (see TruckHost); exclusive with `live` and `record_dir`.
+  TruckHost* host = nullptr;
 };
 
 // The program a scenario's truck runs: its stack's configuration and, when the scenario's

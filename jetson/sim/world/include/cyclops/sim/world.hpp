@@ -41,6 +41,9 @@ class World {
   World(Track track, const std::vector<TruckSpec>& trucks, std::uint64_t seed);
 
   void Step();
+  // What truck `i`'s lidar can hit now: every other truck, its own trailer (the lidar sits in
+  // its own cabin) and the active obstacles.
+  void AppendSeenBy(std::size_t i, std::vector<Segment2>& out) const;
   const SimClock& clock() const { return clock_; }
   double time_s() const { return clock_.seconds(); }
   const Track& track() const { return track_; }
