@@ -30,6 +30,9 @@ packages=(
   libssl-dev openssl
   # the dashboard's browser test: headless Chromium through WebDriver
   chromium chromium-driver
+  # the distributed simulation: network namespaces and veth pairs, faults by nftables; the
+  # script reads the scenario's trucks with PyYAML
+  iproute2 nftables python3-yaml
   # cameras, lane detection and the simulator's renderer; geometry
   libopencv-dev libeigen3-dev
   # simulation reports (summary.json)

@@ -158,6 +158,21 @@ add_test(NAME dashboard_browser
           "$<TARGET_FILE:cyclops-sim>" "${PROJECT_SOURCE_DIR}" 204)
 set_tests_properties(dashboard_browser PROPERTIES LABELS "browser;distributed" TIMEOUT 120)
 
+# The distributed simulation (scripts/distributed-sim.sh): cyclops-sim serves the world in real
+# time to three cyclops-truck processes. Only the optimised build keeps real time: a sanitised
+# one runs the world at a tenth of it.
+if(NOT CYCLOPS_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "Rel")
+  set(_domain 205)
+  foreach(part scenario1 faults)
+    add_test(NAME distributed_${part}
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/distributed_platoon.sh" ${part}
+              "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" ${_domain})
+    set_tests_properties(distributed_${part} PROPERTIES LABELS "scenario;distributed"
+      TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK real_time_processes)
+    math(EXPR _domain "${_domain} + 1")
+  endforeach()
+endif()
+
 # Firmware in the loop: the cross-built images (opencr preset) on QEMU's mps2-an500. The host
 # build builds them first, through the opencr preset, so one `cmake --workflow --preset host`
 # runs these too.
