@@ -33,6 +33,14 @@ err=$("$sim" run "$bad" 2>&1 >/dev/null)
 rc=$?
 [ "$rc" -eq 2 ] || fail "cyclops-sim run <bad scenario> exited $rc"
 case "$err" in *"$bad: center.schedule[0].speed_mps"*) ;; *) fail "unexpected message: $err" ;; esac
+# A served run refuses the faults that are the network's, before it waits for any truck.
+v2v="$(dirname "$0")/../../config/scenarios/v2v_loss_fv1.yaml"
+err=$("$sim" serve "$v2v" --dir "${TMPDIR:-/tmp}/cyclops-serve-$$" --wait 30 2>&1 >/dev/null)
+rc=$?
+rm -rf "${TMPDIR:-/tmp}/cyclops-serve-$$"
+[ "$rc" -eq 2 ] || fail "cyclops-sim serve <V2V faults> exited $rc"
+case "$err" in *"v2v_loss_fv1.yaml: faults: FV1: a served run cannot"*) ;; *) fail "unexpected message: $err" ;; esac
+"$sim" serve --help >/dev/null || fail "cyclops-sim serve --help"
 
 sweep_file="$(dirname "$0")/../../config/sweeps/smallest_gap.yaml"
 jobs=$("$sim" sweep "$sweep_file" --out /nonexistent --emit parallel) || fail "sweep --emit parallel"

@@ -85,6 +85,20 @@ bool WriteOutputs(const Scenario& scenario, const RunRecord& run, const std::str
   return true;
 }
 
+// The scenario with the command line's overrides: a seed (empty: the file's) and a duration
+// (0: the file's).
+cyclops::Result<Scenario> LoadScenario(const std::string& path, const std::string& seed,
+                                       double duration_s) {
+  cyclops::Result<Scenario> scenario = Scenario::Load(path);
+  if (scenario.ok() && !seed.empty()) {
+    scenario->seed = std::stoull(seed);
+  }
+  if (scenario.ok() && duration_s > 0.0) {
+    scenario->duration_s = duration_s;
+  }
+  return scenario;
+}
+
 bool MakeDirectory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -110,16 +124,10 @@ int RunCommand(const RunArgs& a) {
   const std::string& out_dir = a.out_dir;
   const std::string& record_dir = a.record_dir;
   const bool quiet = a.quiet;
-  cyclops::Result<Scenario> scenario = Scenario::Load(a.scenario);
+  cyclops::Result<Scenario> scenario = LoadScenario(a.scenario, a.seed, a.duration_s);
   if (!scenario.ok()) {
     std::fprintf(stderr, "cyclops-sim: %s\n", scenario.status().message().c_str());
     return 2;
-  }
-  if (!a.seed.empty()) {
-    scenario->seed = std::stoull(a.seed);
-  }
-  if (a.duration_s > 0.0) {
-    scenario->duration_s = a.duration_s;
   }
   if (!out_dir.empty() && !MakeDirectory(out_dir)) {
     return 2;
@@ -177,18 +185,16 @@ struct ServeArgs {
 
 // Exit codes: 0 the run ran, 2 bad input, 3 the platoon network or the trucks did not come up.
 int ServeCommand(const ServeArgs& a) {
-  cyclops::Result<Scenario> scenario = Scenario::Load(a.scenario);
+  cyclops::Result<Scenario> scenario = LoadScenario(a.scenario, a.seed, a.duration_s);
   if (!scenario.ok()) {
     std::fprintf(stderr, "cyclops-sim: %s\n", scenario.status().message().c_str());
     return 2;
   }
-  if (!a.seed.empty()) {
-    scenario->seed = std::stoull(a.seed);
-  }
-  if (a.duration_s > 0.0) {
-    scenario->duration_s = a.duration_s;
-  }
   if (!a.out_dir.empty() && !MakeDirectory(a.out_dir)) {
+    return 2;
+  }
+  if (const cyclops::Status servable = cyclops::sim::CheckServable(*scenario); !servable.ok()) {
+    std::fprintf(stderr, "cyclops-sim: %s\n", servable.message().c_str());
     return 2;
   }
   auto served = cyclops::apps::ServedPlatoon::Create(a.served, *scenario);

@@ -104,48 +104,32 @@ void VideoCamera::CaptureLoop() {
     }
     cv::Mat image;
     if (!capture_.read(image) || image.empty()) {
-      const std::lock_guard lock(mutex_);
-      error_ = Status(StatusCode::kUnavailable,
-                      paced_ ? "camera: the video file ended"
-                             : "camera: no frame (unplugged, or the stream ended)");
+      mailbox_.Fail(Status(StatusCode::kUnavailable,
+                           paced_ ? "camera: the video file ended"
+                                  : "camera: no frame (unplugged, or the stream ended)"));
       return;
     }
     const TimePoint stamp = StampOfLatest();
-    const std::lock_guard lock(mutex_);
     if (image.cols != options_.width_px || image.rows != options_.height_px) {
-      error_ = SizeError("camera", image, options_.width_px, options_.height_px);
+      mailbox_.Fail(SizeError("camera", image, options_.width_px, options_.height_px));
       return;
     }
-    ++counters_.captured;
+    std::uint64_t dropped = 0;
     if (last_capture_ && stamp - *last_capture_ > period_ * 3 / 2) {
       const auto periods = (stamp - *last_capture_ + period_ / 2) / period_;
-      counters_.dropped += static_cast<std::uint64_t>(std::max<std::int64_t>(periods - 1, 0));
+      dropped = static_cast<std::uint64_t>(std::max<std::int64_t>(periods - 1, 0));
     }
     last_capture_ = stamp;
-    if (newest_) {
-      ++counters_.skipped;
-    }
-    newest_ = truck::CameraFrame{std::move(image), stamp};
+    mailbox_.Put(truck::CameraFrame{std::move(image), stamp}, dropped);
   }
 }
 
 Result<std::optional<truck::CameraFrame>> VideoCamera::Grab() {
-  const std::lock_guard lock(mutex_);
-  if (newest_) {
-    std::optional<truck::CameraFrame> frame = std::move(newest_);
-    newest_.reset();
-    ++counters_.delivered;
-    return frame;
-  }
-  if (!error_.ok()) {
-    return error_;
-  }
-  return std::optional<truck::CameraFrame>();
+  return mailbox_.Grab();
 }
 
 truck::CameraCounters VideoCamera::counters() const {
-  const std::lock_guard lock(mutex_);
-  return counters_;
+  return mailbox_.counters();
 }
 
 Result<std::unique_ptr<ImageSequenceCamera>> ImageSequenceCamera::Open(

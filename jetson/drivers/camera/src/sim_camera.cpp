@@ -91,8 +91,7 @@ void SimCamera::ReadLoop() {
   while (!stop_) {
     Status status = ReadFrame();
     if (!status.ok()) {
-      const std::lock_guard lock(mutex_);
-      error_ = std::move(status);
+      mailbox_.Fail(std::move(status));
       return;
     }
   }
@@ -152,37 +151,22 @@ Status SimCamera::ReadFrame() {
   }
   const TimePoint stamp = clock_.Now();
 
-  const std::lock_guard lock(mutex_);
-  ++counters_.captured;
   // Only forward jumps count: a sequence that goes back is a simulator that started again.
+  std::uint64_t dropped = 0;
   if (last_sequence_ && header->sequence > *last_sequence_) {
-    counters_.dropped += header->sequence - *last_sequence_ - 1;
+    dropped = header->sequence - *last_sequence_ - 1;
   }
   last_sequence_ = header->sequence;
-  if (newest_) {
-    ++counters_.skipped;
-  }
-  newest_ = truck::CameraFrame{std::move(image), stamp};
+  mailbox_.Put(truck::CameraFrame{std::move(image), stamp}, dropped);
   return Status::Ok();
 }
 
 Result<std::optional<truck::CameraFrame>> SimCamera::Grab() {
-  const std::lock_guard lock(mutex_);
-  if (newest_) {
-    std::optional<truck::CameraFrame> frame = std::move(newest_);
-    newest_.reset();
-    ++counters_.delivered;
-    return frame;
-  }
-  if (!error_.ok()) {
-    return error_;
-  }
-  return std::optional<truck::CameraFrame>();
+  return mailbox_.Grab();
 }
 
 truck::CameraCounters SimCamera::counters() const {
-  const std::lock_guard lock(mutex_);
-  return counters_;
+  return mailbox_.counters();
 }
 
 }  // namespace cyclops::drivers

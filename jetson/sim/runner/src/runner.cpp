@@ -85,7 +85,7 @@ class Run {
         host_(options.host) {
     const std::size_t n = scenario.trucks.size();
     if (host_ != nullptr) {
-      status_ = CheckServable();
+      status_ = CheckServable(scenario);
       if (!status_.ok()) {
         return;
       }
@@ -292,22 +292,6 @@ class Run {
     const truck::TruckStack& stack = programs_[i]->stack();
     return ProgramView{stack.mode(),      stack.state().reference_mps, stack.gap_reference_m(),
                        stack.steer_rad(), stack.state().faults,        stack.decision().cause};
-  }
-
-  // What a served run cannot do: the trucks' processes and their network are not the
-  // runner's to crash or to cut.
-  Status CheckServable() const {
-    for (const FaultSpec& f : scenario_.faults) {
-      if (f.kind == FaultKind::kV2vLoss || f.kind == FaultKind::kV2vDelay ||
-          f.kind == FaultKind::kJetsonCrash) {
-        return Status(StatusCode::kInvalidArgument,
-                      scenario_.file + ": faults: " + f.truck +
-                          ": a served run cannot inject V2V or Jetson faults (the network and "
-                          "the processes are outside it: scripts/distributed-sim.sh injects "
-                          "loss and blackouts)");
-      }
-    }
-    return Status::Ok();
   }
 
   Status OpenRecordings(const std::string& dir) {
@@ -884,6 +868,20 @@ class Run {
 };
 
 }  // namespace
+
+Status CheckServable(const Scenario& scenario) {
+  for (const FaultSpec& f : scenario.faults) {
+    if (f.kind == FaultKind::kV2vLoss || f.kind == FaultKind::kV2vDelay ||
+        f.kind == FaultKind::kJetsonCrash) {
+      return Status(StatusCode::kInvalidArgument,
+                    scenario.file + ": faults: " + f.truck +
+                        ": a served run cannot inject V2V or Jetson faults (the network and the "
+                        "processes are outside it: scripts/distributed-sim.sh injects loss and "
+                        "blackouts)");
+    }
+  }
+  return Status::Ok();
+}
 
 TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   TruckProgramSpec spec;

@@ -7,13 +7,13 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cyclops/common/clock.hpp"
+#include "cyclops/drivers/frame_mailbox.hpp"
 #include "cyclops/truck/sources.hpp"
 
 namespace cyclops::drivers {
@@ -60,10 +60,7 @@ class VideoCamera final : public truck::CameraSource {
   bool paced_;  // a file, played at options.fps
   Duration period_;
 
-  mutable std::mutex mutex_;
-  std::optional<truck::CameraFrame> newest_;
-  Status error_;
-  truck::CameraCounters counters_;
+  FrameMailbox mailbox_;
   std::optional<TimePoint> last_capture_;
   std::atomic<bool> stop_{false};
   std::thread thread_;  // last: it starts once everything it uses exists

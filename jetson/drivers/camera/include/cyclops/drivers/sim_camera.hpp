@@ -8,13 +8,13 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
 #include <thread>
 
 #include "cyclops/common/clock.hpp"
+#include "cyclops/drivers/frame_mailbox.hpp"
 #include "cyclops/truck/sources.hpp"
 
 namespace cyclops::drivers {
@@ -49,7 +49,7 @@ class SimCamera final : public truck::CameraSource {
   // Fills `out` from the socket, in short polls so that a stop is seen within one. Not ok: the
   // stream ended or failed, or the camera is closing.
   Status ReadFully(std::span<std::uint8_t> out);
-  // One frame, header and pixels, into newest_. Not ok: the reading ends.
+  // One frame, header and pixels, into the mailbox. Not ok: the reading ends.
   Status ReadFrame();
 
   int fd_;
@@ -58,10 +58,7 @@ class SimCamera final : public truck::CameraSource {
   int height_px_;
   const Clock& clock_;
 
-  mutable std::mutex mutex_;
-  std::optional<truck::CameraFrame> newest_;
-  Status error_;
-  truck::CameraCounters counters_;
+  FrameMailbox mailbox_;
   std::optional<std::uint32_t> last_sequence_;  // of the last frame received
   std::atomic<bool> stop_{false};
   std::thread thread_;  // last: it starts once everything it uses exists

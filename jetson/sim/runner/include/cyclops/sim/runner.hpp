@@ -91,6 +91,10 @@ struct TruckProgramSpec {
 };
 TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index);
 
+// Whether a TruckHost can run the scenario: not with V2V or Jetson faults, which are the
+// network's and the processes' (the reason names the file, the key and the truck).
+Status CheckServable(const Scenario& scenario);
+
 // Where RunOptions::record_dir puts a truck's recording.
 std::string RecordingPath(const std::string& dir, const std::string& truck_name);
 
