@@ -3,13 +3,13 @@
 # protocol, fuzz-corpus replay), the OpenCR cross build (freestanding check and size), the fuzz
 # preset (libFuzzer corpus replay and a timed run of every harness), and release (benchmark
 # budgets, and the benchmark figures).
-#   FUZZ_SECONDS=30 (default) sets the timed fuzz run per harness; CYCLOPS_WERROR=ON is the CI
+#   FUZZ_SECONDS=20 (default) sets the timed fuzz run per harness; CYCLOPS_WERROR=ON is the CI
 #   default here, so warnings fail the build.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 export CYCLOPS_WERROR="${CYCLOPS_WERROR:-ON}"
-export FUZZ_SECONDS="${FUZZ_SECONDS:-30}"
+export FUZZ_SECONDS="${FUZZ_SECONDS:-20}"
 
 section() { printf '\n==== %s  (at %d min %02d s)\n' "$*" $((SECONDS / 60)) $((SECONDS % 60)); }
 

@@ -3,10 +3,11 @@
 # time and three cyclops-truck processes drive the platoon over their ptys, sockets and DDS.
 #   scenario1  paper Scenario 1, each process in its own network namespace where this machine
 #              makes them (on loopback where it cannot): the lock-step run's thresholds
-#              (tests/scenario/shipped_scenarios_test.cpp) hold, and the differences from the
-#              lock-step run are printed.
+#              (tests/scenario/shipped_scenarios_test.cpp) hold. With
+#              CYCLOPS_COMPARE_LOCKSTEP=1 it also runs the scenario in lock step and prints the
+#              differences (docs/distributed-sim.md has them; CI spares the 30 s).
 #   faults     20% packet loss on FV1's cable: no collision, FV1 reports DEGRADED (v2v_lossy);
-#              a 3 s blackout of FV1: FV1 degrades for its lost predecessor, its gap reference
+#              a 3 s blackout of FV1 (from 6 s): FV1 degrades for its lost predecessor, its gap reference
 #              widens, and it is back in NORMAL once the blackout ends; no collision. Needs
 #              network namespaces: exits 77 (skipped) where there are none.
 #   usage: distributed_platoon.sh scenario1|faults <build dir> <source dir> <dds domain>
@@ -56,8 +57,6 @@ case "$what" in
     dist "${flags[@]}" --out "$work/dist" "$scenario" >"$work/dist.txt" 2>&1 ||
       { cat "$work/dist.txt"; fail "the distributed run"; }
     cat "$work/dist.txt"
-    "$build/jetson/apps/cyclops-sim/cyclops-sim" run "$scenario" --quiet --out "$work/lock" \
-      >/dev/null || fail "the lock-step run"
     # The thresholds of ShippedScenarios.PaperScenario1KeepsTheGapWhileThePlatoonSpeedsUp.
     check "$work/dist" <<'PY' || fail "the distributed run misses the lock-step thresholds"
 for name, m in s["trucks"].items():
@@ -70,6 +69,9 @@ for name, m in s["trucks"].items():
 want(abs(float(rows["LV"][-1]["speed_mps"]) - 1.2) < 0.05, "LV ends at 1.2 m/s")
 want(s["string_stability_ratios"][0] < 1.25, f"string stability {s['string_stability_ratios'][0]:.3f} < 1.25")
 PY
+    [ "${CYCLOPS_COMPARE_LOCKSTEP:-0}" = 1 ] || { echo "PASS: $what"; exit 0; }
+    "$build/jetson/apps/cyclops-sim/cyclops-sim" run "$scenario" --quiet --out "$work/lock" \
+      >/dev/null || fail "the lock-step run"
     python3 - "$work/lock/summary.json" "$work/dist/summary.json" <<'PY'
 import json, sys
 lock, dist = (json.load(open(p)) for p in sys.argv[1:3])
@@ -89,7 +91,7 @@ PY
   faults)
     netns_works || { echo "SKIP: this machine makes no network namespaces"; exit 77; }
     scenario="$src/config/scenarios/paper_scenario1.yaml"
-    dist --netns --loss FV1:20 --duration 12 --out "$work/loss" "$scenario" >"$work/loss.txt" 2>&1 ||
+    dist --netns --loss FV1:20 --duration 8 --out "$work/loss" "$scenario" >"$work/loss.txt" 2>&1 ||
       { cat "$work/loss.txt"; fail "the run with 20% loss"; }
     cat "$work/loss.txt"
     check "$work/loss" <<'PY' || fail "20% loss on FV1"
@@ -100,7 +102,7 @@ want(degraded, "FV1 reports DEGRADED")
 want(any("v2v_lossy" in c["cause"] for c in degraded), f"FV1 DEGRADED for v2v_lossy: {degraded}")
 PY
 
-    dist --netns --blackout FV1:10:3 --duration 20 --out "$work/blackout" "$scenario" \
+    dist --netns --blackout FV1:6:3 --duration 12 --out "$work/blackout" "$scenario" \
       >"$work/blackout.txt" 2>&1 || { cat "$work/blackout.txt"; fail "the run with a blackout"; }
     cat "$work/blackout.txt"
     check "$work/blackout" <<'PY' || fail "a 3 s blackout of FV1"
@@ -113,11 +115,11 @@ want(any("to=DEGRADED cause=predecessor_lost" in m for m in modes), f"FV1 degrad
 after = modes[[i for i, m in enumerate(modes) if "to=DEGRADED" in m][0] + 1:] if any("to=DEGRADED" in m for m in modes) else []
 want(after and after[0].startswith("from=DEGRADED to=NORMAL"), f"FV1 is back in NORMAL after the blackout: {modes}")
 fv1 = rows["FV1"]
-before = [float(r["gap_ref_m"]) for r in fv1 if 7 < float(r["t_s"]) < 10 and r["gap_ref_m"]]
-widest = [float(r["gap_ref_m"]) for r in fv1 if 10 < float(r["t_s"]) < 15 and r["gap_ref_m"]]
+before = [float(r["gap_ref_m"]) for r in fv1 if 3 < float(r["t_s"]) < 6 and r["gap_ref_m"]]
+widest = [float(r["gap_ref_m"]) for r in fv1 if 6 < float(r["t_s"]) < 11 and r["gap_ref_m"]]
 want(before and widest and max(widest) > max(before) + 0.2, "FV1's gap reference widens in the blackout")
 degraded = [c for c in s["trucks"]["FV2"]["mode_changes"] if c["to"] == "DEGRADED" and "predecessor_lost" in c["cause"]]
-want(degraded and 10 < degraded[0]["t_s"] < 12, f"FV2 degrades when FV1 falls silent: {degraded}")
+want(degraded and 6 < degraded[0]["t_s"] < 8, f"FV2 degrades when FV1 falls silent: {degraded}")
 PY
     ;;
   *) fail "what: scenario1 or faults" ;;
