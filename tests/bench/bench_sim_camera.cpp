@@ -1,10 +1,11 @@
-// The camera renderer's cost per 640x480 frame on the K-Track, with and without the trailer
-// ahead, and the one-off costs (ray table, paint tiles). Paper Scenario 1 renders 3 trucks x
-// 30 frames per simulated second.
+// The camera renderer's cost per whole 640x480 frame on the K-Track, with and without the
+// trailer ahead, and the one-off costs (ray table, paint tiles, baked floor tiles). Paper Scenario
+// 1 renders 3 trucks x 30 frames per simulated second.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
 
+#include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
 
 namespace cyclops::sim {
@@ -15,24 +16,25 @@ const Track& Oval() {
   return track;
 }
 
-// Rasterises every tile near the road, so that frames are timed in the steady state of a run.
-void Warm(const PaintMap& paint) {
+// Bakes every floor tile near the road, so that frames are timed in the steady state of a run.
+void Warm(const FloorTexture& floor) {
   const Road& road = Oval().roads().front();
   for (double s = 0.0; s < road.length_m(); s += 0.05) {
     for (double offset = -3.0; offset <= 3.0; offset += 0.05) {
       const Vec2 p = road.PointAt(s, offset);
-      benchmark::DoNotOptimize(paint.Sample(p.x_m, p.y_m));
+      benchmark::DoNotOptimize(floor.Level(p.x_m, p.y_m));
     }
   }
 }
 
 void BM_CameraFrame(benchmark::State& state) {
   const PaintMap paint(Oval());
-  Warm(paint);
+  const FloorTexture floor(paint, {}, 1);
+  Warm(floor);
   CameraConfig config;
   config.intrinsics =
       state.range(0) == 0 ? CameraIntrinsics::WideLens() : CameraIntrinsics::OriginalTruck(0);
-  CameraRenderer camera(config, paint, 1);
+  CameraRenderer camera(config, floor, 1);
   const Road& road = Oval().roads().front();
   const bool trailer_ahead = state.range(1) != 0;
   cv::Mat image;
@@ -52,7 +54,7 @@ void BM_CameraFrame(benchmark::State& state) {
   }
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["paint_tiles"] = static_cast<double>(paint.tiles_rasterised());
+  state.counters["floor_tiles"] = static_cast<double>(floor.tiles_baked());
 }
 BENCHMARK(BM_CameraFrame)
     ->ArgNames({"brown", "trailer"})
@@ -61,10 +63,49 @@ BENCHMARK(BM_CameraFrame)
     ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
 
+// As the lock-step runner renders for perception: only the pixels the lane detector's
+// bird's-eye view reads, on a floor warmed as in a run, with the trailer ahead.
+void BM_CameraFrameForPerception(benchmark::State& state) {
+  const PaintMap paint(Oval());
+  const FloorTexture floor(paint, {}, 1);
+  Warm(floor);
+  const CameraConfig config;
+  perception::BirdsEyeCalibration calibration;
+  calibration.kind = perception::BirdsEyeCalibration::Kind::kMount;
+  calibration.intrinsics = config.intrinsics;
+  const CameraMount& m = config.mount;
+  calibration.pose = {m.forward_m, m.left_m, m.height_m, m.pitch_down_rad, m.yaw_rad, m.roll_rad};
+  const auto view = perception::BirdsEyeView::Create(calibration);
+  if (!view.ok()) {
+    state.SkipWithError(view.status().message().c_str());
+    return;
+  }
+  CameraRenderer camera(config, floor, 1);
+  camera.SetRegion(view->footprint());
+  const Road& road = Oval().roads().front();
+  cv::Mat image;
+  double s = 0.0;
+  for (auto _ : state) {
+    const Pose2 ref = road.PoseAt(s);
+    const Pose2 pose{road.PointAt(s, -0.175), ref.heading_rad};
+    const Pose2 ahead = road.PoseAt(s + 1.6);
+    const SceneBox trailer{
+        road.PointAt(s + 1.6 + 0.3, -0.175), ahead.heading_rad, 0.6, 0.2, 0.06, 0.3, 230.0};
+    camera.Render(pose, {&trailer, 1}, image);
+    benchmark::DoNotOptimize(image.data);
+    s += 1.0 / 30.0;
+  }
+  state.counters["pixels"] = cv::countNonZero(view->footprint());
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CameraFrameForPerception)->Unit(benchmark::kMillisecond);
+
 void BM_CameraSetup(benchmark::State& state) {
   const PaintMap paint(Oval());
+  const FloorTexture floor(paint, {}, 1);
   for (auto _ : state) {
-    CameraRenderer camera(CameraConfig{}, paint, 1);
+    CameraRenderer camera(CameraConfig{}, floor, 1);
     benchmark::DoNotOptimize(&camera);
   }
 }
@@ -84,6 +125,35 @@ void BM_PaintMapWholeOval(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PaintMapWholeOval)->Unit(benchmark::kMillisecond);
+
+// What a run pays once per 25.6 cm floor tile (4 mm texels) a camera looks at: the lane's
+// width, one lap.
+void BM_FloorTilesOfALap(benchmark::State& state) {
+  const Road& road = Oval().roads().front();
+  const PaintMap paint(Oval());
+  const auto lane_width = [&](const auto& at) {
+    for (double s = 0.0; s < road.length_m(); s += 0.05) {
+      for (double offset = -0.4; offset <= 0.4; offset += 0.05) {
+        const Vec2 p = road.PointAt(s, offset);
+        at(p);
+      }
+    }
+  };
+  // The paint is rasterised first: this times the floor's own baking.
+  lane_width([&](const Vec2& p) { benchmark::DoNotOptimize(paint.Sample(p.x_m, p.y_m)); });
+  std::size_t tiles = 0;
+  for (auto _ : state) {
+    const FloorTexture floor(paint, {}, 1);
+    lane_width([&](const Vec2& p) { benchmark::DoNotOptimize(floor.Level(p.x_m, p.y_m)); });
+    tiles = floor.tiles_baked();
+  }
+  state.counters["tiles"] = static_cast<double>(tiles);
+  // Inverted rate: seconds per (tile x 1e-6), that is microseconds per tile.
+  state.counters["us_per_tile"] = benchmark::Counter(
+      static_cast<double>(tiles) * static_cast<double>(state.iterations()) * 1e-6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FloorTilesOfALap)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cyclops::sim

@@ -28,6 +28,7 @@ double Rtf(const Scenario& scenario) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cyclops::sim::KeepImageWorkOnTheCallingThread();
   const std::string path =
       argc > 1 ? argv[1]
                : std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/paper_scenario1.yaml";
@@ -39,7 +40,6 @@ int main(int argc, char** argv) {
   Scenario perceived = *loaded;
   perceived.perception.mode = cyclops::sim::PerceptionMode::kSensors;
   perceived.camera.render = true;
-  perceived.duration_s = 20.0;
   Scenario scenario = *loaded;
   scenario.perception.mode = cyclops::sim::PerceptionMode::kGroundTruth;
   scenario.camera.render = false;

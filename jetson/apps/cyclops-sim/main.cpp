@@ -290,6 +290,7 @@ int ListCommand(const std::string& dir) {
 }
 
 int Main(int argc, char** argv) {
+  cyclops::sim::KeepImageWorkOnTheCallingThread();
   CLI::App app{"The Cyclops proving-ground simulator.", "cyclops-sim"};
   app.require_subcommand(1);
 

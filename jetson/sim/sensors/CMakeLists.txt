@@ -1,6 +1,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
-add_library(cyclops_sim_sensors STATIC src/lidar.cpp src/paint_map.cpp src/camera_renderer.cpp)
+add_library(cyclops_sim_sensors STATIC src/lidar.cpp src/paint_map.cpp src/floor_texture.cpp
+  src/camera_renderer.cpp)
 target_include_directories(cyclops_sim_sensors PUBLIC include)
 target_link_libraries(cyclops_sim_sensors
   PUBLIC cyclops_common cyclops_camera_model cyclops_sim_track opencv_core
@@ -10,7 +11,8 @@ cyclops_set_warnings(cyclops_sim_sensors)
 
 if(BUILD_TESTING)
   cyclops_add_gtest(sim_sensors_test
-    SOURCES test/lidar_test.cpp test/paint_map_test.cpp test/camera_renderer_test.cpp
+    SOURCES test/lidar_test.cpp test/paint_map_test.cpp test/floor_texture_test.cpp
+      test/camera_renderer_test.cpp
     LIBS cyclops_sim_sensors
     LABELS unit)
 endif()

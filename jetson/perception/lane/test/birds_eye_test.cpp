@@ -42,10 +42,9 @@ TEST(BirdsEyeView, FloorPointsImageWhereTheRendererProjectsThem) {
 
 TEST(BirdsEyeView, RenderedLaneLinesLandOnTheirMetricColumns) {
   sim::CameraConfig camera;
-  camera.floor_mottle = 0.0;
   camera.vignetting = 0.0;
   camera.noise_dn = 0.0;
-  SimScene scene(camera);
+  SimScene scene(camera, 7, {.mottle = 0.0});
   const auto bev = BirdsEyeView::Create(scene.calibration());
   ASSERT_TRUE(bev.ok()) << bev.status().message();
   // On the straight, centred in the inner lane: its lines are 0.175 m either side.

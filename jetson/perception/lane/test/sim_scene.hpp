@@ -12,6 +12,7 @@
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/lane_detector.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
+#include "cyclops/sim/floor_texture.hpp"
 #include "cyclops/sim/paint_map.hpp"
 #include "cyclops/sim/track.hpp"
 
@@ -40,13 +41,15 @@ class SimScene {
   static constexpr double kLidarForwardM = 0.30;
   static constexpr double kTrailerLengthM = 0.89;
 
-  explicit SimScene(sim::CameraConfig camera = {}, std::uint64_t seed = 7)
+  explicit SimScene(sim::CameraConfig camera = {}, std::uint64_t seed = 7,
+                    const sim::FloorLook& floor = {})
       : track_(
             sim::Track::Load(std::string(CYCLOPS_SOURCE_DIR) + "/config/tracks/k_track_oval.yaml")
                 .value()),
         paint_(track_),
+        floor_(paint_, floor, seed),
         camera_config_(camera),
-        renderer_(camera, paint_, seed) {}
+        renderer_(camera, floor_, seed) {}
 
   const sim::Road& road() const { return track_.roads().front(); }
   const sim::Lane& lane() const { return *road().FindLane("inner"); }
@@ -98,6 +101,7 @@ class SimScene {
  private:
   sim::Track track_;
   sim::PaintMap paint_;
+  sim::FloorTexture floor_;
   sim::CameraConfig camera_config_;
   sim::CameraRenderer renderer_;
   cv::Mat frame_;

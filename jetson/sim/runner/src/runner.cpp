@@ -111,10 +111,16 @@ class Run {
     }
     if (scenario.camera.render || host_ != nullptr) {
       paint_ = std::make_unique<PaintMap>(world_.track());
+      floor_ = std::make_unique<FloorTexture>(*paint_, FloorLook{}, scenario.seed);
       for (std::size_t i = 0; i < n; ++i) {
         const CameraConfig config = CameraConfigFor(scenario, i);
-        cameras_.push_back(
-            std::make_unique<CameraRenderer>(config, *paint_, scenario.seed * 1000003u + i));
+        const std::uint64_t seed = scenario.seed * 1000003u + i;
+        // The shipped lens is the same on every truck; the original trucks' differ.
+        if (i > 0 && scenario.camera.lens != "original") {
+          cameras_.push_back(std::make_unique<CameraRenderer>(cameras_.front()->Twin(seed)));
+        } else {
+          cameras_.push_back(std::make_unique<CameraRenderer>(config, *floor_, seed));
+        }
         if (sensing_) {
           // Only the pixels perception reads are drawn; snapshots are drawn whole.
           cameras_.back()->SetRegion(programs_[i]->perception()->PixelsRead());
@@ -841,6 +847,7 @@ class Run {
   std::vector<std::unique_ptr<truck::FileRecordSink>> sinks_;
   bool sensing_ = false;  // perception on rendered frames and simulated scans
   std::unique_ptr<PaintMap> paint_;
+  std::unique_ptr<FloorTexture> floor_;  // one floor, seen by every camera
   std::vector<std::unique_ptr<CameraRenderer>> cameras_;
   std::vector<cv::Mat> frames_;
   std::vector<SceneBox> boxes_;
@@ -898,6 +905,10 @@ TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
 
 std::string RecordingPath(const std::string& dir, const std::string& truck_name) {
   return (std::filesystem::path(dir) / (truck_name + ".cyrec")).string();
+}
+
+void KeepImageWorkOnTheCallingThread() {
+  cv::setNumThreads(0);
 }
 
 Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& options) {

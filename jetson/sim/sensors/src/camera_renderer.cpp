@@ -7,45 +7,17 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "cpu_features.hpp"
+
 namespace cyclops::sim {
 namespace {
 
-constexpr int kMottleSize = 256;  // texels per side of each periodic octave
-constexpr double kMottleFineM = 0.01;
-constexpr double kMottleCoarseM = 0.08;
 // Small enough to stay in cache; a frame reads it from a random start with a random stride.
 constexpr std::size_t kNoiseSamples = 1 << 16;
-
-std::vector<float> ValueNoise(std::mt19937_64& rng) {
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  std::vector<float> v(static_cast<std::size_t>(kMottleSize) * kMottleSize);
-  for (float& x : v) {
-    x = u(rng);
-  }
-  return v;
-}
-
-// Bilinear, periodic lookup in a kMottleSize^2 table at `scale_m` per texel. Floats suffice:
-// the texture's phase only has to be continuous, not exact.
-inline float Periodic(const float* table, float x_m, float y_m, float inv_scale) {
-  const float gx = x_m * inv_scale;
-  const float gy = y_m * inv_scale;
-  auto fx = static_cast<std::int32_t>(gx);
-  auto fy = static_cast<std::int32_t>(gy);
-  fx -= static_cast<float>(fx) > gx ? 1 : 0;
-  fy -= static_cast<float>(fy) > gy ? 1 : 0;
-  const float ax = gx - static_cast<float>(fx);
-  const float ay = gy - static_cast<float>(fy);
-  constexpr std::int32_t kMask = kMottleSize - 1;
-  const std::int32_t ix = fx & kMask;
-  const std::int32_t iy = fy & kMask;
-  const auto at = [&](std::int32_t i, std::int32_t j) {
-    return table[((j & kMask) * kMottleSize) + (i & kMask)];
-  };
-  const float top = at(ix, iy) + ax * (at(ix + 1, iy) - at(ix, iy));
-  const float bottom = at(ix, iy + 1) + ax * (at(ix + 1, iy + 1) - at(ix, iy + 1));
-  return top + ay * (bottom - top);
-}
 
 std::uint64_t SplitMix(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -54,15 +26,86 @@ std::uint64_t SplitMix(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// A level that marks a pixel outside the lens's image circle, drawn black.
+constexpr float kOutsideLens = -1.0f;
+
+// Pixel i's noise is sample (start + i * stride) of the run: the same whatever else is drawn.
+struct NoiseWalk {
+  const float* samples;
+  std::size_t start;
+  std::size_t stride;
+  float At(std::size_t pixel) const {
+    return samples[(start + pixel * stride) & (kNoiseSamples - 1)];
+  }
+};
+
+// Levels exposed into 8-bit pixels: level * gain + noise, clamped and rounded.
+void ExposeOne(float level, float gain, float noise, std::uint8_t* out) {
+  if (level == kOutsideLens) {
+    *out = 0;
+    return;
+  }
+  // Non-negative after the clamp, so adding a half and truncating rounds, without the libm call
+  // that lround is per pixel.
+  const float clipped = std::clamp(level * gain + noise, 0.0f, 255.0f) + 0.5f;
+  *out = static_cast<std::uint8_t>(clipped);  // NOLINT(bugprone-incorrect-roundings)
+}
+
+#if defined(__x86_64__)
+// ExposeOne for eight pixels, operation for operation.
+__attribute__((target("avx2"))) void ExposeEightAvx2(const float* level, const float* gain,
+                                                     const NoiseWalk& noise, std::size_t pixel,
+                                                     std::uint8_t* out) {
+  const __m256 l = _mm256_loadu_ps(level);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i index = _mm256_and_si256(
+      _mm256_add_epi32(
+          _mm256_set1_epi32(static_cast<int>(noise.start + pixel * noise.stride)),
+          _mm256_mullo_epi32(lanes, _mm256_set1_epi32(static_cast<int>(noise.stride)))),
+      _mm256_set1_epi32(static_cast<int>(kNoiseSamples - 1)));
+  const __m256 n = _mm256_i32gather_ps(noise.samples, index, 4);
+  __m256 value = _mm256_add_ps(_mm256_mul_ps(l, _mm256_loadu_ps(gain)), n);
+  const __m256 outside = _mm256_cmp_ps(l, _mm256_set1_ps(kOutsideLens), _CMP_EQ_OQ);
+  value = _mm256_blendv_ps(value, _mm256_setzero_ps(), outside);
+  value = _mm256_max_ps(_mm256_min_ps(value, _mm256_set1_ps(255.0f)), _mm256_setzero_ps());
+  const __m256i ints = _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
+  const __m128i words =
+      _mm_packus_epi32(_mm256_castsi256_si128(ints), _mm256_extracti128_si256(ints, 1));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out),  // NOLINT: an unaligned 8-byte store
+                   _mm_packus_epi16(words, words));
+}
+#endif
+
+void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::size_t pixel, int n,
+            bool vectors, std::uint8_t* out) {
+  int i = 0;
+#if defined(__x86_64__)
+  if (vectors) {
+    for (; i + 8 <= n; i += 8) {
+      ExposeEightAvx2(level + i, gain + i, noise, pixel + static_cast<std::size_t>(i), out + i);
+    }
+  }
+#else
+  (void)vectors;
+#endif
+  for (; i < n; ++i) {
+    ExposeOne(level[i], gain[i], noise.At(pixel + static_cast<std::size_t>(i)), out + i);
+  }
+}
+
 // Shading of a box face by its axis (0 end faces, 1 sides, 2 top): a soft light from above
 // and behind the camera.
 constexpr std::array<float, 3> kFaceShade = {1.0f, 0.78f, 0.9f};
 
 }  // namespace
 
-CameraRenderer::CameraRenderer(const CameraConfig& config, const PaintMap& paint,
+CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& floor,
                                std::uint64_t seed)
-    : config_(config), model_(config.intrinsics), paint_(paint), rng_state_(seed) {
+    : config_(config),
+      model_(config.intrinsics),
+      floor_(floor),
+      rng_state_(seed),
+      vectors_(CpuHasAvx2()) {
   const CameraMount& m = config_.mount;
   // A level camera looking along the vehicle's x: camera x is the vehicle's -y, camera y its
   // -z, the optical axis its x. Then pitch about the vehicle's y, yaw about its z, and roll
@@ -73,15 +116,21 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const PaintMap& paint
                          Eigen::AngleAxisd(m.pitch_down_rad, Eigen::Vector3d::UnitY()).matrix() *
                          level * Eigen::AngleAxisd(m.roll_rad, Eigen::Vector3d::UnitZ()).matrix();
 
+  auto tables = std::make_shared<Tables>();
+  Tables& tb = *tables;
   const CameraIntrinsics& in = config_.intrinsics;
   const auto pixels =
       static_cast<std::size_t>(in.width_px) * static_cast<std::size_t>(in.height_px);
-  ray_x_.resize(pixels);
-  ray_y_.resize(pixels);
-  ray_z_.resize(pixels);
-  floor_x_.resize(pixels);
-  floor_y_.resize(pixels);
-  gain_.resize(pixels);
+  tb.ray_x.resize(pixels);
+  tb.ray_y.resize(pixels);
+  tb.ray_z.resize(pixels);
+  tb.floor_x.resize(pixels);
+  tb.floor_y.resize(pixels);
+  tb.floor_t.resize(pixels);
+  tb.gain.resize(pixels);
+  tb.base_level.resize(pixels);
+  row_levels_.resize(static_cast<std::size_t>(in.width_px));
+  row_depth_.resize(static_cast<std::size_t>(in.width_px));
   const double corner = std::hypot(std::max(in.cx_px, in.width_px - 1 - in.cx_px),
                                    std::max(in.cy_px, in.height_px - 1 - in.cy_px));
   for (int v = 0; v < in.height_px; ++v) {
@@ -90,34 +139,55 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const PaintMap& paint
                             static_cast<std::size_t>(u);
       const auto ray = model_.Unproject({u, v});
       const float nan = std::numeric_limits<float>::quiet_NaN();
-      ray_x_[i] = ray_y_[i] = ray_z_[i] = floor_x_[i] = floor_y_[i] = nan;
+      tb.ray_x[i] = tb.ray_y[i] = tb.ray_z[i] = tb.floor_x[i] = tb.floor_y[i] = nan;
+      tb.floor_t[i] = std::numeric_limits<float>::infinity();
       if (ray) {
-        forward_only_ = forward_only_ && ray->z() > 0.0;
+        tb.forward_only = tb.forward_only && ray->z() > 0.0;
         const Eigen::Vector3d d = vehicle_from_camera_ * *ray;
-        ray_x_[i] = static_cast<float>(d.x());
-        ray_y_[i] = static_cast<float>(d.y());
-        ray_z_[i] = static_cast<float>(d.z());
+        tb.ray_x[i] = static_cast<float>(d.x());
+        tb.ray_y[i] = static_cast<float>(d.y());
+        tb.ray_z[i] = static_cast<float>(d.z());
         if (d.z() < 0.0) {
           const double t = -m.height_m / d.z();
           if (t * std::hypot(d.x(), d.y()) < config_.floor_extent_m) {
-            floor_x_[i] = static_cast<float>(t * d.x());
-            floor_y_[i] = static_cast<float>(t * d.y());
+            tb.floor_x[i] = static_cast<float>(t * d.x());
+            tb.floor_y[i] = static_cast<float>(t * d.y());
+            tb.floor_t[i] = static_cast<float>(t);
           }
         }
       }
       const double rho = std::hypot(u - in.cx_px, v - in.cy_px) / corner;
-      gain_[i] = static_cast<float>(config_.exposure * (1.0 - config_.vignetting * rho * rho));
+      tb.gain[i] = static_cast<float>(config_.exposure * (1.0 - config_.vignetting * rho * rho));
+      tb.base_level[i] = ray ? static_cast<float>(config_.backdrop_level_dn) : kOutsideLens;
     }
   }
 
   std::mt19937_64 rng(seed ^ 0xC0FFEEull);
-  mottle_fine_ = ValueNoise(rng);
-  mottle_coarse_ = ValueNoise(rng);
-  noise_.resize(kNoiseSamples);
+  tb.noise.resize(kNoiseSamples);
   std::normal_distribution<float> gauss(0.0f, static_cast<float>(config_.noise_dn));
-  for (float& n : noise_) {
+  for (float& n : tb.noise) {
     n = config_.noise_dn > 0.0 ? gauss(rng) : 0.0f;
   }
+  tables_ = std::move(tables);
+}
+
+CameraRenderer::CameraRenderer(const CameraRenderer& kind, std::uint64_t seed)
+    : config_(kind.config_),
+      model_(kind.model_),
+      floor_(kind.floor_),
+      vehicle_from_camera_(kind.vehicle_from_camera_),
+      tables_(kind.tables_),
+      row_levels_(kind.row_levels_.size()),
+      row_depth_(kind.row_depth_.size()),
+      rng_state_(seed),
+      vectors_(kind.vectors_) {}
+
+void CameraRenderer::AllowVectors(bool allow) {
+  vectors_ = allow && CpuHasAvx2();
+}
+
+CameraRenderer CameraRenderer::Twin(std::uint64_t seed) const {
+  return {*this, seed};
 }
 
 Eigen::Vector3d CameraRenderer::CameraPosition(const Pose2& vehicle) const {
@@ -137,18 +207,6 @@ std::optional<Eigen::Vector2d> CameraRenderer::Project(const Pose2& vehicle,
   const Eigen::Vector3d in_camera =
       WorldFromCamera(vehicle).transpose() * (world_point - CameraPosition(vehicle));
   return model_.Project(in_camera);
-}
-
-float CameraRenderer::FloorLevel(double x_m, double y_m) const {
-  const auto xf = static_cast<float>(x_m);
-  const auto yf = static_cast<float>(y_m);
-  const float mottle =
-      0.6f * Periodic(mottle_fine_.data(), xf, yf, static_cast<float>(1.0 / kMottleFineM)) +
-      0.4f * Periodic(mottle_coarse_.data(), xf, yf, static_cast<float>(1.0 / kMottleCoarseM));
-  const float floor = static_cast<float>(config_.floor_level_dn) *
-                      (1.0f + static_cast<float>(config_.floor_mottle) * mottle);
-  const float paint = paint_.Sample(x_m, y_m);
-  return floor + paint * (static_cast<float>(config_.paint_level_dn) - floor);
 }
 
 namespace {
@@ -204,6 +262,7 @@ inline float SlabHit(const LocalBox& b, float dx, float dy, float dz, int* axis)
 }  // namespace
 
 CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const SceneBox& box) const {
+  const Tables& tb = *tables_;
   const CameraIntrinsics& in = config_.intrinsics;
   const PixelRect whole{0, 0, in.width_px, in.height_px};
   const Eigen::Matrix3d camera_from_world = WorldFromCamera(vehicle).transpose();
@@ -250,7 +309,7 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
       }
     }
   }
-  if (behind == samples && forward_only_) {
+  if (behind == samples && tb.forward_only) {
     return {0, 0, 0, 0};  // wholly behind the image plane, where no pixel's ray goes
   }
   if (behind > 0) {
@@ -274,10 +333,13 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
     const int r = static_cast<int>(std::ceil(4.0 * config_.blur_px));
     cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
   }
+  // Gaps this short are shaded with the pixels around them (and not drawn): the floor is
+  // sampled eight pixels at a time, and a bird's-eye view's near rows read every other pixel.
+  constexpr int kShortGapPx = 8;
   region_.resize(static_cast<std::size_t>(grown.rows));
   for (int v = 0; v < grown.rows; ++v) {
     const std::uint8_t* row = grown.ptr<std::uint8_t>(v);
-    auto& spans = region_[static_cast<std::size_t>(v)];
+    RowRegion& r = region_[static_cast<std::size_t>(v)];
     for (int u = 0; u < grown.cols;) {
       if (row[u] == 0) {
         ++u;
@@ -287,20 +349,26 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
       while (u < grown.cols && row[u] != 0) {
         ++u;
       }
-      spans.emplace_back(start, u);
+      r.spans.emplace_back(start, u);
+      if (!r.runs.empty() && start - r.runs.back().second <= kShortGapPx) {
+        r.runs.back().second = u;
+      } else {
+        r.runs.emplace_back(start, u);
+      }
     }
   }
 }
 
 void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
                             bool whole_frame) {
+  const Tables& tb = *tables_;
   const CameraIntrinsics& in = config_.intrinsics;
   image.create(in.height_px, in.width_px, CV_8UC1);
   const bool sparse = !whole_frame && !region_.empty();
   if (sparse) {
     image.setTo(0);
   }
-  const std::vector<std::pair<int, int>> whole_row = {{0, in.width_px}};
+  const RowRegion whole_row{{{0, in.width_px}}, {{0, in.width_px}}};
   const Eigen::Vector3d c = CameraPosition(vehicle);
   const double cos_h = std::cos(vehicle.heading_rad);
   const double sin_h = std::sin(vehicle.heading_rad);
@@ -325,59 +393,65 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
     rects.push_back(Outline(vehicle, b));
   }
 
-  const auto backdrop = static_cast<float>(config_.backdrop_level_dn);
-  const auto height = static_cast<float>(c.z());
-  const std::size_t noise_start = SplitMix(rng_state_) % (kNoiseSamples / 2);
-  const std::size_t noise_stride = 1 + SplitMix(rng_state_) % 7;
-  std::size_t noise_index = noise_start;
+  // A pixel's floor point in the floor texture's texel coordinates is affine in its offset from
+  // the camera's foot in the vehicle frame.
+  const double inv_texel = 1.0 / floor_.texel_m();
+  const auto gx0 = static_cast<float>((c.x() - floor_.origin_x_m()) * inv_texel - 0.5);
+  const auto gy0 = static_cast<float>((c.y() - floor_.origin_y_m()) * inv_texel - 0.5);
+  const auto gcos = static_cast<float>(cos_h * inv_texel);
+  const auto gsin = static_cast<float>(sin_h * inv_texel);
+  NoiseWalk noise{tb.noise.data(), 0, 1};
+  noise.start = SplitMix(rng_state_) % kNoiseSamples;
+  noise.stride = 1 + SplitMix(rng_state_) % 7;
   for (int v = 0; v < in.height_px; ++v) {
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
-    for (const auto& [u_begin, u_end] : sparse ? region_[static_cast<std::size_t>(v)] : whole_row) {
-      for (int u = u_begin; u < u_end; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px) +
-                              static_cast<std::size_t>(u);
-        const float rx = ray_x_[i];
-        if (std::isnan(rx)) {
-          row[u] = 0;  // outside the lens's image circle
+    const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px);
+    const float* fx_row = tb.floor_x.data() + base;
+    const float* fy_row = tb.floor_y.data() + base;
+    const RowRegion& region = sparse ? region_[static_cast<std::size_t>(v)] : whole_row;
+    for (const auto& [u_begin, u_end] : region.runs) {
+      // The floor, or the backdrop beyond it.
+      floor_.SampleRotated(gx0, gy0, gcos, gsin, fx_row + u_begin, fy_row + u_begin,
+                           tb.base_level.data() + base + u_begin, u_end - u_begin,
+                           row_levels_.data() + u_begin);
+      // The bodies in front of that, nearest first.
+      bool depth_ready = false;
+      for (std::size_t k = 0; k < local.size(); ++k) {
+        const PixelRect& rect = rects[k];
+        const int lo = std::max(u_begin, rect.u0);
+        const int hi = std::min(u_end, rect.u1);
+        if (v < rect.v0 || v >= rect.v1 || lo >= hi) {
           continue;
         }
-        const float fx = floor_x_[i];
-        const bool sees_floor = !std::isnan(fx);
-        float level = sees_floor ? -1.0f : backdrop;  // -1: the floor, shaded below
-        float t_best = std::numeric_limits<float>::infinity();
-        for (std::size_t k = 0; k < local.size(); ++k) {
-          const PixelRect& rect = rects[k];
-          if (u < rect.u0 || u >= rect.u1 || v < rect.v0 || v >= rect.v1) {
+        if (!depth_ready) {
+          std::copy(tb.floor_t.begin() + static_cast<std::ptrdiff_t>(base) + u_begin,
+                    tb.floor_t.begin() + static_cast<std::ptrdiff_t>(base) + u_end,
+                    row_depth_.begin() + u_begin);
+          depth_ready = true;
+        }
+        for (int u = lo; u < hi; ++u) {
+          const std::size_t i = base + static_cast<std::size_t>(u);
+          const float rx = tb.ray_x[i];
+          if (std::isnan(rx)) {
             continue;
           }
-          const float ry = ray_y_[i];
-          const float rz = ray_z_[i];
-          if (sees_floor && !std::isfinite(t_best)) {
-            t_best = -height / rz;
-          }
+          const float ry = tb.ray_y[i];
           int axis = 0;
-          const float t =
-              SlabHit(local[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry, rz, &axis);
-          if (t < t_best) {
-            t_best = t;
-            level = local[k].level * kFaceShade[static_cast<std::size_t>(axis)];
+          const float t = SlabHit(local[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry,
+                                  tb.ray_z[i], &axis);
+          const auto at = static_cast<std::size_t>(u);
+          if (t < row_depth_[at]) {
+            row_depth_[at] = t;
+            row_levels_[at] = local[k].level * kFaceShade[static_cast<std::size_t>(axis)];
           }
         }
-        if (level < 0.0f) {
-          const auto fxd = static_cast<double>(fx);
-          const auto fyd = static_cast<double>(floor_y_[i]);
-          level = FloorLevel(c.x() + cos_h * fxd - sin_h * fyd, c.y() + sin_h * fxd + cos_h * fyd);
-        }
-        const float value = level * gain_[i] + noise_[noise_index];
-        noise_index += noise_stride;
-        if (noise_index >= kNoiseSamples) {
-          noise_index -= kNoiseSamples;
-        }
-        // Non-negative after the clamp, so adding a half and truncating rounds, without the libm
-        // call that lround is per pixel.
-        const float clipped = std::clamp(value, 0.0f, 255.0f) + 0.5f;
-        row[u] = static_cast<std::uint8_t>(clipped);  // NOLINT(bugprone-incorrect-roundings)
       }
+    }
+    // Exposed, vignetted and noised, where the region asks.
+    for (const auto& [u_begin, u_end] : region.spans) {
+      const std::size_t first = base + static_cast<std::size_t>(u_begin);
+      Expose(row_levels_.data() + u_begin, tb.gain.data() + first, noise, first, u_end - u_begin,
+             vectors_, row + u_begin);
     }
   }
   if (config_.blur_px > 0.0) {

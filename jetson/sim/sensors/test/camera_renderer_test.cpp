@@ -9,10 +9,10 @@
 namespace cyclops::sim {
 namespace {
 
-// A clean camera: no mottle, vignetting, noise or blur, so that levels are exact.
+// A clean camera on a clean floor: no mottle, vignetting, noise or blur, so that levels are
+// exact.
 CameraConfig CleanCamera() {
   CameraConfig c;
-  c.floor_mottle = 0.0;
   c.vignetting = 0.0;
   c.noise_dn = 0.0;
   return c;
@@ -21,6 +21,8 @@ CameraConfig CleanCamera() {
 struct Scene {
   Track track{"straight", {StraightRoad(12.0)}};
   PaintMap paint{track};
+  FloorTexture clean_floor{paint, {.mottle = 0.0}, 1};
+  FloorTexture floor{paint, {}, 1};
   const Road& road() const { return track.roads().front(); }
 };
 
@@ -65,7 +67,7 @@ TEST(CameraRenderer, LaneLinesLandWhereTheCameraModelProjectsThem) {
        {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(0)}) {
     CameraConfig config = CleanCamera();
     config.intrinsics = lens;
-    CameraRenderer camera(config, scene.paint, 1);
+    CameraRenderer camera(config, scene.clean_floor, 1);
     // In the outer lane, turned a little, so that lines cross the rows at an angle.
     const Pose2 pose{{1.0, -0.19}, 0.05};
     cv::Mat image;
@@ -90,7 +92,8 @@ TEST(CameraRenderer, LaneLinesLandWhereTheCameraModelProjectsThem) {
           continue;
         }
         const auto found =
-            HalfwayCrossings(image, v, u0, u1, config.floor_level_dn, config.paint_level_dn);
+            HalfwayCrossings(image, v, u0, u1, scene.clean_floor.look().floor_level_dn,
+                             scene.clean_floor.look().paint_level_dn);
         ASSERT_EQ(found.size(), 2u)
             << "row " << v << " line " << centre << " lens " << static_cast<int>(lens.model);
         worst_px =
@@ -106,7 +109,7 @@ TEST(CameraRenderer, LaneLinesLandWhereTheCameraModelProjectsThem) {
 
 TEST(CameraRenderer, ATrailerAheadHidesTheFloorBehindIt) {
   const Scene scene;
-  CameraRenderer camera(CleanCamera(), scene.paint, 1);
+  CameraRenderer camera(CleanCamera(), scene.clean_floor, 1);
   const Pose2 pose{{1.0, -0.175}, 0.0};
   // A white trailer body, 1.2 m ahead of the camera: rear face at x = 2.54.
   const SceneBox trailer{{2.54 + 0.3, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0};
@@ -131,11 +134,12 @@ TEST(CameraRenderer, ATrailerAheadHidesTheFloorBehindIt) {
 // the fisheye's periphery, where its straight edges bend most, must still be drawn whole.
 TEST(CameraRenderer, ABoxInThePeripheryIsDrawnWhole) {
   const Scene scene;
-  CameraRenderer bare(CleanCamera(), scene.paint, 1);
-  CameraRenderer with_box(CleanCamera(), scene.paint, 1);
+  CameraRenderer bare(CleanCamera(), scene.clean_floor, 1);
+  CameraRenderer with_box(CleanCamera(), scene.clean_floor, 1);
   const Pose2 pose{{1.0, -0.175}, 0.0};
   // A tall post off to the left, 0.3 m ahead of the camera.
-  const SceneBox post{{1.64, 0.32}, 0.4, 0.12, 0.12, 0.0, 0.5, 250.0};
+  // Dark: no face level (20, 15.6, 18) can equal a floor level (85 to 215) by chance.
+  const SceneBox post{{1.64, 0.32}, 0.4, 0.12, 0.12, 0.0, 0.5, 20.0};
   cv::Mat floor_only;
   cv::Mat image;
   bare.Render(pose, {}, floor_only);
@@ -173,7 +177,7 @@ TEST(CameraRenderer, ExposureNoiseAndVignettingBehave) {
   const Pose2 pose{{1.0, -0.175}, 0.0};
   CameraConfig config = CleanCamera();
   config.noise_dn = 3.0;
-  CameraRenderer camera(config, scene.paint, 5);
+  CameraRenderer camera(config, scene.clean_floor, 5);
   cv::Mat a;
   cv::Mat b;
   camera.Render(pose, {}, a);
@@ -190,7 +194,7 @@ TEST(CameraRenderer, ExposureNoiseAndVignettingBehave) {
   config = CleanCamera();
   config.exposure = 1.5;
   config.vignetting = 0.3;
-  CameraRenderer bright(config, scene.paint, 5);
+  CameraRenderer bright(config, scene.clean_floor, 5);
   cv::Mat c;
   bright.Render(pose, {}, c);
   // The floor straight ahead, at the principal point's row: 1.5 x 85; paint clips at 255.
@@ -211,7 +215,7 @@ TEST(CameraRenderer, TheSameSeedRendersTheSameFrames) {
   config.blur_px = 0.8;
   const Pose2 pose{{1.0, -0.175}, 0.02};
   const auto frames = [&](std::uint64_t seed) {
-    CameraRenderer camera(config, scene.paint, seed);
+    CameraRenderer camera(config, scene.floor, seed);
     std::vector<cv::Mat> out(3);
     for (cv::Mat& m : out) {
       camera.Render(pose, {}, m);
@@ -234,12 +238,14 @@ TEST(CameraRenderer, TheSameSeedRendersTheSameFrames) {
 namespace cyclops::sim {
 namespace {
 
-// Drawing only a region draws exactly what the whole frame has there, and nothing elsewhere;
-// a whole frame can still be asked for.
+// Drawing only a region draws exactly what the whole frame has there, noise and all, and
+// nothing elsewhere; a whole frame can still be asked for.
 TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   Scene scene;
-  CameraRenderer whole(CleanCamera(), scene.paint, 3);
-  CameraRenderer part(CleanCamera(), scene.paint, 3);
+  CameraConfig config;
+  config.noise_dn = 2.0;
+  CameraRenderer whole(config, scene.floor, 3);
+  CameraRenderer part(config, scene.floor, 3);
   cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
   mask(cv::Rect(100, 250, 400, 220)).setTo(255);
   for (int v = 0; v < 480; v += 4) {
@@ -258,8 +264,64 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   full.copyTo(expected, mask);
   EXPECT_EQ(cv::countNonZero(sparse != expected), 0);
   cv::Mat again;
+  whole.Render(pose, trailer, full);  // each renderer's second frame: the same noise draws
   part.Render(pose, trailer, again, /*whole_frame=*/true);
   EXPECT_EQ(cv::countNonZero(again != full), 0);
+}
+
+// The AVX2 path (where the CPU has it) and the one-pixel path draw the same bits.
+TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
+  Scene scene;
+  FloorTexture one_point_floor(scene.paint, {}, 1);
+  one_point_floor.AllowVectors(false);
+  for (const CameraIntrinsics& lens :
+       {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(1)}) {
+    CameraConfig config;
+    config.intrinsics = lens;
+    CameraRenderer vectorised(config, scene.floor, 4);
+    CameraRenderer one_pixel(config, one_point_floor, 4);
+    one_pixel.AllowVectors(false);
+    const std::vector<SceneBox> trailer = {
+        {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
+    for (const double x_m : {2.0, 5.5}) {
+      const Pose2 pose{{x_m, -0.175}, 0.03};
+      cv::Mat a;
+      cv::Mat b;
+      vectorised.Render(pose, trailer, a);
+      one_pixel.Render(pose, trailer, b);
+      EXPECT_EQ(cv::countNonZero(a != b), 0) << "lens " << static_cast<int>(lens.model);
+    }
+  }
+}
+
+// A twin shares its kind's tables and floor and draws the same view, with noise of its own.
+TEST(CameraRenderer, ATwinDrawsTheSameViewWithItsOwnNoise) {
+  Scene scene;
+  CameraConfig quiet = CleanCamera();
+  const CameraRenderer kind(quiet, scene.clean_floor, 1);
+  CameraRenderer twin = kind.Twin(2);
+  CameraRenderer alone(quiet, scene.clean_floor, 2);
+  const Pose2 pose{{2.0, -0.175}, 0.0};
+  cv::Mat a;
+  cv::Mat b;
+  twin.Render(pose, {}, a);
+  alone.Render(pose, {}, b);
+  EXPECT_EQ(cv::countNonZero(a != b), 0);
+
+  CameraConfig noisy;
+  noisy.noise_dn = 2.0;
+  CameraRenderer first(noisy, scene.floor, 1);
+  CameraRenderer second = first.Twin(2);
+  first.Render(pose, {}, a);
+  second.Render(pose, {}, b);
+  EXPECT_GT(cv::norm(a, b, cv::NORM_L1), 0.0);
+  cv::Mat diff;
+  cv::subtract(a, b, diff, cv::noArray(), CV_32F);
+  cv::Scalar mean;
+  cv::Scalar sigma;
+  cv::meanStdDev(diff(cv::Rect(100, 300, 440, 150)), mean, sigma);
+  EXPECT_NEAR(mean[0], 0.0, 0.2);  // the same view under the noise
+  EXPECT_NEAR(sigma[0], std::sqrt(2.0) * 2.0, 0.4);
 }
 
 }  // namespace

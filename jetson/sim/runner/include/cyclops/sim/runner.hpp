@@ -100,4 +100,10 @@ std::string RecordingPath(const std::string& dir, const std::string& truck_name)
 
 Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& options = {});
 
+// A lock-step run is serial: one run on one core, a sweep one run per core. A program that runs
+// them calls this once at start-up, so that OpenCV keeps each small image on the calling thread
+// instead of handing it to a pool whose hand-offs cost more than they save (and whose workers
+// compete with a sweep's runs). Process-wide.
+void KeepImageWorkOnTheCallingThread();
+
 }  // namespace cyclops::sim

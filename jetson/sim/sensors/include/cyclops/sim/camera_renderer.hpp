@@ -1,14 +1,15 @@
 #pragma once
 
 // The front camera: every pixel's ray, through the lens model, cast against the floor (its
-// mottled texture and the painted markings) and the vehicle bodies in view, shaded, exposed,
-// vignetted, noised and optionally blurred into an 8-bit grey frame. The camera rides a
-// vehicle on a flat floor, so each pixel's floor point in the vehicle frame is computed once;
-// a frame costs a planar transform and a texture lookup per pixel, and a box intersection
+// baked texture: mottle and the painted markings) and the vehicle bodies in view, shaded,
+// exposed, vignetted, noised and optionally blurred into an 8-bit grey frame. The camera rides
+// a vehicle on a flat floor, so each pixel's floor point in the vehicle frame is computed once;
+// a frame costs a planar transform and one texture lookup per pixel, and a box intersection
 // only for the pixels inside each box's outline.
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <numbers>
 #include <opencv2/core/mat.hpp>
 #include <optional>
@@ -17,7 +18,7 @@
 
 #include "cyclops/common/camera_model.hpp"
 #include "cyclops/common/geometry.hpp"
-#include "cyclops/sim/paint_map.hpp"
+#include "cyclops/sim/floor_texture.hpp"
 
 namespace cyclops::sim {
 
@@ -38,11 +39,9 @@ struct CameraConfig {
   CameraIntrinsics intrinsics = CameraIntrinsics::WideLens();
   CameraMount mount;
   double rate_hz = 30.0;
-  // Scene levels (8-bit, at exposure 1) and the optics.
+  // The optics, and what lies beyond the floor (8-bit, at exposure 1; the floor's own levels
+  // are its FloorLook).
   double exposure = 1.0;            // multiplies every level; the sensor clips at 255
-  double floor_level_dn = 85.0;     // the grey floor
-  double floor_mottle = 0.12;       // its texture, relative contrast
-  double paint_level_dn = 215.0;    // white markings
   double backdrop_level_dn = 45.0;  // beyond the floor: walls and the hall
   double floor_extent_m = 8.0;      // rays meeting the floor farther away see the backdrop
   double vignetting = 0.3;          // relative loss of brightness in the frame's corners
@@ -63,7 +62,13 @@ struct SceneBox {
 
 class CameraRenderer {
  public:
-  CameraRenderer(const CameraConfig& config, const PaintMap& paint, std::uint64_t seed);
+  // `floor` must outlive the renderer; several renderers may share it.
+  CameraRenderer(const CameraConfig& config, const FloorTexture& floor, std::uint64_t seed);
+
+  // Another camera of this kind (lens, mount, optics, floor), with its own region and its own
+  // draws of noise: it shares this one's per-pixel tables, so a platoon of like trucks keeps one
+  // copy of them in cache.
+  CameraRenderer Twin(std::uint64_t seed) const;
 
   const CameraConfig& config() const { return config_; }
   const CameraModel& model() const { return model_; }
@@ -80,6 +85,10 @@ class CameraRenderer {
   // With blur the region grows by the kernel, so that blurred pixels see their neighbours.
   void SetRegion(const cv::Mat& mask);
 
+  // Whether Render may use AVX2 (on CPUs that have it; the frames are the same bits either way,
+  // which tests check with this).
+  void AllowVectors(bool allow);
+
   // Where a world point (metres, z up from the floor) images, seen from `vehicle`: ground
   // truth for the perception tests.
   std::optional<Eigen::Vector2d> Project(const Pose2& vehicle,
@@ -89,7 +98,6 @@ class CameraRenderer {
   Eigen::Matrix3d WorldFromCamera(const Pose2& vehicle) const;
 
  private:
-  float FloorLevel(double x_m, double y_m) const;
   // The pixel rectangle [u0, u1) x [v0, v1) that can see a box; the whole frame when the box
   // reaches behind the camera or out of the lens's valid field; empty when it is wholly behind.
   struct PixelRect {
@@ -99,27 +107,43 @@ class CameraRenderer {
 
   CameraConfig config_;
   CameraModel model_;
-  const PaintMap& paint_;
+  const FloorTexture& floor_;
   Eigen::Matrix3d vehicle_from_camera_;
-  // Per pixel: the unit ray in the vehicle frame (NaN where the lens model is invalid), the
-  // floor point it meets relative to the camera's foot in the vehicle frame (NaN for a ray
-  // that sees the backdrop), and the vignetting gain.
-  std::vector<float> ray_x_;
-  std::vector<float> ray_y_;
-  std::vector<float> ray_z_;
-  std::vector<float> floor_x_;
-  std::vector<float> floor_y_;
-  std::vector<float> gain_;
-  // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).
-  bool forward_only_ = true;
-  // Per row, the column spans [first, second) to draw; empty: the whole frame.
-  std::vector<std::vector<std::pair<int, int>>> region_;
-  // The floor's mottle: two periodic octaves of value noise, drawn from the seed.
-  std::vector<float> mottle_fine_;
-  std::vector<float> mottle_coarse_;
-  // A run of Gaussian samples; each frame reads it from its own random start and stride.
-  std::vector<float> noise_;
+  // What depends only on the lens, the mount and the optics, computed once and shared by twins.
+  struct Tables {
+    // Per pixel: the unit ray in the vehicle frame (NaN where the lens model is invalid), the
+    // floor point it meets relative to the camera's foot in the vehicle frame (NaN for a ray
+    // that sees the backdrop) and its distance along the ray, the vignetting gain, and what the
+    // pixel sees where its ray misses the floor: the backdrop, or nothing (outside the lens's
+    // image circle).
+    std::vector<float> ray_x;
+    std::vector<float> ray_y;
+    std::vector<float> ray_z;
+    std::vector<float> floor_x;
+    std::vector<float> floor_y;
+    std::vector<float> floor_t;
+    std::vector<float> gain;
+    std::vector<float> base_level;
+    // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).
+    bool forward_only = true;
+    // A run of Gaussian samples; each frame reads it from its own random start and stride.
+    std::vector<float> noise;
+  };
+  CameraRenderer(const CameraRenderer& kind, std::uint64_t seed);
+
+  std::shared_ptr<const Tables> tables_;
+  // Scratch for one row: the level each pixel sees, and how far along its ray.
+  std::vector<float> row_levels_;
+  std::vector<float> row_depth_;
+  // Per row, the column spans [first, second) to draw, and the runs that cover them (spans
+  // with short gaps between them joined, the unit of shading); empty: the whole frame.
+  struct RowRegion {
+    std::vector<std::pair<int, int>> spans;
+    std::vector<std::pair<int, int>> runs;
+  };
+  std::vector<RowRegion> region_;
   std::uint64_t rng_state_;
+  bool vectors_;
 };
 
 }  // namespace cyclops::sim

@@ -15,8 +15,10 @@ namespace cyclops::sim {
 
 class PaintMap {
  public:
-  // `texel_m`: grid spacing; 2 mm keeps a 2 cm line ten texels wide.
-  explicit PaintMap(const Track& track, double texel_m = 0.002);
+  // `texel_m`: grid spacing. 4 mm is the lane detector's bird's-eye resolution (250 px/m) and
+  // keeps a 2 cm line five texels wide with anti-aliased edges; finer costs four times the
+  // memory and baking for every halving, and the camera's far field cannot use it.
+  explicit PaintMap(const Track& track, double texel_m = 0.004);
   PaintMap(const PaintMap&) = delete;
   PaintMap& operator=(const PaintMap&) = delete;
 
@@ -24,6 +26,11 @@ class PaintMap {
   float Sample(double x_m, double y_m) const;
 
   double texel_m() const { return texel_m_; }
+  // The painted extent's grid: texel (i, j) is centred at origin + (i + 0.5, j + 0.5) texels.
+  double origin_x_m() const { return origin_x_m_; }
+  double origin_y_m() const { return origin_y_m_; }
+  double width_m() const { return static_cast<double>(tiles_x_ * kTileTexels) * texel_m_; }
+  double height_m() const { return static_cast<double>(tiles_y_ * kTileTexels) * texel_m_; }
   std::size_t tiles_rasterised() const { return tiles_rasterised_; }
 
  private:
@@ -38,7 +45,7 @@ class PaintMap {
   const Track& track_;
   double texel_m_;
   double inv_texel_;
-  // The grid covers the track's painted extent; texel (0, 0) is centred on the origin.
+  // The grid covers the track's painted extent, from the origin.
   double origin_x_m_ = 0.0;
   double origin_y_m_ = 0.0;
   std::int64_t tiles_x_ = 0;

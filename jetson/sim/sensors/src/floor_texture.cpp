@@ -1,0 +1,235 @@
+#include "cyclops/sim/floor_texture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "cpu_features.hpp"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace cyclops::sim {
+namespace {
+
+constexpr int kMottleSize = 256;  // texels per side of each periodic octave
+constexpr double kMottleFineM = 0.01;
+constexpr double kMottleCoarseM = 0.08;
+// Floor beyond the painted extent that is baked too: what a camera sees of the floor around a
+// truck that has left the track. Farther out, levels are computed point by point.
+constexpr double kMarginM = 3.0;
+// Bytes after the last tile, so that a 4-byte gather at its last texel stays in the arena.
+constexpr std::size_t kArenaPad = 4;
+
+std::vector<float> ValueNoise(std::mt19937_64& rng) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> v(static_cast<std::size_t>(kMottleSize) * kMottleSize);
+  for (float& x : v) {
+    x = u(rng);
+  }
+  return v;
+}
+
+// Bilinear, periodic lookup in a kMottleSize^2 table at `scale_m` per texel. Floats suffice:
+// the texture's phase only has to be continuous, not exact.
+float Periodic(const std::vector<float>& table, float x_m, float y_m, float inv_scale) {
+  const float gx = x_m * inv_scale;
+  const float gy = y_m * inv_scale;
+  const float fx = std::floor(gx);
+  const float fy = std::floor(gy);
+  const float ax = gx - fx;
+  const float ay = gy - fy;
+  constexpr std::int32_t kMask = kMottleSize - 1;
+  const auto ix = static_cast<std::int32_t>(fx);
+  const auto iy = static_cast<std::int32_t>(fy);
+  const auto at = [&](std::int32_t i, std::int32_t j) {
+    return table[(static_cast<std::size_t>(j & kMask) * kMottleSize) +
+                 static_cast<std::size_t>(i & kMask)];
+  };
+  const float top = at(ix, iy) + ax * (at(ix + 1, iy) - at(ix, iy));
+  const float bottom = at(ix, iy + 1) + ax * (at(ix + 1, iy + 1) - at(ix, iy + 1));
+  return top + ay * (bottom - top);
+}
+
+}  // namespace
+
+FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::uint64_t seed)
+    : paint_(paint),
+      look_(look),
+      texel_m_(paint.texel_m()),
+      inv_texel_(1.0 / paint.texel_m()),
+      vectors_(CpuHasAvx2()) {
+  std::mt19937_64 rng(seed ^ 0xC0FFEEull);
+  mottle_fine_ = ValueNoise(rng);
+  mottle_coarse_ = ValueNoise(rng);
+  if (paint.width_m() <= 0.0 || paint.height_m() <= 0.0) {
+    return;  // no roads: every level is computed where it is asked for
+  }
+  // On the paint map's texel grid, so that baking reads its texels without interpolating.
+  const double margin_texels = std::ceil(kMarginM * inv_texel_);
+  origin_x_m_ = paint.origin_x_m() - margin_texels * texel_m_;
+  origin_y_m_ = paint.origin_y_m() - margin_texels * texel_m_;
+  const double tile_m = kTileTexels * texel_m_;
+  tiles_x_ = static_cast<std::int32_t>(std::ceil((paint.width_m() + 2.0 * kMarginM) / tile_m)) + 1;
+  tiles_y_ = static_cast<std::int32_t>(std::ceil((paint.height_m() + 2.0 * kMarginM) / tile_m)) + 1;
+  tile_offsets_.assign(static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_), -1);
+  arena_.resize(kArenaPad);
+}
+
+void FloorTexture::AllowVectors(bool allow) {
+  vectors_ = allow && CpuHasAvx2();
+}
+
+float FloorTexture::Shade(double x_m, double y_m) const {
+  const auto xf = static_cast<float>(x_m);
+  const auto yf = static_cast<float>(y_m);
+  const float mottle =
+      0.6f * Periodic(mottle_fine_, xf, yf, static_cast<float>(1.0 / kMottleFineM)) +
+      0.4f * Periodic(mottle_coarse_, xf, yf, static_cast<float>(1.0 / kMottleCoarseM));
+  const float floor =
+      static_cast<float>(look_.floor_level_dn) * (1.0f + static_cast<float>(look_.mottle) * mottle);
+  const float paint = paint_.Sample(x_m, y_m);
+  return floor + paint * (static_cast<float>(look_.paint_level_dn) - floor);
+}
+
+float FloorTexture::LevelOffGrid(float gx, float gy) const {
+  return Shade(origin_x_m_ + (static_cast<double>(gx) + 0.5) * texel_m_,
+               origin_y_m_ + (static_cast<double>(gy) + 0.5) * texel_m_);
+}
+
+std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
+  const std::size_t offset = tiles_baked_ * static_cast<std::size_t>(kTileBytes);
+  if (offset + kTileBytes > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    return -1;  // the arena is full (some 8,000 square metres at 4 mm): shade point by point
+  }
+  arena_.resize(offset + kTileBytes + kArenaPad);
+  std::uint8_t* tile = arena_.data() + offset;
+  for (int j = 0; j < kStride; ++j) {
+    const double y = origin_y_m_ + (static_cast<double>(ty * kTileTexels + j) + 0.5) * texel_m_;
+    for (int i = 0; i < kStride; ++i) {
+      const double x = origin_x_m_ + (static_cast<double>(tx * kTileTexels + i) + 0.5) * texel_m_;
+      // Rounded: non-negative after the clamp, so a half added and truncated.
+      const float level = std::clamp(Shade(x, y), 0.0f, 255.0f) + 0.5f;
+      tile[(j * kStride) + i] = static_cast<std::uint8_t>(level);  // NOLINT(*-incorrect-roundings)
+    }
+  }
+  const auto at = static_cast<std::int32_t>(offset);
+  tile_offsets_[(static_cast<std::size_t>(ty) * tiles_x_u()) + static_cast<std::size_t>(tx)] = at;
+  ++tiles_baked_;
+  return at;
+}
+
+void FloorTexture::SampleRotated(float gx0, float gy0, float c, float s, const float* fx,
+                                 const float* fy, const float* otherwise, int n, float* out) const {
+  const auto one = [&](int i) {
+    out[i] = std::isnan(fx[i])
+                 ? otherwise[i]
+                 : LevelAtTexel(gx0 + c * fx[i] - s * fy[i], gy0 + s * fx[i] + c * fy[i]);
+  };
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    if (!vectors_ || !SampleEightAvx2(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, out + i)) {
+      for (int k = i; k < i + 8; ++k) {
+        one(k);
+      }
+    }
+  }
+  for (; i < n; ++i) {
+    one(i);
+  }
+}
+
+#if defined(__x86_64__)
+
+// The one-point path's arithmetic, operation for operation, eight lanes at a time: the results
+// are the same bits. No FMA: the scalar path rounds every product.
+__attribute__((target("avx2"))) bool FloorTexture::SampleEightAvx2(float gx0, float gy0, float c,
+                                                                   float s, const float* fx,
+                                                                   const float* fy,
+                                                                   const float* otherwise,
+                                                                   float* out) const {
+  const __m256 x = _mm256_loadu_ps(fx);
+  const __m256 y = _mm256_loadu_ps(fy);
+  const __m256 valid = _mm256_cmp_ps(x, x, _CMP_ORD_Q);
+  if (_mm256_movemask_ps(valid) == 0) {
+    _mm256_storeu_ps(out, _mm256_loadu_ps(otherwise));
+    return true;
+  }
+  const __m256 vc = _mm256_set1_ps(c);
+  const __m256 vs = _mm256_set1_ps(s);
+  const __m256 gx =
+      _mm256_sub_ps(_mm256_add_ps(_mm256_set1_ps(gx0), _mm256_mul_ps(vc, x)), _mm256_mul_ps(vs, y));
+  const __m256 gy =
+      _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(gy0), _mm256_mul_ps(vs, x)), _mm256_mul_ps(vc, y));
+  const __m256i valid_i = _mm256_castps_si256(valid);
+  // Invalid lanes index texel 0 and are masked out of every check and gather.
+  const __m256i tx_raw = _mm256_cvttps_epi32(gx);
+  const __m256i ty_raw = _mm256_cvttps_epi32(gy);
+  const __m256i ix = _mm256_and_si256(
+      _mm256_add_epi32(
+          tx_raw, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(tx_raw), gx, _CMP_GT_OQ))),
+      valid_i);
+  const __m256i iy = _mm256_and_si256(
+      _mm256_add_epi32(
+          ty_raw, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(ty_raw), gy, _CMP_GT_OQ))),
+      valid_i);
+  const __m256i tx = _mm256_srai_epi32(ix, kTileShift);
+  const __m256i ty = _mm256_srai_epi32(iy, kTileShift);
+  // On the grid: 0 <= t < tiles. (tx | ty is negative when either is; a cast out of range
+  // gives INT_MIN, which is.)
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i below_x = _mm256_cmpgt_epi32(_mm256_set1_epi32(tiles_x_), tx);
+  const __m256i below_y = _mm256_cmpgt_epi32(_mm256_set1_epi32(tiles_y_), ty);
+  const __m256i negative = _mm256_cmpgt_epi32(zero, _mm256_or_si256(tx, ty));
+  const __m256i inside = _mm256_andnot_si256(negative, _mm256_and_si256(below_x, below_y));
+  if (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(inside, valid_i))) != 0) {
+    return false;
+  }
+  const __m256i tile_index =
+      _mm256_add_epi32(_mm256_mullo_epi32(ty, _mm256_set1_epi32(tiles_x_)), tx);
+  const __m256i offset =
+      _mm256_mask_i32gather_epi32(zero, tile_offsets_.data(), tile_index, valid_i, 4);
+  if (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(offset, valid_i))) != 0) {
+    return false;  // a tile not baked yet (offset -1)
+  }
+  const __m256i mask = _mm256_set1_epi32(kTileMask);
+  const __m256i within =
+      _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(iy, mask), _mm256_set1_epi32(kStride)),
+                       _mm256_and_si256(ix, mask));
+  const __m256i address = _mm256_add_epi32(offset, within);
+  const auto* arena = reinterpret_cast<const int*>(arena_.data());  // NOLINT: byte-addressed gather
+  const __m256i top_pair =
+      _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), arena, address, valid_i, 1);
+  const __m256i bottom_pair = _mm256_mask_i32gather_epi32(
+      _mm256_setzero_si256(), arena, _mm256_add_epi32(address, _mm256_set1_epi32(kStride)), valid_i,
+      1);
+  const __m256i byte = _mm256_set1_epi32(0xFF);
+  const __m256 t00 = _mm256_cvtepi32_ps(_mm256_and_si256(top_pair, byte));
+  const __m256 t10 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(top_pair, 8), byte));
+  const __m256 t01 = _mm256_cvtepi32_ps(_mm256_and_si256(bottom_pair, byte));
+  const __m256 t11 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(bottom_pair, 8), byte));
+  const __m256 ax = _mm256_sub_ps(gx, _mm256_cvtepi32_ps(ix));
+  const __m256 ay = _mm256_sub_ps(gy, _mm256_cvtepi32_ps(iy));
+  const __m256 top = _mm256_add_ps(t00, _mm256_mul_ps(ax, _mm256_sub_ps(t10, t00)));
+  const __m256 bottom = _mm256_add_ps(t01, _mm256_mul_ps(ax, _mm256_sub_ps(t11, t01)));
+  const __m256 level = _mm256_add_ps(top, _mm256_mul_ps(ay, _mm256_sub_ps(bottom, top)));
+  if (_mm256_movemask_ps(valid) == 0xFF) {
+    _mm256_storeu_ps(out, level);  // the common case: every pixel sees the floor
+  } else {
+    _mm256_storeu_ps(out, _mm256_blendv_ps(_mm256_loadu_ps(otherwise), level, valid));
+  }
+  return true;
+}
+
+#else
+
+bool FloorTexture::SampleEightAvx2(float, float, float, float, const float*, const float*,
+                                   const float*, float*) const {
+  return false;
+}
+
+#endif
+
+}  // namespace cyclops::sim

@@ -1,0 +1,108 @@
+#include "cyclops/sim/floor_texture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace cyclops::sim {
+namespace {
+
+struct Oval {
+  Track track{"oval", {KTrackOval()}};
+  PaintMap paint{track};
+  const Road& road() const { return track.roads().front(); }
+};
+
+TEST(FloorTexture, ShowsThePaintOnTheFloorsLevel) {
+  const Oval oval;
+  const FloorTexture clean(oval.paint, {.mottle = 0.0}, 1);
+  for (double s = 0.0; s < oval.road().length_m(); s += 0.7) {
+    const Vec2 line = oval.road().PointAt(s, 0.35);  // the middle of the outer edge line
+    const Vec2 lane = oval.road().PointAt(s, 0.2);
+    EXPECT_NEAR(clean.Level(line.x_m, line.y_m), 215.0f, 0.5f) << s;
+    EXPECT_NEAR(clean.Level(lane.x_m, lane.y_m), 85.0f, 0.5f) << s;
+  }
+  // The mottle varies the floor by its relative contrast, and the seed draws it.
+  const FloorTexture a(oval.paint, {}, 1);
+  const FloorTexture b(oval.paint, {}, 2);
+  double spread = 0.0;
+  double differs = 0.0;
+  for (double s = 0.0; s < 5.0; s += 0.013) {
+    const Vec2 p = oval.road().PointAt(s, 0.2);
+    const float level = a.Level(p.x_m, p.y_m);
+    EXPECT_NEAR(level, 85.0f, 85.0f * 0.12f + 0.5f);
+    spread = std::max(spread, static_cast<double>(std::fabs(level - 85.0f)));
+    differs += static_cast<double>(std::fabs(level - b.Level(p.x_m, p.y_m)));
+  }
+  EXPECT_GT(spread, 3.0);
+  EXPECT_GT(differs, 10.0);
+}
+
+TEST(FloorTexture, BakesOnlyTheTilesLookedAt) {
+  const Oval oval;
+  const FloorTexture floor(oval.paint, {}, 1);
+  EXPECT_EQ(floor.tiles_baked(), 0u);
+  const Vec2 p = oval.road().PointAt(3.0, 0.1);
+  const float once = floor.Level(p.x_m, p.y_m);
+  EXPECT_EQ(floor.tiles_baked(), 1u);
+  EXPECT_EQ(floor.Level(p.x_m, p.y_m), once);
+  EXPECT_EQ(floor.tiles_baked(), 1u);
+  // Far beyond the track: computed point by point, nothing baked.
+  EXPECT_NEAR(floor.Level(500.0, -500.0), 85.0f, 85.0f * 0.12f + 0.5f);
+  EXPECT_EQ(floor.tiles_baked(), 1u);
+}
+
+// The eight-at-a-time path and the one-point path give the same bits, for points on baked and
+// unbaked tiles, off the grid, and without a floor point (NaN).
+TEST(FloorTexture, VectorisedSpansMatchTheOnePointPathBitForBit) {
+  const Oval oval;
+  const FloorTexture vectorised(oval.paint, {}, 3);
+  FloorTexture one_point(oval.paint, {}, 3);
+  one_point.AllowVectors(false);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> offset_m(-2.5f, 2.5f);
+  std::uniform_real_distribution<float> ahead_m(0.2f, 6.0f);
+  std::bernoulli_distribution no_floor(0.05);
+  constexpr int kPoints = 203;  // not a multiple of eight: a tail
+  std::vector<float> fx(kPoints);
+  std::vector<float> fy(kPoints);
+  std::vector<float> otherwise(kPoints);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Pose2 truck = oval.road().PoseAt(0.37 * trial);
+    for (int i = 0; i < kPoints; ++i) {
+      fx[static_cast<std::size_t>(i)] =
+          no_floor(rng) ? std::numeric_limits<float>::quiet_NaN() : ahead_m(rng);
+      fy[static_cast<std::size_t>(i)] = offset_m(rng);
+      otherwise[static_cast<std::size_t>(i)] = static_cast<float>(i % 3) - 1.0f;
+    }
+    // Every tenth trial far away, mostly off the grid.
+    const double far = trial % 10 == 0 ? 40.0 : 0.0;
+    const double texel = vectorised.texel_m();
+    const auto gx0 =
+        static_cast<float>((truck.position.x_m + far - vectorised.origin_x_m()) / texel - 0.5);
+    const auto gy0 =
+        static_cast<float>((truck.position.y_m - vectorised.origin_y_m()) / texel - 0.5);
+    const auto c = static_cast<float>(std::cos(truck.heading_rad) / texel);
+    const auto s = static_cast<float>(std::sin(truck.heading_rad) / texel);
+    std::vector<float> a(kPoints, 0.0f);
+    std::vector<float> b(kPoints, 0.0f);
+    vectorised.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(), kPoints,
+                             a.data());
+    one_point.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(), kPoints,
+                            b.data());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i]))
+          << "trial " << trial << " point " << i << ": " << a[i] << " vs " << b[i];
+      if (std::isnan(fx[i])) {
+        EXPECT_EQ(a[i], otherwise[i]);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cyclops::sim
