@@ -81,7 +81,8 @@ if(CYCLOPS_BENCHMARKS)
   target_include_directories(bench_link PRIVATE bench)
   cyclops_set_warnings(bench_link)
   add_executable(bench_sim_camera bench/bench_sim_camera.cpp)
-  target_link_libraries(bench_sim_camera PRIVATE cyclops_sim_sensors benchmark::benchmark)
+  target_link_libraries(bench_sim_camera PRIVATE cyclops_sim_sensors cyclops_perception_lane
+                        benchmark::benchmark)
   cyclops_set_warnings(bench_sim_camera)
   add_executable(bench_sim_rtf bench/bench_sim_rtf.cpp)
   target_link_libraries(bench_sim_rtf PRIVATE cyclops_sim_runner)
@@ -232,7 +233,8 @@ if(NOT CYCLOPS_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "Rel")
   target_compile_definitions(perception_scenarios_test PRIVATE
     CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   cyclops_set_warnings(perception_scenarios_test)
-  foreach(scenario PaperScenario1 PaperScenario2 DynamicRoiAtAShortGap CameraFreezeOnFv1)
+  foreach(scenario PaperScenario1 PaperScenario2 DynamicRoiAtAShortGap CameraFreezeOnFv1
+                   V2vLossOnFv1)
     add_test(NAME perception_scenario_${scenario}
       COMMAND perception_scenarios_test --gtest_brief=1
               --gtest_filter=PerceptionScenarios.${scenario})

@@ -4,6 +4,7 @@
 // driving renders thousands of frames); each test is its own ctest entry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -39,8 +40,9 @@ void Print(const RunRecord& run) {
   std::printf("real-time factor %.2f\n", run.real_time_factor());
 }
 
-// Every truck in its lane and clear of the others, its perception valid and accurate.
-void ExpectHealthyPerception(const RunRecord& run) {
+// Every truck in its lane and clear of the others, its perception valid and accurate (the
+// lidar's gap to within `gap_rms_m`).
+void ExpectHealthyPerception(const RunRecord& run, double gap_rms_m = 0.005) {
   for (std::size_t i = 0; i < run.trucks.size(); ++i) {
     const TruckMetrics& m = run.trucks[i];
     ASSERT_TRUE(m.perception.has_value());
@@ -55,7 +57,7 @@ void ExpectHealthyPerception(const RunRecord& run) {
     EXPECT_EQ(p.scans_rejected, 0u) << m.name;
     if (i > 0) {
       EXPECT_GE(p.trailer_measured, p.scans * 95 / 100) << m.name;
-      EXPECT_LT(p.gap_error_rms_m, 0.005) << m.name;
+      EXPECT_LT(p.gap_error_rms_m, gap_rms_m) << m.name;
     }
   }
 }
@@ -138,6 +140,36 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
   EXPECT_GT(blind.lateral_error_max_m, 0.08);
   EXPECT_GT(blind.perception->lane_error_rms_m, 0.05);
   EXPECT_FALSE(blind.lane_departures_s.empty());  // a wheel over the lane's edge
+}
+
+// V2V lost for 5 s while the platoon speeds up: FV1, and FV2 which no longer hears it, hold a
+// gap widened to 1.8 m on their own lidars through the curve, and close it again. The lidar
+// tracker must keep the trailer 0.4 m off the follower's path, its side showing, the truck
+// beyond it in view: before it could, FV2 lost its trailer and the platoon stopped.
+TEST(PerceptionScenarios, V2vLossOnFv1) {
+  const RunRecord run = RunShipped("v2v_loss_fv1_sensors.yaml");
+  Print(run);
+  ExpectHealthyPerception(run, 0.008);  // the widened gap, 1.8 m, seen obliquely in the curve
+  const TruckMetrics& lv = run.trucks[0];
+  EXPECT_EQ(lv.mode_changes.size(), 1u) << "the leader was asked to stop";
+  for (std::size_t i = 1; i < run.trucks.size(); ++i) {
+    const TruckMetrics& m = run.trucks[i];
+    ASSERT_EQ(m.mode_changes.size(), 3u) << m.name;
+    EXPECT_EQ(m.mode_changes[1].to, truck::Mode::kDegraded) << m.name;
+    EXPECT_NE(m.mode_changes[1].cause & truck::kFaultPredecessorLost, 0u) << m.name;
+    EXPECT_NEAR(m.mode_changes[1].t_s, 20.5, 0.3) << m.name;
+    EXPECT_EQ(m.mode_changes[2].to, truck::Mode::kNormal) << m.name;
+    EXPECT_NEAR(m.mode_changes[2].t_s, 25.1, 0.3) << m.name;
+    double widest_reference_m = 0.0;
+    double widest_gap_m = 0.0;
+    for (const Sample& s : run.samples[i]) {
+      widest_reference_m = std::max(widest_reference_m, s.gap_ref_m);
+      widest_gap_m = std::max(widest_gap_m, s.gap_m);
+    }
+    EXPECT_NEAR(widest_reference_m, 1.8, 1e-6) << m.name;
+    EXPECT_GT(widest_gap_m, 1.55) << m.name;
+    EXPECT_NEAR(run.samples[i].back().gap_m, 1.2, 0.06) << m.name;  // closed again
+  }
 }
 
 }  // namespace

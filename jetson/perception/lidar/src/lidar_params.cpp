@@ -66,6 +66,9 @@ Status Validate(const LidarTrackerParams& p) {
   if (!(p.lane_half_width_m > 0.0 && p.lane_half_width_m <= 10.0)) {
     return Bad("lane_half_width_m", "must be in (0, 10] m");
   }
+  if (!(p.keep_half_width_m >= p.lane_half_width_m && p.keep_half_width_m <= 10.0)) {
+    return Bad("keep_half_width_m", "must be in [lane_half_width_m, 10] m");
+  }
   if (!Within(p.min_gap_m, -100.0, 100.0) || !Within(p.max_gap_m, -100.0, 100.0)) {
     return Bad("min_gap_m", "min_gap_m and max_gap_m must be in [-100, 100] m");
   }
@@ -74,6 +77,9 @@ Status Validate(const LidarTrackerParams& p) {
   }
   if (!(p.association_gate_m > 0.0 && p.association_gate_m <= 5.0)) {
     return Bad("association_gate_m", "must be in (0, 5] m");
+  }
+  if (!(p.reacquire_gate_m >= p.association_gate_m && p.reacquire_gate_m <= 5.0)) {
+    return Bad("reacquire_gate_m", "must be in [association_gate_m, 5] m");
   }
   if (p.birth_hits < 1 || p.birth_hits > 100) {
     return Bad("birth_hits", "must be in [1, 100]");
@@ -121,12 +127,22 @@ Result<LidarTrackerParams> ParseLidarTrackerParams(const ConfigNode& node) {
   p.extend_free_ends = r.BoolOr("extend_free_ends", p.extend_free_ends);
   p.lane_gate = r.BoolOr("lane_gate", p.lane_gate);
   p.lane_half_width_m = r.NumberOr("lane_half_width_m", p.lane_half_width_m, 1e-3, 10.0);
+  p.keep_half_width_m = r.NumberOr("keep_half_width_m", p.keep_half_width_m, 1e-3, 10.0);
+  if (r.ok() && p.keep_half_width_m < p.lane_half_width_m) {
+    r.Fail("keep_half_width_m",
+           "must be at least lane_half_width_m (" + std::to_string(p.lane_half_width_m) + ")");
+  }
   p.min_gap_m = r.NumberOr("min_gap_m", p.min_gap_m, -100.0, 100.0);
   p.max_gap_m = r.NumberOr("max_gap_m", p.max_gap_m, -100.0, 100.0);
   if (r.ok() && !(p.min_gap_m < p.max_gap_m)) {
     r.Fail("max_gap_m", "must be greater than min_gap_m (" + std::to_string(p.min_gap_m) + ")");
   }
   p.association_gate_m = r.NumberOr("association_gate_m", p.association_gate_m, 1e-3, 5.0);
+  p.reacquire_gate_m = r.NumberOr("reacquire_gate_m", p.reacquire_gate_m, 1e-3, 5.0);
+  if (r.ok() && p.reacquire_gate_m < p.association_gate_m) {
+    r.Fail("reacquire_gate_m",
+           "must be at least association_gate_m (" + std::to_string(p.association_gate_m) + ")");
+  }
   p.birth_hits = Integer(r, "birth_hits", p.birth_hits, 1, 100);
   p.tentative_max_misses = Integer(r, "tentative_max_misses", p.tentative_max_misses, 0, 100);
   p.track_timeout_s = r.NumberOr("track_timeout_s", p.track_timeout_s, 1e-3, 10.0);

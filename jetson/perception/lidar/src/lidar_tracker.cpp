@@ -122,8 +122,9 @@ void LidarTracker::PredictTracks(double stamp_s) {
   }
 }
 
-void LidarTracker::Associate() {
+void LidarTracker::Associate(double path_curvature_per_m) {
   pairs_.clear();
+  reacquired_track_ = -1;
   track_match_.assign(tracks_.size(), -1);
   observation_match_.assign(observations_.size(), -1);
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
@@ -148,6 +149,32 @@ void LidarTracker::Associate() {
       observation_match_[o] = p.track;
     }
   }
+  // A second chance for the followed track alone, within the wider gate.
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    if (tracks_[t].info.id != followed_id_ || track_match_[t] >= 0) {
+      continue;
+    }
+    int best = -1;
+    double best_m = params_.reacquire_gate_m;
+    for (std::size_t o = 0; o < observations_.size(); ++o) {
+      const Observation& obs = observations_[o];
+      double offset_m = 0.0;
+      InGate(obs.gap_m, obs.lateral_m, path_curvature_per_m, &offset_m);
+      const double distance_m = std::hypot(obs.gap_m - tracks_[t].gap.position(),
+                                           obs.lateral_m - tracks_[t].lateral.position());
+      if (observation_match_[o] < 0 && distance_m <= best_m &&
+          (!params_.lane_gate || std::fabs(offset_m) <= params_.keep_half_width_m)) {
+        best = static_cast<int>(o);
+        best_m = distance_m;
+      }
+    }
+    if (best >= 0) {
+      track_match_[t] = best;
+      observation_match_[static_cast<std::size_t>(best)] = static_cast<int>(t);
+      reacquired_track_ = static_cast<int>(t);
+      ++counters_.reacquisitions;
+    }
+  }
 }
 
 void LidarTracker::UpdateTracks(double stamp_s, double path_curvature_per_m) {
@@ -158,8 +185,13 @@ void LidarTracker::UpdateTracks(double stamp_s, double path_curvature_per_m) {
     TrackedObject& info = track.info;
     if (track_match_[t] >= 0) {
       const Observation& o = observations_[static_cast<std::size_t>(track_match_[t])];
-      track.gap.Correct(o.gap_m, o.gap_variance_m2);
-      track.lateral.Correct(o.lateral_m, lateral_variance);
+      if (static_cast<int>(t) == reacquired_track_) {
+        track.gap.Restart(o.gap_m, o.gap_variance_m2);
+        track.lateral.Restart(o.lateral_m, lateral_variance);
+      } else {
+        track.gap.Correct(o.gap_m, o.gap_variance_m2);
+        track.lateral.Correct(o.lateral_m, lateral_variance);
+      }
       ++info.hits;
       info.misses = 0;
       info.last_seen_s = stamp_s;
@@ -227,11 +259,17 @@ void LidarTracker::UpdateTracks(double stamp_s, double path_curvature_per_m) {
 }
 
 void LidarTracker::SelectTarget(double stamp_s) {
+  // The nearest confirmed track in the gate, or the followed one while it stays within the
+  // wider keep gate: nearer objects (a cut-in) still win, farther ones never replace it.
   const Track* best = nullptr;
   bool followed_alive = false;
   for (const Track& t : tracks_) {
-    followed_alive = followed_alive || t.info.id == followed_id_;
-    if (t.info.confirmed && t.info.in_gate &&
+    const bool followed = t.info.id == followed_id_;
+    followed_alive = followed_alive || followed;
+    const bool kept = followed && t.info.gap_m >= params_.min_gap_m &&
+                      t.info.gap_m <= params_.max_gap_m &&
+                      std::fabs(t.info.path_offset_m) <= params_.keep_half_width_m;
+    if (t.info.confirmed && (t.info.in_gate || kept) &&
         (best == nullptr || t.info.gap_m < best->info.gap_m)) {
       best = &t;
     }
@@ -314,7 +352,7 @@ Result<TrailerTrack> LidarTracker::Update(const ScanView& scan, double path_curv
 
   Observe();
   PredictTracks(scan.stamp_s);
-  Associate();
+  Associate(path_curvature_per_m);
   UpdateTracks(scan.stamp_s, path_curvature_per_m);
   SelectTarget(scan.stamp_s);
   Publish();

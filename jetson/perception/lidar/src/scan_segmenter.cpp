@@ -226,6 +226,21 @@ void ScanSegmenter::SplitGroups() {
           }
           if (chord_m > params_.split_distance_m && splittable(farthest)) {
             split_at = farthest;
+          } else if (chord_m > params_.split_distance_m) {
+            // A leg too sparse to be a face: a side seen at grazing incidence, a return or two
+            // per ten centimetres. Left in, it drags the other face's line and centre towards
+            // itself (a trailer's rear face seen with its side in a curve); so it is dropped,
+            // and the corner bounds the face that remains.
+            const bool short_left = farthest + 1 - part.first < min_points;
+            const bool short_right = part.end - farthest < min_points;
+            if (short_left && !short_right) {
+              stack_.push_back({farthest, part.end, false, part.last_free, part.group});
+              continue;
+            }
+            if (short_right && !short_left) {
+              stack_.push_back({part.first, farthest + 1, part.first_free, false, part.group});
+              continue;
+            }
           }
         }
       }

@@ -8,6 +8,12 @@ void ConstantVelocityFilter::Reset(double position, double position_variance,
   p_ << position_variance, 0.0, 0.0, rate_variance;
 }
 
+void ConstantVelocityFilter::Restart(double position, double position_variance) {
+  x_(0) = position;
+  p_(0, 0) = position_variance;
+  p_(0, 1) = p_(1, 0) = 0.0;
+}
+
 void ConstantVelocityFilter::Predict(double dt_s, double accel_sigma_mps2) {
   if (!(dt_s > 0.0)) {
     return;

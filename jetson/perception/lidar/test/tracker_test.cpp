@@ -90,6 +90,72 @@ TEST(LidarTracker, TrailerCornerInACurveStillGivesTheRearFace) {
   }
 }
 
+TEST(LidarTracker, ASideTooSparseToBeAFaceDoesNotDragTheRearFace) {
+  // 1.7 m ahead in a K-Track curve at the RPLidar's step: the trailer turned 19 degrees and
+  // 0.42 m to the left shows its left side at grazing incidence, a return every ten
+  // centimetres. Those returns are no face of their own and must not join the rear face's.
+  for (const double yaw_deg : {14.0, 19.0, 24.0}) {
+    LidarTracker tracker;
+    const auto scan = Render(Box({1.7, 0.42}, yaw_deg * kDeg, kTrailerWidthM, 0.6), 1000);
+    const TrailerTrack t = Feed(tracker, scan, 5, 0.0, 1.0 / 5.25);
+    ASSERT_TRUE(t.valid) << yaw_deg;
+    EXPECT_NEAR(t.gap_m, 1.7, 0.01) << yaw_deg;
+    EXPECT_NEAR(t.lateral_m, 0.42, 0.01) << yaw_deg;
+    EXPECT_NEAR(t.width_m, kTrailerWidthM, 0.02) << yaw_deg;
+  }
+}
+
+TEST(LidarTracker, TheFollowedTrailerIsKeptPastTheLaneGateButNotReplacedByAFartherOne) {
+  // Entering a curve the predecessor drifts off the own (still straight) path: past the lane
+  // gate (0.15 m), inside the keep gate (0.25 m). The truck beyond it, seen across the curve
+  // in the gate, must not take its place; a nearer object cutting in must.
+  const std::vector<sim::Segment2> beyond = Box({3.3, 0.0}, 0.0);
+  LidarTracker tracker;
+  std::vector<sim::Segment2> world = beyond;
+  lidar_test::Append(world, Box({1.2, 0.0}, 0.0));
+  TrailerTrack t = Feed(tracker, Render(world, 1000), 5);
+  ASSERT_TRUE(t.valid);
+  const std::uint32_t followed = t.track_id;
+  double lateral_m = 0.0;
+  for (int k = 1; k <= 5; ++k) {
+    lateral_m = 0.045 * k;  // to 0.225 m
+    world = beyond;
+    lidar_test::Append(world, Box({1.2, lateral_m}, 0.0));
+    t = Feed(tracker, Render(world, 1000), 1, 0.4 + k * kPeriodS);
+    ASSERT_TRUE(t.valid) << k;
+    EXPECT_EQ(t.track_id, followed) << k;
+    EXPECT_NEAR(t.gap_m, 1.2, 0.01) << k;
+  }
+  EXPECT_NEAR(t.lateral_m, lateral_m, 0.03);
+  EXPECT_EQ(tracker.counters().target_switches, 0U);
+  // A box cuts in at 0.6 m, in the lane: once confirmed, it is the target.
+  lidar_test::Append(world, Box({0.6, 0.0}, 0.0));
+  t = Feed(tracker, Render(world, 1000), 4, 1.1);
+  ASSERT_TRUE(t.valid);
+  EXPECT_NEAR(t.gap_m, 0.6, 0.01);
+}
+
+TEST(LidarTracker, AFollowedFaceThatJumpsIsReacquiredNotLost) {
+  // What the lidar sees of the trailer changes (its side joins the rear face, then splits off):
+  // the measured face jumps by more than the association gate (0.2 m) in one scan.
+  LidarTracker tracker;
+  TrailerTrack t = Feed(tracker, Render(Box({1.2, 0.0}, 0.0), 1000), 5);
+  ASSERT_TRUE(t.valid);
+  const std::uint32_t followed = t.track_id;
+  t = Feed(tracker, Render(Box({1.5, 0.05}, 0.0), 1000), 1, 0.5);
+  ASSERT_TRUE(t.valid);
+  EXPECT_EQ(t.track_id, followed);
+  EXPECT_NEAR(t.gap_m, 1.5, 0.01);  // restarted at the new face, not averaged towards it
+  EXPECT_NEAR(t.lateral_m, 0.05, 0.01);
+  EXPECT_EQ(tracker.counters().reacquisitions, 1U);
+  // Beyond the reacquisition gate (0.4 m) it is another object: the followed track coasts.
+  t = Feed(tracker, Render(Box({2.1, 0.05}, 0.0), 1000), 1, 0.6);
+  EXPECT_EQ(tracker.counters().reacquisitions, 1U);
+  EXPECT_EQ(t.state, TargetState::kCoasting);
+  EXPECT_EQ(t.track_id, followed);
+  EXPECT_LT(t.gap_m, 1.9);
+}
+
 TEST(LidarTracker, WallOutsideTheLaneGateIsIgnored) {
   // A barrier along the lane 0.3 m to the right, and a box on the left verge.
   std::vector<sim::Segment2> world = {{{0.3, -0.3}, {4.0, -0.3}}};

@@ -57,11 +57,22 @@ struct LidarTrackerParams {
   // leaves room for the trailer's off-tracking.
   bool lane_gate = true;
   double lane_half_width_m = 0.15;
+  // The target being followed is kept out to this offset: entering a curve, the own path's
+  // curvature (from the lane ahead of the truck) lags the predecessor's, which is already in
+  // the curve and off-tracking, so its face leaves the narrower gate for a few scans. Without
+  // this the tracker would fall back to the next track in the gate: two trucks ahead, seen
+  // across the curve. Below the adjacent lane's centre (0.35 m), and at least the lane gate.
+  double keep_half_width_m = 0.25;
   double min_gap_m = 0.05;
   double max_gap_m = 5.0;
 
   // --- Tracking: constant velocity on gap and lateral offset, Kalman filtered.
-  double association_gate_m = 0.2;   // predicted-to-measured distance for a match
+  double association_gate_m = 0.2;  // predicted-to-measured distance for a match
+  // The followed target's measured face can jump farther than that when what the lidar sees of
+  // it changes (in a curve, the trailer's side joins its rear face in one line, then splits off
+  // again). Left unmatched, the nearest unmatched observation within this distance and inside
+  // the keep gate continues it: its position restarts there, its rate is kept.
+  double reacquire_gate_m = 0.4;
   int birth_hits = 3;                // hits before a track may become the target
   int tentative_max_misses = 1;      // an unconfirmed track dies on more misses in a row
   double track_timeout_s = 0.3;      // a confirmed track unmeasured this long dies (lost target)

@@ -74,7 +74,7 @@ class LidarTracker {
 
   void Observe();
   void PredictTracks(double stamp_s);
-  void Associate();
+  void Associate(double path_curvature_per_m);
   void UpdateTracks(double stamp_s, double path_curvature_per_m);
   void SelectTarget(double stamp_s);
   void Publish();
@@ -91,6 +91,7 @@ class LidarTracker {
   std::vector<Pair> pairs_;
   std::vector<int> track_match_;        // observation per track, -1 if none
   std::vector<int> observation_match_;  // track per observation, -1 if none
+  int reacquired_track_ = -1;           // the followed track, matched beyond the gate
 
   bool started_ = false;
   double last_stamp_s_ = 0.0;

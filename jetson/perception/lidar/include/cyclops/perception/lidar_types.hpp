@@ -127,6 +127,7 @@ struct LidarTrackerCounters {
   std::uint64_t tracks_dropped = 0;
   std::uint64_t target_switches = 0;  // followed target changed without a loss in between
   std::uint64_t target_losses = 0;
+  std::uint64_t reacquisitions = 0;  // the followed target matched beyond the association gate
 };
 
 }  // namespace cyclops::perception

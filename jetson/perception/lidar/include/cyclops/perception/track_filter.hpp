@@ -14,6 +14,9 @@ class ConstantVelocityFilter {
   void Reset(double position, double position_variance, double rate_variance);
   void Predict(double dt_s, double accel_sigma_mps2);
   void Correct(double measured_position, double measurement_variance);
+  // Moves the position to a measurement outright, keeping the rate: for a track whose
+  // measurement jumped (another face of the same body) rather than its body.
+  void Restart(double position, double position_variance);
 
   double position() const { return x_(0); }
   double rate() const { return x_(1); }
