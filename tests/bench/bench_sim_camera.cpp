@@ -27,20 +27,13 @@ void Warm(const FloorTexture& floor) {
   }
 }
 
-void BM_CameraFrame(benchmark::State& state) {
-  const PaintMap paint(Oval());
-  const FloorTexture floor(paint, {}, 1);
-  Warm(floor);
-  CameraConfig config;
-  config.intrinsics =
-      state.range(0) == 0 ? CameraIntrinsics::WideLens() : CameraIntrinsics::OriginalTruck(0);
-  CameraRenderer camera(config, floor, 1);
+// Frames as the camera drives along the outer lane at 1 m/s, 30 a second, optionally with a
+// trailer 1.6 m ahead.
+void Drive(benchmark::State& state, CameraRenderer& camera, bool trailer_ahead) {
   const Road& road = Oval().roads().front();
-  const bool trailer_ahead = state.range(1) != 0;
   cv::Mat image;
   double s = 0.0;
   for (auto _ : state) {
-    // Drive along the outer lane at 1 m/s, 30 frames a second.
     const Pose2 ref = road.PoseAt(s);
     const Pose2 pose{road.PointAt(s, -0.175), ref.heading_rad};
     const Pose2 ahead = road.PoseAt(s + 1.6);
@@ -54,6 +47,17 @@ void BM_CameraFrame(benchmark::State& state) {
   }
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_CameraFrame(benchmark::State& state) {
+  const PaintMap paint(Oval());
+  const FloorTexture floor(paint, {}, 1);
+  Warm(floor);
+  CameraConfig config;
+  config.intrinsics =
+      state.range(0) == 0 ? CameraIntrinsics::WideLens() : CameraIntrinsics::OriginalTruck(0);
+  CameraRenderer camera(config, floor, 1);
+  Drive(state, camera, state.range(1) != 0);
   state.counters["floor_tiles"] = static_cast<double>(floor.tiles_baked());
 }
 BENCHMARK(BM_CameraFrame)
@@ -82,22 +86,8 @@ void BM_CameraFrameForPerception(benchmark::State& state) {
   }
   CameraRenderer camera(config, floor, 1);
   camera.SetRegion(view->footprint());
-  const Road& road = Oval().roads().front();
-  cv::Mat image;
-  double s = 0.0;
-  for (auto _ : state) {
-    const Pose2 ref = road.PoseAt(s);
-    const Pose2 pose{road.PointAt(s, -0.175), ref.heading_rad};
-    const Pose2 ahead = road.PoseAt(s + 1.6);
-    const SceneBox trailer{
-        road.PointAt(s + 1.6 + 0.3, -0.175), ahead.heading_rad, 0.6, 0.2, 0.06, 0.3, 230.0};
-    camera.Render(pose, {&trailer, 1}, image);
-    benchmark::DoNotOptimize(image.data);
-    s += 1.0 / 30.0;
-  }
+  Drive(state, camera, true);
   state.counters["pixels"] = cv::countNonZero(view->footprint());
-  state.counters["frames_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CameraFrameForPerception)->Unit(benchmark::kMillisecond);
 
