@@ -115,8 +115,8 @@ class Run {
       for (std::size_t i = 0; i < n; ++i) {
         const CameraConfig config = CameraConfigFor(scenario, i);
         const std::uint64_t seed = scenario.seed * 1000003u + i;
-        // The shipped lens is the same on every truck; the original trucks' differ.
-        if (i > 0 && scenario.camera.lens != "original") {
+        // Trucks with the same camera share its tables (the original trucks' lenses differ).
+        if (i > 0 && config == cameras_.front()->config()) {
           cameras_.push_back(std::make_unique<CameraRenderer>(cameras_.front()->Twin(seed)));
         } else {
           cameras_.push_back(std::make_unique<CameraRenderer>(config, *floor_, seed));

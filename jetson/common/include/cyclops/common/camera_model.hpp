@@ -43,6 +43,8 @@ struct CameraIntrinsics {
   static CameraIntrinsics WideLens();
   // Checks sizes, focal lengths and the principal point.
   Status Validate() const;
+
+  bool operator==(const CameraIntrinsics&) const = default;
 };
 
 class CameraModel {

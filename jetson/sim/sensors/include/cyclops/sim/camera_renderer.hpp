@@ -33,6 +33,8 @@ struct CameraMount {
   double pitch_down_rad = 14.0 * std::numbers::pi / 180.0;
   double yaw_rad = 0.0;
   double roll_rad = 0.0;
+
+  bool operator==(const CameraMount&) const = default;
 };
 
 struct CameraConfig {
@@ -47,6 +49,8 @@ struct CameraConfig {
   double vignetting = 0.3;          // relative loss of brightness in the frame's corners
   double noise_dn = 2.0;            // sensor noise, one sigma
   double blur_px = 0.0;             // defocus, Gaussian sigma; 0 for none
+
+  bool operator==(const CameraConfig&) const = default;
 };
 
 // A vehicle body as the camera sees it: an upright box.
@@ -65,7 +69,7 @@ class CameraRenderer {
   // `floor` must outlive the renderer; several renderers may share it.
   CameraRenderer(const CameraConfig& config, const FloorTexture& floor, std::uint64_t seed);
 
-  // Another camera of this kind (lens, mount, optics, floor), with its own region and its own
+  // Another camera of this kind (the same config and floor), with its own region and its own
   // draws of noise: it shares this one's per-pixel tables, so a platoon of like trucks keeps one
   // copy of them in cache.
   CameraRenderer Twin(std::uint64_t seed) const;
