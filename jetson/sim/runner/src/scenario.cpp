@@ -125,6 +125,8 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
   sc.start_s_m = r.NumberOr("start_s_m", 0.0, 0.0, 1e5);
   sc.initial_gap_m = r.NumberOr("initial_gap_m", 1.2, 0.2, 20.0);
   sc.control_rate_hz = r.NumberOr("control_rate_hz", 30.0, 5.0, 200.0);
+  // Up to what the firmware's speed loop accepts (Params::speed_max_mps).
+  sc.max_speed_mps = r.NumberOr("max_speed_mps", 1.4, 0.1, 2.0);
 
   std::set<std::string> names;
   std::set<std::uint32_t> ids;

@@ -36,7 +36,8 @@ const std::vector<std::string>& OverrideKeys() {
   static const std::vector<std::string> kKeys = {
       "seed",          "duration_s",       "start_s_m",
       "initial_gap_m", "network.delay_ms", "network.jitter_ms",
-      "network.loss",  "target_speed_mps", "target_gap_m"};
+      "network.loss",  "target_speed_mps", "target_gap_m",
+      "max_speed_mps"};
   return kKeys;
 }
 
@@ -69,6 +70,11 @@ Status ApplyOverride(Scenario& s, const std::string& key, double value) {
       return bad("cannot be negative");
     }
     (key == "network.delay_ms" ? s.network.delay_s : s.network.jitter_s) = value * 1e-3;
+  } else if (key == "max_speed_mps") {
+    if (value < 0.1 || value > 2.0) {
+      return bad("0.1 to 2.0 m/s (the firmware's speed limit)");
+    }
+    s.max_speed_mps = value;
   } else if (key == "network.loss") {
     if (value < 0.0 || value > 1.0) {
       return bad("a probability, 0 to 1");

@@ -59,6 +59,26 @@ TEST(Runner, ThreeTrucksPlatoonOnTheOval) {
   EXPECT_EQ(run->string_stability_ratios.size(), 1u);
 }
 
+TEST(Runner, TheScenariosSpeedLimitCapsTheLeaderAndTheFollowers) {
+  // A 1.5 m/s target above the paper's V_r^max of 1.4 m/s runs at 1.4; with the limit raised,
+  // at 1.5, the followers free to go faster still to hold their gaps.
+  Scenario capped = Short(14.0);
+  capped.schedule.front().speed_mps = 1.5;
+  Scenario raised = capped;
+  raised.max_speed_mps = 1.7;
+  const Result<RunRecord> at_cap = RunScenario(capped);
+  const Result<RunRecord> above = RunScenario(raised);
+  ASSERT_TRUE(at_cap.ok()) << at_cap.status().message();
+  ASSERT_TRUE(above.ok()) << above.status().message();
+  EXPECT_NEAR(at_cap->samples[0].back().speed_mps, 1.4, 0.03);
+  EXPECT_NEAR(above->samples[0].back().speed_mps, 1.5, 0.03);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LT(at_cap->trucks[i].speed_max_mps, 1.45) << i;
+  }
+  EXPECT_GT(above->trucks[2].speed_max_mps, 1.5);
+  EXPECT_TRUE(above->trucks[2].collisions_s.empty());
+}
+
 TEST(Runner, TheSameSeedWritesTheSameCsv) {
   const auto dir = std::filesystem::temp_directory_path() / "cyclops_runner_test";
   std::filesystem::create_directories(dir / "a");

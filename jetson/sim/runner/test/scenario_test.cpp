@@ -36,6 +36,7 @@ TEST(Scenario, ReadsAMinimalScenarioWithDefaults) {
   EXPECT_EQ(s->trucks.size(), 2u);
   EXPECT_EQ(s->seed, 1u);
   EXPECT_DOUBLE_EQ(s->network.delay_s, 0.005);
+  EXPECT_DOUBLE_EQ(s->max_speed_mps, 1.4);  // the paper's V_r^max
   EXPECT_TRUE(s->write_csv);
 }
 
@@ -84,6 +85,7 @@ TEST(Scenario, ErrorsNameTheFileTheKeyAndTheReason) {
             std::string::npos);
   EXPECT_NE(ErrorOf(kMinimal + "faults: [{kind: v2v_delay, truck: FV1, t_s: 1}]\n").find("delay_s"),
             std::string::npos);
+  EXPECT_NE(ErrorOf(kMinimal + "max_speed_mps: 2.5\n").find("max_speed_mps"), std::string::npos);
 }
 
 TEST(Scenario, PicksTheLaneDetector) {

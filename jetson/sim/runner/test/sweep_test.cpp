@@ -68,6 +68,11 @@ TEST(Sweep, RefusesUnknownParametersBadRangesAndInvalidPoints) {
   EXPECT_NE(message.find("run 1"), std::string::npos) << message;
   EXPECT_NE(message.find("probability"), std::string::npos) << message;
   EXPECT_FALSE(Sweep::Load(WriteSweep("")).ok());
+  EXPECT_NE(Sweep::Load(WriteSweep("grid: {max_speed_mps: [1.6, 2.4]}\n"))
+                .status()
+                .message()
+                .find("firmware's speed limit"),
+            std::string::npos);
 }
 
 TEST(Sweep, ARowSummarisesARun) {

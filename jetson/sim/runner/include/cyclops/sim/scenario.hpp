@@ -119,7 +119,10 @@ struct Scenario {
   CameraSpec camera;
   PerceptionSpec perception;
   double control_rate_hz = 30.0;  // one control cycle per camera frame
-  double sample_rate_hz = 20.0;   // rows in the CSV
+  // V_r^max: the leader's speed limit and the followers' saturation (paper: 1.4 m/s). A target
+  // above it runs at it.
+  double max_speed_mps = 1.4;
+  double sample_rate_hz = 20.0;  // rows in the CSV
   bool write_csv = true;
   bool write_json = true;
   bool write_png = true;

@@ -22,8 +22,8 @@
 namespace cyclops::sim {
 
 // The scenario values a sweep may set: seed, duration_s, start_s_m, initial_gap_m,
-// network.delay_ms, network.jitter_ms, network.loss, and target_speed_mps / target_gap_m (a
-// constant target from t 0, replacing the schedule's values for it).
+// network.delay_ms, network.jitter_ms, network.loss, max_speed_mps, and target_speed_mps /
+// target_gap_m (a constant target from t 0, replacing the schedule's values for it).
 Status ApplyOverride(Scenario& scenario, const std::string& key, double value);
 const std::vector<std::string>& OverrideKeys();
 
