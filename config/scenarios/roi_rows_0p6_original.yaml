@@ -1,10 +1,9 @@
 # The paper's dynamic-ROI experiment (section V-A) with the ORIGINAL implementation's lane
 # detector (perception/lane/baseline_lane_detector.hpp, re-implemented from its description):
-# three trucks at 1.0 m/s and a 0.6 m gap, its row-cut dynamic ROI. Observed here
-# (docs/experiments.md): the
-# original's windows lose the inner line where the first curve carries it out of the
-# bird's-eye view, and the leader itself leaves its lane, trailer or none; so the paper's
-# static-against-dynamic comparison is not reproduced with it.
+# three trucks at 1.0 m/s and a 0.6 m gap, its row-cut ROI. Observed here (docs/experiments.md): at
+# the first curve's entry the original's windows slide off the dashed divider, and the leader
+# itself ends up driving on the outer line; so the paper's static-against-dynamic comparison is
+# not reproduced with it.
 name: roi-rows-0p6-original
 description: the original lane detector at 1.0 m/s and a 0.6 m gap, its row-cut ROI
 seed: 1

@@ -37,6 +37,8 @@ constexpr double kLaneWidthM = 0.35;
 // The dynamic ROI cuts only for lidar gaps in this open band (reference §2.7).
 constexpr double kCutMinGapM = 0.30;
 constexpr double kCutMaxGapM = 1.24;
+// The original's trust row 320: 1.24 - 320 / 489.8 m ahead of the lidar.
+constexpr double kTrustOfLidarM = kOriginalFarOfLidarM - 320.0 / kOriginalRowPxPerM;
 
 }  // namespace
 
@@ -232,7 +234,10 @@ void BaselineLaneDetector::Evaluate() {
   d.state = LaneState::kTracking;
   d.reject_reason.clear();
   d.confidence = 1.0;
-  const double slope = d.centre.Slope(preview_m_);
+  // The original's e1 takes the chord from its preview row to its trust row (0.59 m ahead of
+  // the lidar), not the tangent at the preview.
+  const double trust_m = view_.calibration().lidar_forward_m + kTrustOfLidarM;
+  const double slope = (d.centre.At(preview_m_) - d.centre.At(trust_m)) / (preview_m_ - trust_m);
   const double offset = d.centre.At(preview_m_);
   d.preview_error_m = -offset * std::cos(std::atan(slope));
   d.heading_error_rad = -std::atan(slope);

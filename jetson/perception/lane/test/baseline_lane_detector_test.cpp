@@ -111,6 +111,24 @@ TEST(BaselineLaneDetector, InTheCurveTheTrailerCorruptsTheStaticRoisCentre) {
   }
 }
 
+// The original's e1 extrapolates the chord from its preview row (1.04 m ahead of the lidar) to
+// its trust row (0.59 m): in a curve that is the lane's heading halfway between them, not at the
+// preview, some 0.04 rad less on the K-Track's radii.
+TEST(BaselineLaneDetector, InACurveTheHeadingIsTheChordsFromTheTrustRowToThePreview) {
+  SimScene scene;
+  constexpr double kChordMidM = 0.5 * (kPreviewM + 0.30 + 0.5867);
+  for (const double s : {10.0, 10.5, 11.0}) {
+    const Pose2 truck = scene.TruckAt(s, 0.0, 0.0);
+    BaselineLaneDetector detector = MakeDetector(scene, false);
+    const LaneDetection& d = detector.Process(scene.Render(truck), 0.0, std::nullopt);
+    ASSERT_TRUE(d.valid) << "s " << s;
+    const double tangent_rad = scene.TruthAt(truck, kPreviewM).heading_error_rad;
+    EXPECT_NEAR(d.heading_error_rad, scene.TruthAt(truck, kChordMidM).heading_error_rad, 0.015)
+        << "s " << s;
+    EXPECT_GT(std::fabs(d.heading_error_rad - tangent_rad), 0.025) << "s " << s;
+  }
+}
+
 TEST(BaselineLaneDetector, KeepsTheOldFitWhenAPeakIsMissing) {
   SimScene scene;
   BaselineLaneDetector detector = MakeDetector(scene, false);
