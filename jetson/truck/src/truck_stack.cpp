@@ -29,6 +29,12 @@ TruckStackConfig TruckStackConfig::ForTruck(std::uint32_t id) {
   return c;
 }
 
+void TruckStackConfig::LimitSpeed(double max_speed_mps) {
+  profile.max_speed_mps = max_speed_mps;
+  gap.max_reference_mps = max_speed_mps;
+  braking.max_speed_mps = std::max(braking.max_speed_mps, max_speed_mps);
+}
+
 TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& clock)
     : config_(std::move(config)),
       clock_(clock),

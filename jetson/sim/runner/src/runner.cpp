@@ -895,10 +895,7 @@ TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   spec.stack = truck::TruckStackConfig::ForTruck(scenario.trucks[index].id);
   // The truck ahead in the scenario, whatever the ids.
   spec.stack.predecessor_id = index > 0 ? scenario.trucks[index - 1].id : spec.stack.truck_id;
-  spec.stack.profile.max_speed_mps = scenario.max_speed_mps;
-  spec.stack.gap.max_reference_mps = scenario.max_speed_mps;
-  spec.stack.braking.max_speed_mps =
-      std::max(spec.stack.braking.max_speed_mps, scenario.max_speed_mps);
+  spec.stack.LimitSpeed(scenario.max_speed_mps);
   if (scenario.camera.render && scenario.perception.mode == PerceptionMode::kSensors) {
     const TruckSpec truck =
         TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);

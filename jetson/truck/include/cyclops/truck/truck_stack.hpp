@@ -53,6 +53,9 @@ struct TruckStackConfig {
 
   // The defaults for truck `id`: the original trucks' lane-keeping gains, the paper's gap gains.
   static TruckStackConfig ForTruck(std::uint32_t id);
+  // V_r^max: the leader's speed limit, the followers' saturation, and the speed the emergency
+  // braking's slow-down zone is sized for (never below its own).
+  void LimitSpeed(double max_speed_mps);
   bool leader() const { return truck_id == 0; }
 };
 
