@@ -204,11 +204,17 @@ void LaneDetector::PrefixSums() {
     const std::uint8_t* row = debug_.binary.ptr<std::uint8_t>(v);
     std::int32_t* count = count_prefix_.data() + static_cast<std::size_t>(v) * stride;
     std::int32_t* column = column_prefix_.data() + static_cast<std::size_t>(v) * stride;
+    // Running sums in locals: through the arrays, every step would reload what it just stored,
+    // since the byte-wide row may alias them.
+    std::int32_t count_sum = 0;
+    std::int32_t column_sum = 0;
     count[0] = 0;
     column[0] = 0;
     for (int u = 0; u < w; ++u) {
-      count[u + 1] = count[u] + row[u];
-      column[u + 1] = column[u] + row[u] * u;
+      count_sum += row[u];
+      column_sum += row[u] * u;
+      count[u + 1] = count_sum;
+      column[u + 1] = column_sum;
     }
   }
 }

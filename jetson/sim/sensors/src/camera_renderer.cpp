@@ -333,13 +333,13 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
     const int r = static_cast<int>(std::ceil(4.0 * config_.blur_px));
     cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
   }
-  // Gaps this short are shaded with the pixels around them (and not drawn): the floor is
-  // sampled eight pixels at a time, and a bird's-eye view's near rows read every other pixel.
+  // Gaps this short are drawn with the pixels around them: the floor is sampled and exposed
+  // eight pixels at a time, and a bird's-eye view's near rows read every other pixel.
   constexpr int kShortGapPx = 8;
   region_.resize(static_cast<std::size_t>(grown.rows));
   for (int v = 0; v < grown.rows; ++v) {
     const std::uint8_t* row = grown.ptr<std::uint8_t>(v);
-    RowRegion& r = region_[static_cast<std::size_t>(v)];
+    RowRuns& runs = region_[static_cast<std::size_t>(v)];
     for (int u = 0; u < grown.cols;) {
       if (row[u] == 0) {
         ++u;
@@ -349,11 +349,10 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
       while (u < grown.cols && row[u] != 0) {
         ++u;
       }
-      r.spans.emplace_back(start, u);
-      if (!r.runs.empty() && start - r.runs.back().second <= kShortGapPx) {
-        r.runs.back().second = u;
+      if (!runs.empty() && start - runs.back().second <= kShortGapPx) {
+        runs.back().second = u;
       } else {
-        r.runs.emplace_back(start, u);
+        runs.emplace_back(start, u);
       }
     }
   }
@@ -368,7 +367,7 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
   if (sparse) {
     image.setTo(0);
   }
-  const RowRegion whole_row{{{0, in.width_px}}, {{0, in.width_px}}};
+  const RowRuns whole_row{{0, in.width_px}};
   const Eigen::Vector3d c = CameraPosition(vehicle);
   const double cos_h = std::cos(vehicle.heading_rad);
   const double sin_h = std::sin(vehicle.heading_rad);
@@ -408,8 +407,8 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px);
     const float* fx_row = tb.floor_x.data() + base;
     const float* fy_row = tb.floor_y.data() + base;
-    const RowRegion& region = sparse ? region_[static_cast<std::size_t>(v)] : whole_row;
-    for (const auto& [u_begin, u_end] : region.runs) {
+    const RowRuns& runs = sparse ? region_[static_cast<std::size_t>(v)] : whole_row;
+    for (const auto& [u_begin, u_end] : runs) {
       // The floor, or the backdrop beyond it.
       floor_.SampleRotated(gx0, gy0, gcos, gsin, fx_row + u_begin, fy_row + u_begin,
                            tb.base_level.data() + base + u_begin, u_end - u_begin,
@@ -446,9 +445,7 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
           }
         }
       }
-    }
-    // Exposed, vignetted and noised, where the region asks.
-    for (const auto& [u_begin, u_end] : region.spans) {
+      // Exposed, vignetted and noised.
       const std::size_t first = base + static_cast<std::size_t>(u_begin);
       Expose(row_levels_.data() + u_begin, tb.gain.data() + first, noise, first, u_end - u_begin,
              vectors_, row + u_begin);

@@ -238,8 +238,9 @@ TEST(CameraRenderer, TheSameSeedRendersTheSameFrames) {
 namespace cyclops::sim {
 namespace {
 
-// Drawing only a region draws exactly what the whole frame has there, noise and all, and
-// nothing elsewhere; a whole frame can still be asked for.
+// Drawing only a region draws exactly what the whole frame has there, noise and all, and in
+// the short gaps on a row between its pixels, and nothing elsewhere; a whole frame can still be
+// asked for.
 TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   Scene scene;
   CameraConfig config;
@@ -260,8 +261,14 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   cv::Mat sparse;
   whole.Render(pose, trailer, full);
   part.Render(pose, trailer, sparse);
+  // The grid's gaps of 3 px are drawn; the 100 px either side of the block are not, but for
+  // the grid's own pixels in them.
+  cv::Mat drawn = mask.clone();
+  for (int v = 0; v < 480; v += 4) {
+    drawn.row(v).colRange(0, 637).setTo(255);  // to the last grid pixel, 636
+  }
   cv::Mat expected = cv::Mat::zeros(480, 640, CV_8UC1);
-  full.copyTo(expected, mask);
+  full.copyTo(expected, drawn);
   EXPECT_EQ(cv::countNonZero(sparse != expected), 0);
   cv::Mat again;
   whole.Render(pose, trailer, full);  // each renderer's second frame: the same noise draws

@@ -85,7 +85,9 @@ class CameraRenderer {
 
   // Draw only where `mask` (CV_8UC1, the frame's size) is non-zero: the pixels a consumer
   // reads, such as the lane detector's bird's-eye remap and camera health's grid. The frame's
-  // cost falls with the pixels drawn; what is drawn is unchanged. An empty mask draws all.
+  // cost falls with the pixels drawn; what is drawn is unchanged. Gaps of up to 8 px between
+  // the mask's pixels on a row are drawn too, so that they are drawn eight at a time; the rest
+  // of the frame is 0. An empty mask draws all.
   // With blur the region grows by the kernel, so that blurred pixels see their neighbours.
   void SetRegion(const cv::Mat& mask);
 
@@ -139,13 +141,10 @@ class CameraRenderer {
   // Scratch for one row: the level each pixel sees, and how far along its ray.
   std::vector<float> row_levels_;
   std::vector<float> row_depth_;
-  // Per row, the column spans [first, second) to draw, and the runs that cover them (spans
-  // with short gaps between them joined, the unit of shading); empty: the whole frame.
-  struct RowRegion {
-    std::vector<std::pair<int, int>> spans;
-    std::vector<std::pair<int, int>> runs;
-  };
-  std::vector<RowRegion> region_;
+  // Per row, the column runs [first, second) to draw: the mask's spans, short gaps between them
+  // joined. Empty: the whole frame.
+  using RowRuns = std::vector<std::pair<int, int>>;
+  std::vector<RowRuns> region_;
   std::uint64_t rng_state_;
   bool vectors_;
 };
