@@ -16,8 +16,10 @@
 namespace cyclops::sim {
 namespace {
 
-// Small enough to stay in cache; a frame reads it from a random start with a random stride.
+// Small enough to stay in cache; a frame reads it from a random start. The table carries the
+// first samples again after the last, so that eight in a row are one load wherever they start.
 constexpr std::size_t kNoiseSamples = 1 << 16;
+constexpr std::size_t kNoiseWrap = 8;
 
 std::uint64_t SplitMix(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -29,13 +31,12 @@ std::uint64_t SplitMix(std::uint64_t& state) {
 // A level that marks a pixel outside the lens's image circle, drawn black.
 constexpr float kOutsideLens = -1.0f;
 
-// Pixel i's noise is sample (start + i * stride) of the run: the same whatever else is drawn.
+// Pixel i's noise is sample (start + i) of the run: the same whatever else is drawn.
 struct NoiseWalk {
   const float* samples;
   std::size_t start;
-  std::size_t stride;
-  float At(std::size_t pixel) const {
-    return samples[(start + pixel * stride) & (kNoiseSamples - 1)];
+  const float* At(std::size_t pixel) const {
+    return samples + ((start + pixel) & (kNoiseSamples - 1));
   }
 };
 
@@ -57,13 +58,7 @@ __attribute__((target("avx2"))) void ExposeEightAvx2(const float* level, const f
                                                      const NoiseWalk& noise, std::size_t pixel,
                                                      std::uint8_t* out) {
   const __m256 l = _mm256_loadu_ps(level);
-  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i index = _mm256_and_si256(
-      _mm256_add_epi32(
-          _mm256_set1_epi32(static_cast<int>(noise.start + pixel * noise.stride)),
-          _mm256_mullo_epi32(lanes, _mm256_set1_epi32(static_cast<int>(noise.stride)))),
-      _mm256_set1_epi32(static_cast<int>(kNoiseSamples - 1)));
-  const __m256 n = _mm256_i32gather_ps(noise.samples, index, 4);
+  const __m256 n = _mm256_loadu_ps(noise.At(pixel));
   __m256 value = _mm256_add_ps(_mm256_mul_ps(l, _mm256_loadu_ps(gain)), n);
   const __m256 outside = _mm256_cmp_ps(l, _mm256_set1_ps(kOutsideLens), _CMP_EQ_OQ);
   value = _mm256_blendv_ps(value, _mm256_setzero_ps(), outside);
@@ -89,7 +84,7 @@ void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::
   (void)vectors;
 #endif
   for (; i < n; ++i) {
-    ExposeOne(level[i], gain[i], noise.At(pixel + static_cast<std::size_t>(i)), out + i);
+    ExposeOne(level[i], gain[i], *noise.At(pixel + static_cast<std::size_t>(i)), out + i);
   }
 }
 
@@ -163,11 +158,12 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& f
   }
 
   std::mt19937_64 rng(seed ^ 0xC0FFEEull);
-  tb.noise.resize(kNoiseSamples);
+  tb.noise.resize(kNoiseSamples + kNoiseWrap);
   std::normal_distribution<float> gauss(0.0f, static_cast<float>(config_.noise_dn));
-  for (float& n : tb.noise) {
-    n = config_.noise_dn > 0.0 ? gauss(rng) : 0.0f;
+  for (std::size_t i = 0; i < kNoiseSamples; ++i) {
+    tb.noise[i] = config_.noise_dn > 0.0 ? gauss(rng) : 0.0f;
   }
+  std::copy_n(tb.noise.begin(), kNoiseWrap, tb.noise.begin() + kNoiseSamples);
   tables_ = std::move(tables);
 }
 
@@ -399,9 +395,7 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
   const auto gy0 = static_cast<float>((c.y() - floor_.origin_y_m()) * inv_texel - 0.5);
   const auto gcos = static_cast<float>(cos_h * inv_texel);
   const auto gsin = static_cast<float>(sin_h * inv_texel);
-  NoiseWalk noise{tb.noise.data(), 0, 1};
-  noise.start = SplitMix(rng_state_) % kNoiseSamples;
-  noise.stride = 1 + SplitMix(rng_state_) % 7;
+  const NoiseWalk noise{tb.noise.data(), SplitMix(rng_state_) % kNoiseSamples};
   for (int v = 0; v < in.height_px; ++v) {
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px);

@@ -132,7 +132,7 @@ class CameraRenderer {
     std::vector<float> base_level;
     // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).
     bool forward_only = true;
-    // A run of Gaussian samples; each frame reads it from its own random start and stride.
+    // A run of Gaussian samples; each frame reads it from its own random start.
     std::vector<float> noise;
   };
   CameraRenderer(const CameraRenderer& kind, std::uint64_t seed);
