@@ -49,22 +49,27 @@ void Drive(benchmark::State& state, CameraRenderer& camera, bool trailer_ahead) 
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// `far`: the floor beyond 1.5 m drawn from the far detail, as the runner draws it.
 void BM_CameraFrame(benchmark::State& state) {
   const PaintMap paint(Oval());
   const FloorTexture floor(paint, {}, 1);
+  const FloorTexture far_floor(paint, {}, 1, FloorDetail::Far());
   Warm(floor);
+  Warm(far_floor);
   CameraConfig config;
   config.intrinsics =
       state.range(0) == 0 ? CameraIntrinsics::WideLens() : CameraIntrinsics::OriginalTruck(0);
-  CameraRenderer camera(config, floor, 1);
+  CameraRenderer camera(config, floor, 1,
+                        state.range(2) != 0 ? FarFloor{&far_floor, 1.5} : FarFloor{});
   Drive(state, camera, state.range(1) != 0);
   state.counters["floor_tiles"] = static_cast<double>(floor.tiles_baked());
 }
 BENCHMARK(BM_CameraFrame)
-    ->ArgNames({"brown", "trailer"})
-    ->Args({0, 0})
-    ->Args({0, 1})
-    ->Args({1, 1})
+    ->ArgNames({"brown", "trailer", "far"})
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 // As the lock-step runner renders for perception: only the pixels the lane detector's

@@ -52,6 +52,14 @@ CameraConfig CameraConfigFor(const Scenario& scenario, std::size_t i) {
   return config;
 }
 
+// Where a camera's floor may be drawn at less detail: beyond the lane detector's view (as
+// PerceptionOf leaves it) with a margin for the remap's neighbours; camera health's grid reads
+// farther, but no finer than the far floor's texels.
+double FarFloorFrom(const CameraConfig& camera) {
+  const perception::BirdsEyeCalibration view;
+  return std::hypot(view.far_m - camera.mount.forward_m, view.half_width_m) + 0.3;
+}
+
 // The truck's perception for its simulated camera (perfectly calibrated: the detector's
 // calibration is the renderer's) and lidar.
 truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const CameraConfig& camera,
@@ -112,6 +120,8 @@ class Run {
     if (scenario.camera.render || host_ != nullptr) {
       paint_ = std::make_unique<PaintMap>(world_.track());
       floor_ = std::make_unique<FloorTexture>(*paint_, FloorLook{}, scenario.seed);
+      far_floor_ =
+          std::make_unique<FloorTexture>(*paint_, FloorLook{}, scenario.seed, FloorDetail::Far());
       for (std::size_t i = 0; i < n; ++i) {
         const CameraConfig config = CameraConfigFor(scenario, i);
         const std::uint64_t seed = scenario.seed * 1000003u + i;
@@ -119,7 +129,8 @@ class Run {
         if (i > 0 && config == cameras_.front()->config()) {
           cameras_.push_back(std::make_unique<CameraRenderer>(cameras_.front()->Twin(seed)));
         } else {
-          cameras_.push_back(std::make_unique<CameraRenderer>(config, *floor_, seed));
+          cameras_.push_back(std::make_unique<CameraRenderer>(
+              config, *floor_, seed, FarFloor{far_floor_.get(), FarFloorFrom(config)}));
         }
         if (sensing_) {
           // Only the pixels perception reads are drawn; snapshots are drawn whole.
@@ -847,7 +858,8 @@ class Run {
   std::vector<std::unique_ptr<truck::FileRecordSink>> sinks_;
   bool sensing_ = false;  // perception on rendered frames and simulated scans
   std::unique_ptr<PaintMap> paint_;
-  std::unique_ptr<FloorTexture> floor_;  // one floor, seen by every camera
+  std::unique_ptr<FloorTexture> floor_;      // one floor, seen by every camera
+  std::unique_ptr<FloorTexture> far_floor_;  // and the same where it is far from them
   std::vector<std::unique_ptr<CameraRenderer>> cameras_;
   std::vector<cv::Mat> frames_;
   std::vector<SceneBox> boxes_;

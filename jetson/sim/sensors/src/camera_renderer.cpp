@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -95,10 +96,11 @@ constexpr std::array<float, 3> kFaceShade = {1.0f, 0.78f, 0.9f};
 }  // namespace
 
 CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& floor,
-                               std::uint64_t seed)
+                               std::uint64_t seed, FarFloor far)
     : config_(config),
       model_(config.intrinsics),
       floor_(floor),
+      far_(far),
       rng_state_(seed),
       vectors_(CpuHasAvx2()) {
   const CameraMount& m = config_.mount;
@@ -124,6 +126,7 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& f
   tb.floor_t.resize(pixels);
   tb.gain.resize(pixels);
   tb.base_level.resize(pixels);
+  tb.far.assign(pixels, 0);
   row_levels_.resize(static_cast<std::size_t>(in.width_px));
   row_depth_.resize(static_cast<std::size_t>(in.width_px));
   const double corner = std::hypot(std::max(in.cx_px, in.width_px - 1 - in.cx_px),
@@ -144,10 +147,12 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& f
         tb.ray_z[i] = static_cast<float>(d.z());
         if (d.z() < 0.0) {
           const double t = -m.height_m / d.z();
-          if (t * std::hypot(d.x(), d.y()) < config_.floor_extent_m) {
+          const double reach_m = t * std::hypot(d.x(), d.y());
+          if (reach_m < config_.floor_extent_m) {
             tb.floor_x[i] = static_cast<float>(t * d.x());
             tb.floor_y[i] = static_cast<float>(t * d.y());
             tb.floor_t[i] = static_cast<float>(t);
+            tb.far[i] = far_.floor != nullptr && reach_m > far_.from_m ? 1 : 0;
           }
         }
       }
@@ -171,6 +176,7 @@ CameraRenderer::CameraRenderer(const CameraRenderer& kind, std::uint64_t seed)
     : config_(kind.config_),
       model_(kind.model_),
       floor_(kind.floor_),
+      far_(kind.far_),
       vehicle_from_camera_(kind.vehicle_from_camera_),
       tables_(kind.tables_),
       row_levels_(kind.row_levels_.size()),
@@ -388,13 +394,20 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
     rects.push_back(Outline(vehicle, b));
   }
 
-  // A pixel's floor point in the floor texture's texel coordinates is affine in its offset from
+  // A pixel's floor point in a floor texture's texel coordinates is affine in its offset from
   // the camera's foot in the vehicle frame.
-  const double inv_texel = 1.0 / floor_.texel_m();
-  const auto gx0 = static_cast<float>((c.x() - floor_.origin_x_m()) * inv_texel - 0.5);
-  const auto gy0 = static_cast<float>((c.y() - floor_.origin_y_m()) * inv_texel - 0.5);
-  const auto gcos = static_cast<float>(cos_h * inv_texel);
-  const auto gsin = static_cast<float>(sin_h * inv_texel);
+  struct FloorFrame {
+    const FloorTexture* floor;
+    float gx0, gy0, c, s;
+  };
+  const auto frame_of = [&](const FloorTexture& f) {
+    const double inv_texel = 1.0 / f.texel_m();
+    return FloorFrame{&f, static_cast<float>((c.x() - f.origin_x_m()) * inv_texel - 0.5),
+                      static_cast<float>((c.y() - f.origin_y_m()) * inv_texel - 0.5),
+                      static_cast<float>(cos_h * inv_texel), static_cast<float>(sin_h * inv_texel)};
+  };
+  const std::array<FloorFrame, 2> floors = {frame_of(floor_),
+                                            frame_of(far_.floor ? *far_.floor : floor_)};
   const NoiseWalk noise{tb.noise.data(), SplitMix(rng_state_) % kNoiseSamples};
   for (int v = 0; v < in.height_px; ++v) {
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
@@ -403,10 +416,19 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
     const float* fy_row = tb.floor_y.data() + base;
     const RowRuns& runs = sparse ? region_[static_cast<std::size_t>(v)] : whole_row;
     for (const auto& [u_begin, u_end] : runs) {
-      // The floor, or the backdrop beyond it.
-      floor_.SampleRotated(gx0, gy0, gcos, gsin, fx_row + u_begin, fy_row + u_begin,
-                           tb.base_level.data() + base + u_begin, u_end - u_begin,
-                           row_levels_.data() + u_begin);
+      // The floor, or the backdrop beyond it, in pieces that each see one floor's detail.
+      const std::uint8_t* far_row = tb.far.data() + base;
+      for (int a = u_begin; a < u_end;) {
+        const std::uint8_t level = far_row[a];
+        int b = a + 1;
+        while (b < u_end && far_row[b] == level) {
+          ++b;
+        }
+        const FloorFrame& f = floors[level];
+        f.floor->SampleRotated(f.gx0, f.gy0, f.c, f.s, fx_row + a, fy_row + a,
+                               tb.base_level.data() + base + a, b - a, row_levels_.data() + a);
+        a = b;
+      }
       // The bodies in front of that, nearest first.
       bool depth_ready = false;
       for (std::size_t k = 0; k < local.size(); ++k) {

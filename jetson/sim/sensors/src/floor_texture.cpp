@@ -55,11 +55,13 @@ float Periodic(const std::vector<float>& table, float x_m, float y_m, float inv_
 
 }  // namespace
 
-FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::uint64_t seed)
+FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::uint64_t seed,
+                           FloorDetail detail)
     : paint_(paint),
       look_(look),
-      texel_m_(paint.texel_m()),
-      inv_texel_(1.0 / paint.texel_m()),
+      detail_(detail),
+      texel_m_(paint.texel_m() * std::max(detail.texel_scale, 1)),
+      inv_texel_(1.0 / texel_m_),
       vectors_(CpuHasAvx2()) {
   std::mt19937_64 rng(seed ^ 0xC0FFEEull);
   mottle_fine_ = ValueNoise(rng);
@@ -67,7 +69,8 @@ FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::ui
   if (paint.width_m() <= 0.0 || paint.height_m() <= 0.0) {
     return;  // no roads: every level is computed where it is asked for
   }
-  // On the paint map's texel grid, so that baking reads its texels without interpolating.
+  // On the paint map's texel grid, so that at full detail baking reads its texels without
+  // interpolating.
   const double margin_texels = std::ceil(kMarginM * inv_texel_);
   origin_x_m_ = paint.origin_x_m() - margin_texels * texel_m_;
   origin_y_m_ = paint.origin_y_m() - margin_texels * texel_m_;
@@ -85,9 +88,11 @@ void FloorTexture::AllowVectors(bool allow) {
 float FloorTexture::Shade(double x_m, double y_m) const {
   const auto xf = static_cast<float>(x_m);
   const auto yf = static_cast<float>(y_m);
+  const float fine = detail_.fine_mottle ? 0.6f * Periodic(mottle_fine_, xf, yf,
+                                                           static_cast<float>(1.0 / kMottleFineM))
+                                         : 0.0f;
   const float mottle =
-      0.6f * Periodic(mottle_fine_, xf, yf, static_cast<float>(1.0 / kMottleFineM)) +
-      0.4f * Periodic(mottle_coarse_, xf, yf, static_cast<float>(1.0 / kMottleCoarseM));
+      fine + 0.4f * Periodic(mottle_coarse_, xf, yf, static_cast<float>(1.0 / kMottleCoarseM));
   const float floor =
       static_cast<float>(look_.floor_level_dn) * (1.0f + static_cast<float>(look_.mottle) * mottle);
   const float paint = paint_.Sample(x_m, y_m);

@@ -276,6 +276,27 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   EXPECT_EQ(cv::countNonZero(again != full), 0);
 }
 
+// The far floor is drawn only where the floor is farther than its distance: the near rows are
+// the same bits, and beyond, the coarser floor differs by little more than its fine mottle.
+TEST(CameraRenderer, AFarFloorIsDrawnOnlyBeyondItsDistance) {
+  Scene scene;
+  const FloorTexture far_floor(scene.paint, {}, 1, FloorDetail::Far());
+  CameraConfig config;
+  CameraRenderer near_only(config, scene.floor, 3);
+  CameraRenderer with_far(config, scene.floor, 3, {&far_floor, 1.5});
+  const Pose2 pose{{2.0, -0.175}, 0.02};
+  cv::Mat a;
+  cv::Mat b;
+  near_only.Render(pose, {}, a);
+  with_far.Render(pose, {}, b);
+  // The bottom 120 rows see the floor within a metre of the camera.
+  EXPECT_EQ(cv::countNonZero(a.rowRange(360, 480) != b.rowRange(360, 480)), 0);
+  EXPECT_GT(cv::countNonZero(a != b), 5000);
+  cv::Mat difference;
+  cv::absdiff(a, b, difference);
+  EXPECT_LT(cv::mean(difference)[0], 2.0);
+}
+
 // The AVX2 path (where the CPU has it) and the one-pixel path draw the same bits.
 TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
   Scene scene;

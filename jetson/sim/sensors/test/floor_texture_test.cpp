@@ -56,6 +56,28 @@ TEST(FloorTexture, BakesOnlyTheTilesLookedAt) {
   EXPECT_EQ(floor.tiles_baked(), 1u);
 }
 
+// The far detail: texels four times as wide, the 2 cm lines still there (blurred by the wider
+// texels), and the floor within the fine octave's share of the mottle of the full detail's
+// (the same seed: the same phases).
+TEST(FloorTexture, TheFarDetailKeepsTheLinesAndTheCoarseMottle) {
+  const Oval oval;
+  const FloorTexture near(oval.paint, {}, 1);
+  const FloorTexture far(oval.paint, {}, 1, FloorDetail::Far());
+  EXPECT_DOUBLE_EQ(far.texel_m(), 4.0 * near.texel_m());
+  double differs = 0.0;
+  int n = 0;
+  for (double s = 0.0; s < oval.road().length_m(); s += 0.31) {
+    const Vec2 line = oval.road().PointAt(s, 0.35);
+    EXPECT_GT(far.Level(line.x_m, line.y_m), 150.0f) << s;  // above halfway to the paint
+    const Vec2 lane = oval.road().PointAt(s, 0.2);
+    const float gap = std::fabs(far.Level(lane.x_m, lane.y_m) - near.Level(lane.x_m, lane.y_m));
+    EXPECT_LT(gap, 0.6f * 0.12f * 85.0f + 1.5f) << s;
+    differs += static_cast<double>(gap);
+    ++n;
+  }
+  EXPECT_GT(differs / n, 0.5);  // the fine octave is gone, not the texture
+}
+
 // The eight-at-a-time path and the one-point path give the same bits, for points on baked and
 // unbaked tiles, off the grid, and without a floor point (NaN).
 TEST(FloorTexture, VectorisedSpansMatchTheOnePointPathBitForBit) {

@@ -64,10 +64,19 @@ struct SceneBox {
   double level_dn = 230.0;  // of its end faces; sides and top are shaded darker
 };
 
+// The same floor at less detail (FloorDetail::Far), for a camera to draw where the floor is
+// more than `from_m` from its foot: beyond what perception reads closely, such as the lane
+// detector's view.
+struct FarFloor {
+  const FloorTexture* floor = nullptr;  // none: the floor everywhere
+  double from_m = 0.0;
+};
+
 class CameraRenderer {
  public:
-  // `floor` must outlive the renderer; several renderers may share it.
-  CameraRenderer(const CameraConfig& config, const FloorTexture& floor, std::uint64_t seed);
+  // The floors must outlive the renderer; several renderers may share them.
+  CameraRenderer(const CameraConfig& config, const FloorTexture& floor, std::uint64_t seed,
+                 FarFloor far = {});
 
   // Another camera of this kind (the same config and floor), with its own region and its own
   // draws of noise: it shares this one's per-pixel tables, so a platoon of like trucks keeps one
@@ -114,6 +123,7 @@ class CameraRenderer {
   CameraConfig config_;
   CameraModel model_;
   const FloorTexture& floor_;
+  FarFloor far_;
   Eigen::Matrix3d vehicle_from_camera_;
   // What depends only on the lens, the mount and the optics, computed once and shared by twins.
   struct Tables {
@@ -128,6 +138,8 @@ class CameraRenderer {
     std::vector<float> floor_x;
     std::vector<float> floor_y;
     std::vector<float> floor_t;
+    // 1 where the floor point is drawn from the far floor.
+    std::vector<std::uint8_t> far;
     std::vector<float> gain;
     std::vector<float> base_level;
     // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).

@@ -22,9 +22,21 @@ struct FloorLook {
   double paint_level_dn = 215.0;  // white markings
 };
 
+// How finely a floor is baked. The far level, for points a camera sees from metres away: a
+// pixel there covers centimetres of floor, so texels 4 paint texels wide (16 mm) suffice, and
+// the fine octave of the mottle, a centimetre across, averages out to its mean, 0.
+struct FloorDetail {
+  int texel_scale = 1;  // texels per side of the paint map's, per side of this floor's
+  bool fine_mottle = true;
+
+  static FloorDetail Far() { return {4, false}; }
+};
+
 class FloorTexture {
  public:
-  FloorTexture(const PaintMap& paint, const FloorLook& look, std::uint64_t seed);
+  // `seed` draws the mottle: floors of different details with the same seed share its phases.
+  FloorTexture(const PaintMap& paint, const FloorLook& look, std::uint64_t seed,
+               FloorDetail detail = {});
   FloorTexture(const FloorTexture&) = delete;
   FloorTexture& operator=(const FloorTexture&) = delete;
 
@@ -109,6 +121,7 @@ class FloorTexture {
 
   const PaintMap& paint_;
   FloorLook look_;
+  FloorDetail detail_;
   double texel_m_;
   double inv_texel_;
   double origin_x_m_ = 0.0;
