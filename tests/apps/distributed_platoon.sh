@@ -68,6 +68,8 @@ for name, m in s["trucks"].items():
         want(m["min_gap_m"] > 1.0, f"{name}: min gap {m['min_gap_m']:.3f} > 1.0 m")
 want(abs(float(rows["LV"][-1]["speed_mps"]) - 1.2) < 0.05, "LV ends at 1.2 m/s")
 want(s["string_stability_ratios"][0] < 1.25, f"string stability {s['string_stability_ratios'][0]:.3f} < 1.25")
+net = [l.strip() for l in open(f"{out}/sim.log", errors="replace") if l.startswith("platoon network:")]
+want(net and " 0 not sent" in net[0] and " 0 truck states refused" in net[0], f"every centre command went out, no state refused: {net}")
 PY
     [ "${CYCLOPS_COMPARE_LOCKSTEP:-0}" = 1 ] || { echo "PASS: $what"; exit 0; }
     "$build/jetson/apps/cyclops-sim/cyclops-sim" run "$scenario" --quiet --out "$work/lock" \

@@ -218,8 +218,14 @@ void ServedPlatoon::OnCenter(const truck::CenterCommand& command) {
   if (credentials_) {
     comms::platoon::SignInPlace(*credentials_, wire);
   }
-  // A command that could not go out is the trucks' to notice: the leader's centre timeout.
-  (void)node_->Write(wire);
+  // A command that could not go out is the trucks' to notice (the leader's centre timeout),
+  // and the run's summary counts it.
+  if (const Status s = node_->Write(wire); s.ok()) {
+    ++commands_sent_;
+  } else {
+    ++commands_unsent_;
+    last_unsent_why_ = s.message();
+  }
 }
 
 std::optional<truck::PlatoonState> ServedPlatoon::Reported(std::size_t truck) const {
@@ -248,6 +254,10 @@ std::vector<std::string> ServedPlatoon::Summary() const {
         " of " + std::to_string(c.offered) + " frames sent, " + std::to_string(c.dropped) +
         " dropped; " + std::to_string(t.states_heard) + " states heard");
   }
+  lines.push_back("platoon network: " + std::to_string(commands_sent_) + " centre commands sent, " +
+                  std::to_string(commands_unsent_) + " not sent" +
+                  (last_unsent_why_.empty() ? "" : " (last: " + last_unsent_why_ + ")") + "; " +
+                  std::to_string(states_refused_) + " truck states refused");
   return lines;
 }
 

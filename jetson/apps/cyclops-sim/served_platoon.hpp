@@ -69,7 +69,8 @@ class ServedPlatoon final : public sim::TruckHost {
 
   // One line per truck: its endpoints, for the processes to be pointed at.
   std::vector<std::string> Endpoints() const;
-  // One line per truck: what crossed each cable.
+  // One line per truck: what crossed each cable; then one for the platoon network: the
+  // centre's commands that went out and those that did not, and the states refused.
   std::vector<std::string> Summary() const;
 
  private:
@@ -103,6 +104,9 @@ class ServedPlatoon final : public sim::TruckHost {
   WallPacer pacer_;
   std::uint64_t steps_ = 0;
   std::uint64_t states_refused_ = 0;
+  std::uint64_t commands_sent_ = 0;
+  std::uint64_t commands_unsent_ = 0;
+  std::string last_unsent_why_;
 };
 
 }  // namespace cyclops::apps
