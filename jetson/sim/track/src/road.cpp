@@ -143,6 +143,18 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
   return {ds, d.Dot(LeftNormal(foot.heading_rad)), d.Norm(), foot.heading_rad};
 }
 
+namespace {
+
+// How far `point` can be from a piece at least: from its middle, less half its length. Only a
+// bound to skip pieces by, so sqrt will do where Norm's hypot (exact, and several times slower)
+// is not needed; the paint's rasteriser locates every texel near a line.
+double LowerBound(Vec2 point, Vec2 middle, double length_m) {
+  const Vec2 d = point - middle;
+  return std::sqrt(d.x_m * d.x_m + d.y_m * d.y_m) - 0.5 * length_m;
+}
+
+}  // namespace
+
 RoadPoint Road::Locate(Vec2 point) const {
   RoadPoint best;
   double best_distance = std::numeric_limits<double>::infinity();
@@ -151,7 +163,7 @@ RoadPoint Road::Locate(Vec2 point) const {
   std::size_t first = 0;
   double first_bound = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < pieces_.size(); ++i) {
-    const double bound = (point - pieces_[i].middle).Norm() - 0.5 * pieces_[i].length_m;
+    const double bound = LowerBound(point, pieces_[i].middle, pieces_[i].length_m);
     if (bound < first_bound) {
       first_bound = bound;
       first = i;
@@ -159,7 +171,7 @@ RoadPoint Road::Locate(Vec2 point) const {
   }
   for (std::size_t n = 0; n < pieces_.size(); ++n) {
     const std::size_t i = n == 0 ? first : (n <= first ? n - 1 : n);
-    if (n > 0 && (point - pieces_[i].middle).Norm() - 0.5 * pieces_[i].length_m > best_distance) {
+    if (n > 0 && LowerBound(point, pieces_[i].middle, pieces_[i].length_m) > best_distance) {
       continue;
     }
     const Projection proj = Project(pieces_[i], point);
