@@ -28,7 +28,12 @@ Result<Road> Road::Create(std::string id, Pose2 start, const std::vector<Segment
                     "road '" + road.id_ + "': segment " + std::to_string(road.pieces_.size()) +
                         " needs a positive length and a finite curvature");
     }
-    Piece piece{pose, road.length_m_, spec.length_m, spec.curvature_per_m, {}};
+    Piece piece{pose, road.length_m_, spec.length_m, spec.curvature_per_m, {}, {}, {}, {}};
+    piece.direction = UnitVector(pose.heading_rad);
+    piece.left = LeftNormal(pose.heading_rad);
+    if (std::fabs(spec.curvature_per_m) >= 1e-12) {
+      piece.centre = pose.position + (1.0 / spec.curvature_per_m) * piece.left;
+    }
     piece.middle = Advance(piece, 0.5 * spec.length_m).position;
     road.pieces_.push_back(piece);
     road.length_m_ += spec.length_m;
@@ -68,13 +73,12 @@ Pose2 Road::Advance(const Piece& piece, double ds_m) {
   const double k = piece.curvature_per_m;
   const double h0 = piece.start.heading_rad;
   if (std::fabs(k) < 1e-12) {
-    return {piece.start.position + ds_m * UnitVector(h0), h0};
+    return {piece.start.position + ds_m * piece.direction, h0};
   }
   // On an arc: the chord from the centre, turned by k ds.
   const double r = 1.0 / k;
-  const Vec2 centre = piece.start.position + r * LeftNormal(h0);
   const double h = h0 + k * ds_m;
-  return {centre - r * LeftNormal(h), h};
+  return {piece.centre - r * LeftNormal(h), h};
 }
 
 double Road::Wrap(double s_m) const {
@@ -111,12 +115,12 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
   const double k = piece.curvature_per_m;
   double ds = 0.0;
   if (std::fabs(k) < 1e-12) {
-    ds = (point - piece.start.position).Dot(UnitVector(h0));
+    ds = (point - piece.start.position).Dot(piece.direction);
   } else {
     // The arc point on the ray from the centre through `point` has heading h; its arc length
     // is the turn from the start heading, taken in the direction of travel.
     const double r = 1.0 / k;
-    const Vec2 d = point - (piece.start.position + r * LeftNormal(h0));
+    const Vec2 d = point - piece.centre;
     const double h = std::atan2(d.y_m, d.x_m) + (k > 0.0 ? 0.5 : -0.5) * std::numbers::pi;
     double turn = WrapAngle(h - h0);
     if (k > 0.0 && turn < 0.0) {
@@ -140,7 +144,8 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
   ds = std::max(ds, 0.0);
   const Pose2 foot = Advance(piece, ds);
   const Vec2 d = point - foot.position;
-  return {ds, d.Dot(LeftNormal(foot.heading_rad)), d.Norm(), foot.heading_rad};
+  const Vec2 normal = std::fabs(k) < 1e-12 ? piece.left : LeftNormal(foot.heading_rad);
+  return {ds, d.Dot(normal), d.Norm(), foot.heading_rad};
 }
 
 namespace {

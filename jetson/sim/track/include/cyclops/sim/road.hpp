@@ -89,6 +89,11 @@ class Road {
     // Every point of the piece lies within half its length of its middle point: a cheap lower
     // bound on the distance to it, so that Locate projects onto few pieces.
     Vec2 middle;
+    // UnitVector and LeftNormal of the start heading, and an arc's centre, computed once: the
+    // paint's rasteriser projects every texel near a line onto the pieces.
+    Vec2 direction;
+    Vec2 left;
+    Vec2 centre;
   };
 
   // The nearest point of one piece: arc length within it, signed offset, distance, heading.
