@@ -45,8 +45,9 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   c.stack = truck::TruckStackConfig::ForTruck(id);
   c.stack.predecessor_id =
       static_cast<std::uint32_t>(r.NumberOr("predecessor_id", id > 0 ? id - 1 : 0, 0, 15));
-  // Up to what the firmware's speed loop accepts (Params::speed_max_mps).
-  c.stack.LimitSpeed(r.NumberOr("max_speed_mps", 1.4, 0.1, 2.0));
+  c.stack.LimitSpeed(r.NumberOr("max_speed_mps", c.stack.profile.max_speed_mps,
+                                truck::TruckStackConfig::kLowestSpeedLimitMps,
+                                truck::TruckStackConfig::kHighestSpeedLimitMps));
   if (const auto link = r.Child("link", true)) {
     ConfigReader l(*link);
     c.port = l.OptionalString("port").value_or("");

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "cyclops/common/config.hpp"
+#include "cyclops/truck/truck_stack.hpp"
 
 namespace cyclops::sim {
 namespace {
@@ -125,8 +126,9 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
   sc.start_s_m = r.NumberOr("start_s_m", 0.0, 0.0, 1e5);
   sc.initial_gap_m = r.NumberOr("initial_gap_m", 1.2, 0.2, 20.0);
   sc.control_rate_hz = r.NumberOr("control_rate_hz", 30.0, 5.0, 200.0);
-  // Up to what the firmware's speed loop accepts (Params::speed_max_mps).
-  sc.max_speed_mps = r.NumberOr("max_speed_mps", 1.4, 0.1, 2.0);
+  sc.max_speed_mps =
+      r.NumberOr("max_speed_mps", sc.max_speed_mps, truck::TruckStackConfig::kLowestSpeedLimitMps,
+                 truck::TruckStackConfig::kHighestSpeedLimitMps);
 
   std::set<std::string> names;
   std::set<std::uint32_t> ids;

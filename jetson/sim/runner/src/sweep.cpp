@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "cyclops/common/config.hpp"
+#include "cyclops/truck/truck_stack.hpp"
 
 namespace cyclops::sim {
 namespace {
@@ -71,7 +72,8 @@ Status ApplyOverride(Scenario& s, const std::string& key, double value) {
     }
     (key == "network.delay_ms" ? s.network.delay_s : s.network.jitter_s) = value * 1e-3;
   } else if (key == "max_speed_mps") {
-    if (value < 0.1 || value > 2.0) {
+    if (value < truck::TruckStackConfig::kLowestSpeedLimitMps ||
+        value > truck::TruckStackConfig::kHighestSpeedLimitMps) {
       return bad("0.1 to 2.0 m/s (the firmware's speed limit)");
     }
     s.max_speed_mps = value;

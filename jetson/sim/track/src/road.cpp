@@ -9,6 +9,11 @@ namespace {
 
 constexpr double kClosureToleranceM = 1e-6;
 
+// A piece this gently curved is a straight: its arc's centre would be out of reach.
+bool Straight(double curvature_per_m) {
+  return std::fabs(curvature_per_m) < 1e-12;
+}
+
 }  // namespace
 
 Result<Road> Road::Create(std::string id, Pose2 start, const std::vector<SegmentSpec>& segments,
@@ -31,7 +36,7 @@ Result<Road> Road::Create(std::string id, Pose2 start, const std::vector<Segment
     Piece piece{pose, road.length_m_, spec.length_m, spec.curvature_per_m, {}, {}, {}, {}};
     piece.direction = UnitVector(pose.heading_rad);
     piece.left = LeftNormal(pose.heading_rad);
-    if (std::fabs(spec.curvature_per_m) >= 1e-12) {
+    if (!Straight(spec.curvature_per_m)) {
       piece.centre = pose.position + (1.0 / spec.curvature_per_m) * piece.left;
     }
     piece.middle = Advance(piece, 0.5 * spec.length_m).position;
@@ -72,7 +77,7 @@ const Lane* Road::FindLane(const std::string& id) const {
 Pose2 Road::Advance(const Piece& piece, double ds_m) {
   const double k = piece.curvature_per_m;
   const double h0 = piece.start.heading_rad;
-  if (std::fabs(k) < 1e-12) {
+  if (Straight(k)) {
     return {piece.start.position + ds_m * piece.direction, h0};
   }
   // On an arc: the chord from the centre, turned by k ds.
@@ -114,7 +119,7 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
   const double h0 = piece.start.heading_rad;
   const double k = piece.curvature_per_m;
   double ds = 0.0;
-  if (std::fabs(k) < 1e-12) {
+  if (Straight(k)) {
     ds = (point - piece.start.position).Dot(piece.direction);
   } else {
     // The arc point on the ray from the centre through `point` has heading h; its arc length
@@ -144,7 +149,7 @@ Road::Projection Road::Project(const Piece& piece, Vec2 point) {
   ds = std::max(ds, 0.0);
   const Pose2 foot = Advance(piece, ds);
   const Vec2 d = point - foot.position;
-  const Vec2 normal = std::fabs(k) < 1e-12 ? piece.left : LeftNormal(foot.heading_rad);
+  const Vec2 normal = Straight(k) ? piece.left : LeftNormal(foot.heading_rad);
   return {ds, d.Dot(normal), d.Norm(), foot.heading_rad};
 }
 
@@ -199,7 +204,7 @@ LanePoint Road::LocateInLane(const Pose2& pose, const Lane& lane) const {
   out.heading_error_rad = WrapAngle(pose.heading_rad - p.heading_rad);
   // A line at offset o from a reference of curvature k has curvature k / (1 - k o).
   out.curvature_per_m = p.curvature_per_m / (1.0 - p.curvature_per_m * lane.offset_m);
-  out.in_curve = std::fabs(p.curvature_per_m) > 1e-12;
+  out.in_curve = !Straight(p.curvature_per_m);
   return out;
 }
 

@@ -56,6 +56,10 @@ struct TruckStackConfig {
   // V_r^max: the leader's speed limit, the followers' saturation, and the speed the emergency
   // braking's slow-down zone is sized for (never below its own).
   void LimitSpeed(double max_speed_mps);
+  // What a configuration may ask of LimitSpeed: up to the firmware speed loop's default limit
+  // (Params::speed_max_mps).
+  static constexpr double kLowestSpeedLimitMps = 0.1;
+  static constexpr double kHighestSpeedLimitMps = 2.0;
   bool leader() const { return truck_id == 0; }
 };
 
