@@ -82,7 +82,7 @@ if(CYCLOPS_BENCHMARKS)
   cyclops_set_warnings(bench_link)
   add_executable(bench_sim_camera bench/bench_sim_camera.cpp)
   target_link_libraries(bench_sim_camera PRIVATE cyclops_sim_sensors cyclops_perception_lane
-                        benchmark::benchmark)
+                        cyclops_perception_camera_health benchmark::benchmark)
   cyclops_set_warnings(bench_sim_camera)
   add_executable(bench_sim_rtf bench/bench_sim_rtf.cpp)
   target_link_libraries(bench_sim_rtf PRIVATE cyclops_sim_runner)

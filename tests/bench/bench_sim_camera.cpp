@@ -3,9 +3,11 @@
 // 1 renders 3 trucks x 30 frames per simulated second.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <opencv2/core.hpp>
 
 #include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/camera_health.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
 
 namespace cyclops::sim {
@@ -73,11 +75,15 @@ BENCHMARK(BM_CameraFrame)
     ->Unit(benchmark::kMillisecond);
 
 // As the lock-step runner renders for perception: only the pixels the lane detector's
-// bird's-eye view reads, on a floor warmed as in a run, with the trailer ahead.
+// bird's-eye view reads, on a floor warmed as in a run, with the trailer ahead; `health`: and
+// camera health's grid, as the truck's perception reads (its lone pixels drawn one by one).
+// The floor beyond the view (and a margin) is drawn from the far detail, as the runner draws it.
 void BM_CameraFrameForPerception(benchmark::State& state) {
   const PaintMap paint(Oval());
   const FloorTexture floor(paint, {}, 1);
+  const FloorTexture far_floor(paint, {}, 1, FloorDetail::Far());
   Warm(floor);
+  Warm(far_floor);
   const CameraConfig config;
   perception::BirdsEyeCalibration calibration;
   calibration.kind = perception::BirdsEyeCalibration::Kind::kMount;
@@ -89,12 +95,22 @@ void BM_CameraFrameForPerception(benchmark::State& state) {
     state.SkipWithError(view.status().message().c_str());
     return;
   }
-  CameraRenderer camera(config, floor, 1);
-  camera.SetRegion(view->footprint());
+  const double far_from_m =
+      std::hypot(calibration.far_m - m.forward_m, calibration.half_width_m) + 0.3;
+  CameraRenderer camera(config, floor, 1, {&far_floor, far_from_m});
+  cv::Mat read = view->footprint().clone();
+  if (state.range(0) != 0) {
+    read |= perception::CameraHealth().PixelsRead(read.size());
+  }
+  camera.SetRegion(read);
   Drive(state, camera, true);
-  state.counters["pixels"] = cv::countNonZero(view->footprint());
+  state.counters["pixels"] = cv::countNonZero(read);
 }
-BENCHMARK(BM_CameraFrameForPerception)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CameraFrameForPerception)
+    ->ArgName("health")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_CameraSetup(benchmark::State& state) {
   const PaintMap paint(Oval());

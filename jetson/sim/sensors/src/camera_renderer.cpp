@@ -54,21 +54,46 @@ void ExposeOne(float level, float gain, float noise, std::uint8_t* out) {
 }
 
 #if defined(__x86_64__)
-// ExposeOne for eight pixels, operation for operation.
-__attribute__((target("avx2"))) void ExposeEightAvx2(const float* level, const float* gain,
-                                                     const NoiseWalk& noise, std::size_t pixel,
-                                                     std::uint8_t* out) {
-  const __m256 l = _mm256_loadu_ps(level);
-  const __m256 n = _mm256_loadu_ps(noise.At(pixel));
-  __m256 value = _mm256_add_ps(_mm256_mul_ps(l, _mm256_loadu_ps(gain)), n);
-  const __m256 outside = _mm256_cmp_ps(l, _mm256_set1_ps(kOutsideLens), _CMP_EQ_OQ);
+// ExposeOne for eight pixels, operation for operation: their 8-bit levels, in the low 8 bytes.
+__attribute__((target("avx2"))) __m128i ExposedEightAvx2(__m256 level, __m256 gain, __m256 noise) {
+  __m256 value = _mm256_add_ps(_mm256_mul_ps(level, gain), noise);
+  const __m256 outside = _mm256_cmp_ps(level, _mm256_set1_ps(kOutsideLens), _CMP_EQ_OQ);
   value = _mm256_blendv_ps(value, _mm256_setzero_ps(), outside);
   value = _mm256_max_ps(_mm256_min_ps(value, _mm256_set1_ps(255.0f)), _mm256_setzero_ps());
   const __m256i ints = _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
   const __m128i words =
       _mm_packus_epi32(_mm256_castsi256_si128(ints), _mm256_extracti128_si256(ints, 1));
-  _mm_storel_epi64(reinterpret_cast<__m128i*>(out),  // NOLINT: an unaligned 8-byte store
-                   _mm_packus_epi16(words, words));
+  return _mm_packus_epi16(words, words);
+}
+
+__attribute__((target("avx2"))) void ExposeEightAvx2(const float* level, const float* gain,
+                                                     const NoiseWalk& noise, std::size_t pixel,
+                                                     std::uint8_t* out) {
+  const __m128i bytes = ExposedEightAvx2(_mm256_loadu_ps(level), _mm256_loadu_ps(gain),
+                                         _mm256_loadu_ps(noise.At(pixel)));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out), bytes);  // NOLINT: an unaligned 8-byte store
+}
+
+// The same for eight pixels of a row that are not side by side: `column` holds theirs, and the
+// noise is each one's own sample.
+__attribute__((target("avx2"))) void ExposeScatteredEightAvx2(const float* level, const float* gain,
+                                                              const NoiseWalk& noise,
+                                                              std::size_t row_pixel,
+                                                              const std::uint16_t* column,
+                                                              std::uint8_t* row) {
+  const __m256i index = _mm256_and_si256(
+      _mm256_add_epi32(
+          _mm256_set1_epi32(static_cast<int>((noise.start + row_pixel) & (kNoiseSamples - 1))),
+          _mm256_cvtepu16_epi32(
+              _mm_loadu_si128(reinterpret_cast<const __m128i*>(column)))),  // NOLINT: 8 columns
+      _mm256_set1_epi32(static_cast<int>(kNoiseSamples - 1)));
+  const __m256 n = _mm256_i32gather_ps(noise.samples, index, 4);
+  const __m128i bytes = ExposedEightAvx2(_mm256_loadu_ps(level), _mm256_loadu_ps(gain), n);
+  alignas(16) std::array<std::uint8_t, 16> out{};
+  _mm_store_si128(reinterpret_cast<__m128i*>(out.data()), bytes);  // NOLINT: an aligned store
+  for (std::size_t k = 0; k < 8; ++k) {
+    row[column[k]] = out[k];
+  }
 }
 #endif
 
@@ -221,6 +246,29 @@ struct LocalBox {
   float level;
 };
 
+// A pixel's floor point in a floor texture's texel coordinates is affine in its offset from
+// the camera's foot in the vehicle frame.
+struct FloorFrame {
+  const FloorTexture* floor;
+  float gx0, gy0, c, s;
+};
+
+// Samples the floor for pixels [0, n) of a piece whose far tags are `far` (0 the fine floor,
+// 1 the far), in runs that each see one floor.
+void SampleFloor(const std::array<FloorFrame, 2>& floors, const float* fx, const float* fy,
+                 const std::uint8_t* far, const float* otherwise, int n, float* out) {
+  for (int a = 0; a < n;) {
+    const std::uint8_t level = far[a];
+    int b = a + 1;
+    while (b < n && far[b] == level) {
+      ++b;
+    }
+    const FloorFrame& f = floors[level];
+    f.floor->SampleRotated(f.gx0, f.gy0, f.c, f.s, fx + a, fy + a, otherwise + a, b - a, out + a);
+    a = b;
+  }
+}
+
 // Nearest entry distance along the ray, and the entry face's axis; infinity on a miss.
 inline float SlabHit(const LocalBox& b, float dx, float dy, float dz, int* axis) {
   const float lx = b.c * dx + b.s * dy;
@@ -327,6 +375,7 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
 
 void CameraRenderer::SetRegion(const cv::Mat& mask) {
   region_.clear();
+  scattered_ = {};
   if (mask.empty()) {
     return;
   }
@@ -335,13 +384,22 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
     const int r = static_cast<int>(std::ceil(4.0 * config_.blur_px));
     cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
   }
-  // Gaps this short are drawn with the pixels around them: the floor is sampled and exposed
-  // eight pixels at a time, and a bird's-eye view's near rows read every other pixel.
-  constexpr int kShortGapPx = 8;
+  // The floor is sampled and exposed eight pixels at a time along a run, and one at a time,
+  // for about three times the cost, where pixels stand alone. So a run of 8 px or more is drawn
+  // as a run, with gaps of up to 8 px to the next; a shorter piece joins a run up to 2 px away,
+  // and otherwise is drawn pixel by pixel. A one-pixel gap always joins: a bird's-eye view's
+  // near rows read every other pixel.
+  constexpr int kRunPx = 8;
+  constexpr int kRunGapPx = 8;
+  constexpr int kPieceGapPx = 2;
+  const Tables& tb = *tables_;
+  Scattered& sc = scattered_;
   region_.resize(static_cast<std::size_t>(grown.rows));
+  RowRuns pieces;
   for (int v = 0; v < grown.rows; ++v) {
+    sc.row_first.push_back(static_cast<std::uint32_t>(sc.column.size()));
     const std::uint8_t* row = grown.ptr<std::uint8_t>(v);
-    RowRuns& runs = region_[static_cast<std::size_t>(v)];
+    pieces.clear();
     for (int u = 0; u < grown.cols;) {
       if (row[u] == 0) {
         ++u;
@@ -351,14 +409,71 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
       while (u < grown.cols && row[u] != 0) {
         ++u;
       }
-      if (!runs.empty() && start - runs.back().second <= kShortGapPx) {
-        runs.back().second = u;
+      if (!pieces.empty() && start - pieces.back().second <= 1) {
+        pieces.back().second = u;
       } else {
-        runs.emplace_back(start, u);
+        pieces.emplace_back(start, u);
       }
     }
+    RowRuns& runs = region_[static_cast<std::size_t>(v)];
+    // Pieces too short to be runs, not yet joined to one: drawn alone unless a run comes near.
+    std::vector<std::pair<int, int>> alone;
+    const auto scatter = [&](const std::pair<int, int>& piece) {
+      for (int u = piece.first; u < piece.second; ++u) {
+        sc.column.push_back(static_cast<std::uint16_t>(u));
+      }
+    };
+    for (const auto& piece : pieces) {
+      const bool is_run = piece.second - piece.first >= kRunPx;
+      const int gap = runs.empty() ? grown.cols : piece.first - runs.back().second;
+      if (alone.empty() && !runs.empty() && gap <= (is_run ? kRunGapPx : kPieceGapPx)) {
+        runs.back().second = piece.second;
+        continue;
+      }
+      if (!is_run) {
+        alone.push_back(piece);
+        continue;
+      }
+      int start = piece.first;
+      while (!alone.empty() && start - alone.back().second <= kPieceGapPx) {
+        start = alone.back().first;
+        alone.pop_back();
+      }
+      if (alone.empty() && !runs.empty() && start - runs.back().second <= kRunGapPx) {
+        runs.back().second = piece.second;
+      } else {
+        std::for_each(alone.begin(), alone.end(), scatter);
+        runs.emplace_back(start, piece.second);
+      }
+      alone.clear();
+    }
+    std::for_each(alone.begin(), alone.end(), scatter);
   }
+  sc.row_first.push_back(static_cast<std::uint32_t>(sc.column.size()));
+  for (int v = 0; v < grown.rows; ++v) {
+    const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(grown.cols);
+    for (std::uint32_t k = sc.row_first[static_cast<std::size_t>(v)];
+         k < sc.row_first[static_cast<std::size_t>(v) + 1]; ++k) {
+      const std::size_t i = base + sc.column[k];
+      sc.floor_x.push_back(tb.floor_x[i]);
+      sc.floor_y.push_back(tb.floor_y[i]);
+      sc.floor_t.push_back(tb.floor_t[i]);
+      sc.far.push_back(tb.far[i]);
+      sc.gain.push_back(tb.gain[i]);
+      sc.base_level.push_back(tb.base_level[i]);
+    }
+  }
+  sc.levels.resize(sc.column.size());
+  sc.depth.resize(sc.column.size());
 }
+
+struct CameraRenderer::Frame {
+  std::array<FloorFrame, 2> floors;
+  std::vector<LocalBox> boxes;
+  std::vector<PixelRect> rects;
+  NoiseWalk noise;
+  float cos_h, sin_h;
+};
 
 void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
                             bool whole_frame) {
@@ -373,73 +488,58 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
   const Eigen::Vector3d c = CameraPosition(vehicle);
   const double cos_h = std::cos(vehicle.heading_rad);
   const double sin_h = std::sin(vehicle.heading_rad);
-  const auto cos_f = static_cast<float>(cos_h);
-  const auto sin_f = static_cast<float>(sin_h);
 
-  std::vector<LocalBox> local;
-  std::vector<PixelRect> rects;
-  local.reserve(boxes.size());
-  rects.reserve(boxes.size());
+  Frame frame{{},
+              {},
+              {},
+              {tb.noise.data(), SplitMix(rng_state_) % kNoiseSamples},
+              static_cast<float>(cos_h),
+              static_cast<float>(sin_h)};
+  frame.boxes.reserve(boxes.size());
+  frame.rects.reserve(boxes.size());
   for (const SceneBox& b : boxes) {
     const double cs = std::cos(b.heading_rad);
     const double sn = std::sin(b.heading_rad);
     const double dx = c.x() - b.centre.x_m;
     const double dy = c.y() - b.centre.y_m;
-    local.push_back({static_cast<float>(cs * dx + sn * dy), static_cast<float>(-sn * dx + cs * dy),
-                     static_cast<float>(c.z() - 0.5 * (b.bottom_m + b.top_m)),
-                     static_cast<float>(cs), static_cast<float>(sn),
-                     static_cast<float>(0.5 * b.length_m), static_cast<float>(0.5 * b.width_m),
-                     static_cast<float>(0.5 * (b.top_m - b.bottom_m)),
-                     static_cast<float>(b.level_dn)});
-    rects.push_back(Outline(vehicle, b));
+    frame.boxes.push_back(
+        {static_cast<float>(cs * dx + sn * dy), static_cast<float>(-sn * dx + cs * dy),
+         static_cast<float>(c.z() - 0.5 * (b.bottom_m + b.top_m)), static_cast<float>(cs),
+         static_cast<float>(sn), static_cast<float>(0.5 * b.length_m),
+         static_cast<float>(0.5 * b.width_m), static_cast<float>(0.5 * (b.top_m - b.bottom_m)),
+         static_cast<float>(b.level_dn)});
+    frame.rects.push_back(Outline(vehicle, b));
   }
-
-  // A pixel's floor point in a floor texture's texel coordinates is affine in its offset from
-  // the camera's foot in the vehicle frame.
-  struct FloorFrame {
-    const FloorTexture* floor;
-    float gx0, gy0, c, s;
-  };
   const auto frame_of = [&](const FloorTexture& f) {
     const double inv_texel = 1.0 / f.texel_m();
     return FloorFrame{&f, static_cast<float>((c.x() - f.origin_x_m()) * inv_texel - 0.5),
                       static_cast<float>((c.y() - f.origin_y_m()) * inv_texel - 0.5),
                       static_cast<float>(cos_h * inv_texel), static_cast<float>(sin_h * inv_texel)};
   };
-  const std::array<FloorFrame, 2> floors = {frame_of(floor_),
-                                            frame_of(far_.floor ? *far_.floor : floor_)};
-  const NoiseWalk noise{tb.noise.data(), SplitMix(rng_state_) % kNoiseSamples};
+  frame.floors = {frame_of(floor_), frame_of(far_.floor ? *far_.floor : floor_)};
+  const float cos_f = frame.cos_h;
+  const float sin_f = frame.sin_h;
   for (int v = 0; v < in.height_px; ++v) {
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px);
-    const float* fx_row = tb.floor_x.data() + base;
-    const float* fy_row = tb.floor_y.data() + base;
     const RowRuns& runs = sparse ? region_[static_cast<std::size_t>(v)] : whole_row;
     for (const auto& [u_begin, u_end] : runs) {
-      // The floor, or the backdrop beyond it, in pieces that each see one floor's detail.
-      const std::uint8_t* far_row = tb.far.data() + base;
-      for (int a = u_begin; a < u_end;) {
-        const std::uint8_t level = far_row[a];
-        int b = a + 1;
-        while (b < u_end && far_row[b] == level) {
-          ++b;
-        }
-        const FloorFrame& f = floors[level];
-        f.floor->SampleRotated(f.gx0, f.gy0, f.c, f.s, fx_row + a, fy_row + a,
-                               tb.base_level.data() + base + a, b - a, row_levels_.data() + a);
-        a = b;
-      }
+      // The floor, or the backdrop beyond it.
+      const std::size_t first = base + static_cast<std::size_t>(u_begin);
+      SampleFloor(frame.floors, tb.floor_x.data() + first, tb.floor_y.data() + first,
+                  tb.far.data() + first, tb.base_level.data() + first, u_end - u_begin,
+                  row_levels_.data() + u_begin);
       // The bodies in front of that, nearest first.
       bool depth_ready = false;
-      for (std::size_t k = 0; k < local.size(); ++k) {
-        const PixelRect& rect = rects[k];
+      for (std::size_t k = 0; k < frame.boxes.size(); ++k) {
+        const PixelRect& rect = frame.rects[k];
         const int lo = std::max(u_begin, rect.u0);
         const int hi = std::min(u_end, rect.u1);
         if (v < rect.v0 || v >= rect.v1 || lo >= hi) {
           continue;
         }
         if (!depth_ready) {
-          std::copy(tb.floor_t.begin() + static_cast<std::ptrdiff_t>(base) + u_begin,
+          std::copy(tb.floor_t.begin() + static_cast<std::ptrdiff_t>(first),
                     tb.floor_t.begin() + static_cast<std::ptrdiff_t>(base) + u_end,
                     row_depth_.begin() + u_begin);
           depth_ready = true;
@@ -452,23 +552,99 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
           }
           const float ry = tb.ray_y[i];
           int axis = 0;
-          const float t = SlabHit(local[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry,
+          const float t = SlabHit(frame.boxes[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry,
                                   tb.ray_z[i], &axis);
           const auto at = static_cast<std::size_t>(u);
           if (t < row_depth_[at]) {
             row_depth_[at] = t;
-            row_levels_[at] = local[k].level * kFaceShade[static_cast<std::size_t>(axis)];
+            row_levels_[at] = frame.boxes[k].level * kFaceShade[static_cast<std::size_t>(axis)];
           }
         }
       }
       // Exposed, vignetted and noised.
-      const std::size_t first = base + static_cast<std::size_t>(u_begin);
-      Expose(row_levels_.data() + u_begin, tb.gain.data() + first, noise, first, u_end - u_begin,
-             vectors_, row + u_begin);
+      Expose(row_levels_.data() + u_begin, tb.gain.data() + first, frame.noise, first,
+             u_end - u_begin, vectors_, row + u_begin);
     }
+  }
+  if (sparse) {
+    RenderScattered(frame, image);
   }
   if (config_.blur_px > 0.0) {
     cv::GaussianBlur(image, image, cv::Size(0, 0), config_.blur_px);
+  }
+}
+
+void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
+  const Tables& tb = *tables_;
+  Scattered& sc = scattered_;
+  const auto n = static_cast<int>(sc.column.size());
+  if (n == 0) {
+    return;
+  }
+  SampleFloor(frame.floors, sc.floor_x.data(), sc.floor_y.data(), sc.far.data(),
+              sc.base_level.data(), n, sc.levels.data());
+  const int width = image.cols;
+  // Depths start at the floor's, in the rows that any box reaches.
+  int v_lo = image.rows;
+  int v_hi = 0;
+  for (const PixelRect& rect : frame.rects) {
+    if (rect.u0 < rect.u1 && rect.v0 < rect.v1) {
+      v_lo = std::min(v_lo, rect.v0);
+      v_hi = std::max(v_hi, rect.v1);
+    }
+  }
+  if (v_lo < v_hi) {
+    std::copy(sc.floor_t.begin() + sc.row_first[static_cast<std::size_t>(v_lo)],
+              sc.floor_t.begin() + sc.row_first[static_cast<std::size_t>(v_hi)],
+              sc.depth.begin() + sc.row_first[static_cast<std::size_t>(v_lo)]);
+  }
+  for (std::size_t k = 0; k < frame.boxes.size(); ++k) {
+    const PixelRect& rect = frame.rects[k];
+    if (rect.u0 >= rect.u1) {
+      continue;
+    }
+    for (int v = rect.v0; v < rect.v1; ++v) {
+      const auto row = static_cast<std::size_t>(v);
+      const std::size_t base = row * static_cast<std::size_t>(width);
+      for (std::uint32_t j = sc.row_first[row]; j < sc.row_first[row + 1]; ++j) {
+        const int u = sc.column[j];
+        if (u < rect.u0 || u >= rect.u1) {
+          continue;
+        }
+        const std::size_t i = base + static_cast<std::size_t>(u);
+        const float rx = tb.ray_x[i];
+        if (std::isnan(rx)) {
+          continue;
+        }
+        const float ry = tb.ray_y[i];
+        int axis = 0;
+        const float t = SlabHit(frame.boxes[k], frame.cos_h * rx - frame.sin_h * ry,
+                                frame.sin_h * rx + frame.cos_h * ry, tb.ray_z[i], &axis);
+        if (t < sc.depth[j]) {
+          sc.depth[j] = t;
+          sc.levels[j] = frame.boxes[k].level * kFaceShade[static_cast<std::size_t>(axis)];
+        }
+      }
+    }
+  }
+  for (int v = 0; v < image.rows; ++v) {
+    const auto row = static_cast<std::size_t>(v);
+    std::uint8_t* out = image.ptr<std::uint8_t>(v);
+    const std::size_t base = row * static_cast<std::size_t>(width);
+    std::uint32_t j = sc.row_first[row];
+    const std::uint32_t end = sc.row_first[row + 1];
+#if defined(__x86_64__)
+    if (vectors_) {
+      for (; j + 8 <= end; j += 8) {
+        ExposeScatteredEightAvx2(sc.levels.data() + j, sc.gain.data() + j, frame.noise, base,
+                                 sc.column.data() + j, out);
+      }
+    }
+#endif
+    for (; j < end; ++j) {
+      const std::size_t u = sc.column[j];
+      ExposeOne(sc.levels[j], sc.gain[j], *frame.noise.At(base + u), out + u);
+    }
   }
 }
 

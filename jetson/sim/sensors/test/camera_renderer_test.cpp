@@ -239,8 +239,8 @@ namespace cyclops::sim {
 namespace {
 
 // Drawing only a region draws exactly what the whole frame has there, noise and all, and in
-// the short gaps on a row between its pixels, and nothing elsewhere; a whole frame can still be
-// asked for.
+// the short gaps on a row between its spans, and nothing elsewhere, whether its pixels are drawn
+// in runs or, like a sparse grid's, one by one; a whole frame can still be asked for.
 TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   Scene scene;
   CameraConfig config;
@@ -254,6 +254,12 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
       mask.at<std::uint8_t>(v, u) = 255;
     }
   }
+  // On row 101: spans 6 px apart, a pixel 2 px beyond the second and one 11 px beyond that.
+  cv::Mat row = mask.row(101);
+  row.colRange(20, 30).setTo(255);
+  row.colRange(36, 46).setTo(255);
+  row.at<std::uint8_t>(48) = 255;
+  row.at<std::uint8_t>(60) = 255;
   part.SetRegion(mask);
   const Pose2 pose{{2.0, -0.175}, 0.0};
   const std::vector<SceneBox> trailer = {{{2.54 + 0.6, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0}};
@@ -261,15 +267,19 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   cv::Mat sparse;
   whole.Render(pose, trailer, full);
   part.Render(pose, trailer, sparse);
-  // The grid's gaps of 3 px are drawn; the 100 px either side of the block are not, but for
-  // the grid's own pixels in them.
+  // The grid's pixels are drawn alone, without its gaps of 3 px; the gaps on row 101 up to the
+  // pixel 2 px beyond the second span are drawn, not the 11 px to the last.
   cv::Mat drawn = mask.clone();
-  for (int v = 0; v < 480; v += 4) {
-    drawn.row(v).colRange(0, 637).setTo(255);  // to the last grid pixel, 636
-  }
+  drawn.row(101).colRange(20, 49).setTo(255);
   cv::Mat expected = cv::Mat::zeros(480, 640, CV_8UC1);
   full.copyTo(expected, drawn);
   EXPECT_EQ(cv::countNonZero(sparse != expected), 0);
+  // The trailer is drawn on the grid's lone pixels too (above the block), not just the floor.
+  CameraRenderer no_trailer(config, scene.floor, 3);  // the same noise draws as `part`'s first
+  no_trailer.SetRegion(mask);
+  cv::Mat floor_only;
+  no_trailer.Render(pose, {}, floor_only);
+  EXPECT_GT(cv::countNonZero(floor_only.rowRange(0, 250) != sparse.rowRange(0, 250)), 20);
   cv::Mat again;
   whole.Render(pose, trailer, full);  // each renderer's second frame: the same noise draws
   part.Render(pose, trailer, again, /*whole_frame=*/true);
@@ -297,27 +307,42 @@ TEST(CameraRenderer, AFarFloorIsDrawnOnlyBeyondItsDistance) {
   EXPECT_LT(cv::mean(difference)[0], 2.0);
 }
 
-// The AVX2 path (where the CPU has it) and the one-pixel path draw the same bits.
+// The AVX2 path (where the CPU has it) and the one-pixel path draw the same bits, in whole
+// frames and on a sparse grid's lone pixels.
 TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
   Scene scene;
   FloorTexture one_point_floor(scene.paint, {}, 1);
   one_point_floor.AllowVectors(false);
+  cv::Mat grid = cv::Mat::zeros(480, 640, CV_8UC1);
+  for (int v = 2; v < 480; v += 4) {
+    for (int u = 2; u < 640; u += 4) {
+      grid.at<std::uint8_t>(v, u) = 255;
+    }
+  }
   for (const CameraIntrinsics& lens :
        {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(1)}) {
-    CameraConfig config;
-    config.intrinsics = lens;
-    CameraRenderer vectorised(config, scene.floor, 4);
-    CameraRenderer one_pixel(config, one_point_floor, 4);
-    one_pixel.AllowVectors(false);
-    const std::vector<SceneBox> trailer = {
-        {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
-    for (const double x_m : {2.0, 5.5}) {
-      const Pose2 pose{{x_m, -0.175}, 0.03};
-      cv::Mat a;
-      cv::Mat b;
-      vectorised.Render(pose, trailer, a);
-      one_pixel.Render(pose, trailer, b);
-      EXPECT_EQ(cv::countNonZero(a != b), 0) << "lens " << static_cast<int>(lens.model);
+    for (const bool sparse : {false, true}) {
+      CameraConfig config;
+      config.intrinsics = lens;
+      CameraRenderer vectorised(config, scene.floor, 4);
+      CameraRenderer one_pixel(config, one_point_floor, 4);
+      one_pixel.AllowVectors(false);
+      if (sparse) {
+        vectorised.SetRegion(grid);
+        one_pixel.SetRegion(grid);
+      }
+      const std::vector<SceneBox> trailer = {
+          {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
+      for (const double x_m : {2.0, 5.5}) {
+        const Pose2 pose{{x_m, -0.175}, 0.03};
+        cv::Mat a;
+        cv::Mat b;
+        vectorised.Render(pose, trailer, a);
+        one_pixel.Render(pose, trailer, b);
+        EXPECT_EQ(cv::countNonZero(a != b), 0)
+            << "lens " << static_cast<int>(lens.model) << (sparse ? ", grid" : ", whole frame");
+        EXPECT_GT(cv::countNonZero(a), sparse ? 10000 : 200000);
+      }
     }
   }
 }

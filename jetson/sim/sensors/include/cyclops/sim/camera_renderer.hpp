@@ -94,9 +94,10 @@ class CameraRenderer {
 
   // Draw only where `mask` (CV_8UC1, the frame's size) is non-zero: the pixels a consumer
   // reads, such as the lane detector's bird's-eye remap and camera health's grid. The frame's
-  // cost falls with the pixels drawn; what is drawn is unchanged. Gaps of up to 8 px between
-  // the mask's pixels on a row are drawn too, so that they are drawn eight at a time; the rest
-  // of the frame is 0. An empty mask draws all.
+  // cost falls with the pixels drawn; what is drawn is unchanged. The mask's spans on a row are
+  // drawn eight pixels at a time, with the gaps of up to 8 px between them (and of up to 2 px to
+  // a pixel or two beside them); its isolated pixels, such as a sparse grid's, are drawn one by
+  // one. The rest of the frame is 0. An empty mask draws all.
   // With blur the region grows by the kernel, so that blurred pixels see their neighbours.
   void SetRegion(const cv::Mat& mask);
 
@@ -157,6 +158,25 @@ class CameraRenderer {
   // joined. Empty: the whole frame.
   using RowRuns = std::vector<std::pair<int, int>>;
   std::vector<RowRuns> region_;
+  // The region's isolated pixels, row by row (row v's are [row_first[v], row_first[v + 1])),
+  // with their per-pixel tables gathered, so that a frame reads them in one contiguous pass.
+  struct Scattered {
+    std::vector<std::uint32_t> row_first;
+    std::vector<std::uint16_t> column;
+    std::vector<float> floor_x;
+    std::vector<float> floor_y;
+    std::vector<float> floor_t;
+    std::vector<std::uint8_t> far;
+    std::vector<float> gain;
+    std::vector<float> base_level;
+    // Scratch for a frame: each pixel's level and depth.
+    std::vector<float> levels;
+    std::vector<float> depth;
+  };
+  Scattered scattered_;
+  // What the drawing of one frame shares: the floors' frames, the boxes, the noise draws.
+  struct Frame;
+  void RenderScattered(const Frame& frame, cv::Mat& image);
   std::uint64_t rng_state_;
   bool vectors_;
 };
