@@ -72,13 +72,18 @@ const PaintMap::Tile* PaintMap::TileAt(std::int64_t tx, std::int64_t ty) const {
       auto tile = std::make_unique<Tile>(kTileTexels * kTileTexels);
       bool any = false;
       for (int j = 0; j < kTileTexels; ++j) {
-        for (int i = 0; i < kTileTexels; ++i) {
+        for (int i = 0; i < kTileTexels;) {
           const Vec2 p{origin_x_m_ + (static_cast<double>(tx * kTileTexels + i) + 0.5) * texel_m_,
                        origin_y_m_ + (static_cast<double>(ty * kTileTexels + j) + 0.5) * texel_m_};
-          const double c = track_.PaintCoverage(p, texel_m_);
-          const auto level = static_cast<std::uint8_t>(std::lround(255.0 * c));
+          const PaintSample paint = track_.PaintAround(p, texel_m_);
+          const auto level = static_cast<std::uint8_t>(std::lround(255.0 * paint.coverage));
           (*tile)[static_cast<std::size_t>(j) * kTileTexels + static_cast<std::size_t>(i)] = level;
           any = any || level != 0;
+          // The texels on the row within the bare floor around this one stay 0 (a nanometre
+          // short of it, for the rounding in locating the point).
+          const double bare_texels =
+              std::min((paint.bare_within_m - 1e-9) * inv_texel_, double{kTileTexels});
+          i += 1 + (bare_texels > 0.0 ? static_cast<int>(bare_texels) : 0);
         }
       }
       if (any) {

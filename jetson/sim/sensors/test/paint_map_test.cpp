@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace cyclops::sim {
 namespace {
 
@@ -21,6 +23,36 @@ TEST(PaintMap, SamplesTheTracksCoverage) {
   }
   // Far off the track: bare, and free.
   EXPECT_EQ(map.Sample(100.0, 100.0), 0.0f);
+}
+
+void CheckEveryTexel(const Track& track, const PaintMap& map) {
+  const auto columns = static_cast<int>(std::lround(map.width_m() / map.texel_m()));
+  const auto rows = static_cast<int>(std::lround(map.height_m() / map.texel_m()));
+  int painted = 0;
+  int wrong = 0;
+  // Every third row, whole: the rasteriser skips along rows.
+  for (int j = 0; j < rows; j += 3) {
+    for (int i = 0; i < columns; ++i) {
+      const Vec2 p{map.origin_x_m() + (i + 0.5) * map.texel_m(),
+                   map.origin_y_m() + (j + 0.5) * map.texel_m()};
+      const double expected = std::round(255.0 * track.PaintCoverage(p, map.texel_m())) / 255.0;
+      const double sampled = map.Sample(p.x_m, p.y_m);
+      painted += expected > 0.0 ? 1 : 0;
+      wrong += std::fabs(sampled - expected) > 1e-4 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(painted, 2000) << track.name();  // 2 cm lines at 4 mm texels
+  EXPECT_EQ(wrong, 0) << track.name();
+}
+
+// Every texel is its centre's coverage, rounded to 8 bits: skipping the bare floor around a
+// texel while rasterising skips nothing painted, on the oval's straights, arcs and joints, and
+// on an open S-curve's reversal and ends.
+TEST(PaintMap, EveryTexelIsItsCentresCoverage) {
+  for (const Track& track : {Track("oval", {KTrackOval()}), Track("s", {SCurveRoad(2.0, 1.2)})}) {
+    const PaintMap map(track);
+    CheckEveryTexel(track, map);
+  }
 }
 
 TEST(PaintMap, RasterisesOnlyTheTilesLookedAtThatHoldPaint) {

@@ -250,11 +250,18 @@ const Marking* Road::MarkingAt(Vec2 point) const {
 }
 
 double Road::PaintCoverage(Vec2 point, double footprint_m) const {
+  return PaintAround(point, footprint_m).coverage;
+}
+
+PaintSample Road::PaintAround(Vec2 point, double footprint_m) const {
   const RoadPoint p = Locate(point);
   const double s = ExtendedArcLength(p, point);
   const double along_road = closed_ ? 1.0 : BoxCoverage(s, 0.0, length_m_, footprint_m);
   double coverage = 0.0;
+  double bare_within_m = std::numeric_limits<double>::infinity();
   for (const Marking& m : markings_) {
+    bare_within_m = std::min(bare_within_m,
+                             std::fabs(p.offset_m - m.offset_m) - 0.5 * (m.width_m + footprint_m));
     const double across = BoxCoverage(p.offset_m, m.offset_m - 0.5 * m.width_m,
                                       m.offset_m + 0.5 * m.width_m, footprint_m);
     if (across <= 0.0) {
@@ -271,7 +278,7 @@ double Road::PaintCoverage(Vec2 point, double footprint_m) const {
     }
     coverage = std::max(coverage, across * std::min(along, 1.0) * along_road);
   }
-  return coverage;
+  return {coverage, std::max(bare_within_m, 0.0)};
 }
 
 }  // namespace cyclops::sim

@@ -1,5 +1,7 @@
 #include "cyclops/sim/track.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <numbers>
 
 namespace cyclops::sim {
@@ -119,6 +121,16 @@ double Track::PaintCoverage(Vec2 point, double footprint_m) const {
     coverage = std::max(coverage, road.PaintCoverage(point, footprint_m));
   }
   return coverage;
+}
+
+PaintSample Track::PaintAround(Vec2 point, double footprint_m) const {
+  PaintSample around{0.0, std::numeric_limits<double>::infinity()};
+  for (const Road& road : roads_) {
+    const PaintSample p = road.PaintAround(point, footprint_m);
+    around.coverage = std::max(around.coverage, p.coverage);
+    around.bare_within_m = std::min(around.bare_within_m, p.bare_within_m);
+  }
+  return around;
 }
 
 std::vector<Lane> KTrackLanes() {

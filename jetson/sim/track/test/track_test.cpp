@@ -90,6 +90,25 @@ TEST(Markings, FollowTheDrawing) {
   EXPECT_EQ(oval.MarkingAt(oval.PointAt(0.30, 0.175)), nullptr);
 }
 
+// The bare floor around a point reaches to the nearest marking's edge, less half the footprint;
+// none on or near paint.
+TEST(Markings, TheBareFloorAroundAPointReachesTheNearestLine) {
+  const Road road = StraightRoad(5.0);
+  constexpr double kFootprint = 0.004;
+  // A lane centre: 17.5 cm to the line centres either side, each 1 cm wide on that side.
+  const PaintSample lane = road.PaintAround(road.PointAt(1.0, 0.175), kFootprint);
+  EXPECT_DOUBLE_EQ(lane.coverage, 0.0);
+  EXPECT_NEAR(lane.bare_within_m, 0.175 - 0.01 - 0.002, 1e-12);
+  // Beside the edge line, and past the road's end (the line stops; the clearance still counts
+  // it), and on the divider's gap (dashes are counted as solid).
+  EXPECT_NEAR(road.PaintAround(road.PointAt(1.0, 0.5), kFootprint).bare_within_m, 0.138, 1e-12);
+  EXPECT_NEAR(road.PaintAround(Vec2{5.1, 0.5}, kFootprint).bare_within_m, 0.138, 1e-12);
+  EXPECT_DOUBLE_EQ(road.PaintAround(road.PointAt(0.70, 0.0), kFootprint).bare_within_m, 0.0);
+  const PaintSample line = road.PaintAround(road.PointAt(1.0, 0.35), kFootprint);
+  EXPECT_DOUBLE_EQ(line.coverage, 1.0);
+  EXPECT_DOUBLE_EQ(line.bare_within_m, 0.0);
+}
+
 TEST(Markings, CoverageIsTheFractionOfTheFootprintPainted) {
   const Road road = StraightRoad(5.0);
   constexpr double kFootprint = 0.004;

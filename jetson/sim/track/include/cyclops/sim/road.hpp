@@ -35,6 +35,14 @@ struct Marking {
   double first_dash_m = 0.0;
 };
 
+// How a floor point is painted, for a rasteriser: its coverage, and how far around it the floor
+// is certainly bare (every marking farther across than its half width and the footprint's), 0
+// where paint is near.
+struct PaintSample {
+  double coverage = 0.0;
+  double bare_within_m = 0.0;
+};
+
 // Where a point lies relative to the road.
 struct RoadPoint {
   double s_m = 0.0;          // arc length of the nearest reference point
@@ -79,6 +87,10 @@ class Road {
   // How much of a square of side `footprint_m` centred on a floor point is painted, 0 to 1:
   // a box filter across and along each marking (the renderer's anti-aliased query).
   double PaintCoverage(Vec2 point, double footprint_m) const;
+  // The same, and the bare floor around the point. The lateral offset changes no faster than
+  // the point moves (it is a distance to the reference line), so a marking's clearance across
+  // is a radius of bare floor.
+  PaintSample PaintAround(Vec2 point, double footprint_m) const;
 
  private:
   struct Piece {

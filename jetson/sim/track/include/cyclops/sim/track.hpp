@@ -25,6 +25,8 @@ class Track {
   bool Painted(Vec2 point) const;
   // Road::PaintCoverage over every road.
   double PaintCoverage(Vec2 point, double footprint_m) const;
+  // Road::PaintAround over every road: the most coverage, the least bare floor.
+  PaintSample PaintAround(Vec2 point, double footprint_m) const;
 
  private:
   std::string name_;
