@@ -1,6 +1,7 @@
 #include "cyclops/sim/floor_texture.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -32,26 +33,45 @@ std::vector<float> ValueNoise(std::mt19937_64& rng) {
   return v;
 }
 
-// Bilinear, periodic lookup in a kMottleSize^2 table at `scale_m` per texel. Floats suffice:
-// the texture's phase only has to be continuous, not exact.
-float Periodic(const std::vector<float>& table, float x_m, float y_m, float inv_scale) {
-  const float gx = x_m * inv_scale;
-  const float gy = y_m * inv_scale;
-  const float fx = std::floor(gx);
-  const float fy = std::floor(gy);
-  const float ax = gx - fx;
-  const float ay = gy - fy;
-  constexpr std::int32_t kMask = kMottleSize - 1;
-  const auto ix = static_cast<std::int32_t>(fx);
-  const auto iy = static_cast<std::int32_t>(fy);
-  const auto at = [&](std::int32_t i, std::int32_t j) {
-    return table[(static_cast<std::size_t>(j & kMask) * kMottleSize) +
-                 static_cast<std::size_t>(i & kMask)];
-  };
-  const float top = at(ix, iy) + ax * (at(ix + 1, iy) - at(ix, iy));
-  const float bottom = at(ix, iy + 1) + ax * (at(ix + 1, iy + 1) - at(ix, iy + 1));
-  return top + ay * (bottom - top);
+// floor() by hand, for the magnitudes here: baseline x86-64 calls libm for std::floor.
+float Floor(float g) {
+  const auto i = static_cast<float>(static_cast<std::int32_t>(g));
+  return i > g ? i - 1.0f : i;
 }
+
+// Bilinear, periodic lookup in a kMottleSize^2 table at `scale_m` per texel. Floats suffice:
+// the texture's phase only has to be continuous, not exact. In two steps, a row of the floor
+// and a point on it, so that baking a row of texels finds the table's rows once.
+class Periodic {
+ public:
+  Periodic(const std::vector<float>& table, float y_m, float inv_scale) : inv_scale_(inv_scale) {
+    const float gy = y_m * inv_scale;
+    const float fy = Floor(gy);
+    ay_ = gy - fy;
+    const auto iy = static_cast<std::int32_t>(fy);
+    row0_ = table.data() + (static_cast<std::size_t>(iy & kMask) * kMottleSize);
+    row1_ = table.data() + (static_cast<std::size_t>((iy + 1) & kMask) * kMottleSize);
+  }
+
+  float At(float x_m) const {
+    const float gx = x_m * inv_scale_;
+    const float fx = Floor(gx);
+    const float ax = gx - fx;
+    const auto ix = static_cast<std::int32_t>(fx);
+    const auto i0 = static_cast<std::size_t>(ix & kMask);
+    const auto i1 = static_cast<std::size_t>((ix + 1) & kMask);
+    const float top = row0_[i0] + ax * (row0_[i1] - row0_[i0]);
+    const float bottom = row1_[i0] + ax * (row1_[i1] - row1_[i0]);
+    return top + ay_ * (bottom - top);
+  }
+
+ private:
+  static constexpr std::int32_t kMask = kMottleSize - 1;
+  float inv_scale_;
+  float ay_ = 0.0f;
+  const float* row0_ = nullptr;
+  const float* row1_ = nullptr;
+};
 
 }  // namespace
 
@@ -85,18 +105,29 @@ void FloorTexture::AllowVectors(bool allow) {
   vectors_ = allow && CpuHasAvx2();
 }
 
-float FloorTexture::Shade(double x_m, double y_m) const {
-  const auto xf = static_cast<float>(x_m);
+// The mottle's octaves along one row of the floor.
+struct FloorTexture::MottleRow {
+  Periodic fine;
+  Periodic coarse;
+};
+
+FloorTexture::MottleRow FloorTexture::MottleAt(double y_m) const {
   const auto yf = static_cast<float>(y_m);
-  const float fine = detail_.fine_mottle ? 0.6f * Periodic(mottle_fine_, xf, yf,
-                                                           static_cast<float>(1.0 / kMottleFineM))
-                                         : 0.0f;
-  const float mottle =
-      fine + 0.4f * Periodic(mottle_coarse_, xf, yf, static_cast<float>(1.0 / kMottleCoarseM));
+  return {Periodic(mottle_fine_, yf, static_cast<float>(1.0 / kMottleFineM)),
+          Periodic(mottle_coarse_, yf, static_cast<float>(1.0 / kMottleCoarseM))};
+}
+
+float FloorTexture::Shade(const MottleRow& row, double x_m, float paint) const {
+  const auto xf = static_cast<float>(x_m);
+  const float fine = detail_.fine_mottle ? 0.6f * row.fine.At(xf) : 0.0f;
+  const float mottle = fine + 0.4f * row.coarse.At(xf);
   const float floor =
       static_cast<float>(look_.floor_level_dn) * (1.0f + static_cast<float>(look_.mottle) * mottle);
-  const float paint = paint_.Sample(x_m, y_m);
   return floor + paint * (static_cast<float>(look_.paint_level_dn) - floor);
+}
+
+float FloorTexture::Shade(double x_m, double y_m) const {
+  return Shade(MottleAt(y_m), x_m, paint_.Sample(x_m, y_m));
 }
 
 float FloorTexture::LevelOffGrid(float gx, float gy) const {
@@ -111,13 +142,21 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
   }
   arena_.resize(offset + kTileBytes + kArenaPad);
   std::uint8_t* tile = arena_.data() + offset;
+  std::array<double, kStride> x{};
+  for (int i = 0; i < kStride; ++i) {
+    x[static_cast<std::size_t>(i)] =
+        origin_x_m_ + (static_cast<double>(tx * kTileTexels + i) + 0.5) * texel_m_;
+  }
+  std::array<float, kStride> paint{};
   for (int j = 0; j < kStride; ++j) {
     const double y = origin_y_m_ + (static_cast<double>(ty * kTileTexels + j) + 0.5) * texel_m_;
-    for (int i = 0; i < kStride; ++i) {
-      const double x = origin_x_m_ + (static_cast<double>(tx * kTileTexels + i) + 0.5) * texel_m_;
+    const MottleRow mottle = MottleAt(y);
+    paint_.SampleRow(y, x, paint);
+    for (std::size_t i = 0; i < x.size(); ++i) {
       // Rounded: non-negative after the clamp, so a half added and truncated.
-      const float level = std::clamp(Shade(x, y), 0.0f, 255.0f) + 0.5f;
-      tile[(j * kStride) + i] = static_cast<std::uint8_t>(level);  // NOLINT(*-incorrect-roundings)
+      const float level = std::clamp(Shade(mottle, x[i], paint[i]), 0.0f, 255.0f) + 0.5f;
+      tile[(static_cast<std::size_t>(j) * kStride) + i] =
+          static_cast<std::uint8_t>(level);  // NOLINT(*-incorrect-roundings)
     }
   }
   const auto at = static_cast<std::int32_t>(offset);

@@ -106,20 +106,47 @@ std::uint8_t PaintMap::Texel(std::int64_t ix, std::int64_t iy) const {
   return (*tile)[static_cast<std::size_t>((iy % kTileTexels) * kTileTexels + ix % kTileTexels)];
 }
 
+namespace {
+
+// Where a coordinate falls on the grid: the texel below it (floor() by hand: baseline x86-64
+// calls libm for std::floor, and this runs per pixel) and the fraction beyond.
+struct GridPoint {
+  std::int64_t index;
+  float fraction;
+};
+
+GridPoint OnGrid(double g) {
+  auto i = static_cast<std::int64_t>(g);
+  i -= static_cast<double>(i) > g ? 1 : 0;
+  return {i, static_cast<float>(g - static_cast<double>(i))};
+}
+
+}  // namespace
+
 float PaintMap::Sample(double x_m, double y_m) const {
   if (tiles_x_ == 0) {
     return 0.0f;
   }
   // Texel centres sit at half-texel offsets from the origin.
-  const double gx = (x_m - origin_x_m_) * inv_texel_ - 0.5;
-  const double gy = (y_m - origin_y_m_) * inv_texel_ - 0.5;
-  // floor() by hand: baseline x86-64 calls libm for std::floor, and this runs per pixel.
-  auto ix = static_cast<std::int64_t>(gx);
-  auto iy = static_cast<std::int64_t>(gy);
-  ix -= static_cast<double>(ix) > gx ? 1 : 0;
-  iy -= static_cast<double>(iy) > gy ? 1 : 0;
-  const auto ax = static_cast<float>(gx - static_cast<double>(ix));
-  const auto ay = static_cast<float>(gy - static_cast<double>(iy));
+  const GridPoint row = OnGrid((y_m - origin_y_m_) * inv_texel_ - 0.5);
+  return SampleOnRow(row.index, row.fraction, x_m);
+}
+
+void PaintMap::SampleRow(double y_m, std::span<const double> x_m, std::span<float> out) const {
+  if (tiles_x_ == 0) {
+    std::fill(out.begin(), out.end(), 0.0f);
+    return;
+  }
+  const GridPoint row = OnGrid((y_m - origin_y_m_) * inv_texel_ - 0.5);
+  for (std::size_t i = 0; i < x_m.size() && i < out.size(); ++i) {
+    out[i] = SampleOnRow(row.index, row.fraction, x_m[i]);
+  }
+}
+
+float PaintMap::SampleOnRow(std::int64_t iy, float ay, double x_m) const {
+  const GridPoint column = OnGrid((x_m - origin_x_m_) * inv_texel_ - 0.5);
+  const std::int64_t ix = column.index;
+  const float ax = column.fraction;
   float t00 = 0.0f;
   float t10 = 0.0f;
   float t01 = 0.0f;

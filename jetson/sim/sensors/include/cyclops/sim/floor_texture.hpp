@@ -109,8 +109,12 @@ class FloorTexture {
 
  private:
   std::size_t tiles_x_u() const { return static_cast<std::size_t>(tiles_x_); }
-  // The exact level at a texel-grid point, from the noise tables and the paint map.
+  // The exact level at a floor point, from the noise tables and the paint map; in two steps
+  // for baking, the mottle's row and a point on it with its paint.
   float Shade(double x_m, double y_m) const;
+  struct MottleRow;
+  MottleRow MottleAt(double y_m) const;
+  float Shade(const MottleRow& row, double x_m, float paint) const;
   float LevelOffGrid(float gx, float gy) const;
   // Bakes a tile into the arena and returns its offset there.
   std::int32_t Bake(std::int32_t tx, std::int32_t ty) const;

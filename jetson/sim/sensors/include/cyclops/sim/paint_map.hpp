@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "cyclops/sim/track.hpp"
@@ -24,6 +25,8 @@ class PaintMap {
 
   // Paint coverage (0 bare floor, 1 paint) at a floor point, bilinear between texel centres.
   float Sample(double x_m, double y_m) const;
+  // Sample at (x_m[i], y_m) into out[i]: the same values, for a row of points.
+  void SampleRow(double y_m, std::span<const double> x_m, std::span<float> out) const;
 
   double texel_m() const { return texel_m_; }
   // The painted extent's grid: texel (i, j) is centred at origin + (i + 0.5, j + 0.5) texels.
@@ -40,6 +43,8 @@ class PaintMap {
   // Coverage of one texel, as 0..255.
   std::uint8_t Texel(std::int64_t ix, std::int64_t iy) const;
   const Tile* TileAt(std::int64_t tx, std::int64_t ty) const;
+  // Sample on texel row iy, a fraction ay towards the next.
+  float SampleOnRow(std::int64_t iy, float ay, double x_m) const;
   bool MayBePainted(std::int64_t tx, std::int64_t ty) const;
 
   const Track& track_;
