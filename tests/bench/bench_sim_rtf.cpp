@@ -1,7 +1,7 @@
 // The simulator's speed: the real-time factor of paper Scenario 1 (three trucks, each its real
 // firmware core at 1 kHz and its truck stack at 30 Hz) with ground-truth perception, with every
 // camera frame rendered, and with the real perception on every frame and scan (as shipped), and
-// the wall time each added truck costs, up to 10 trucks (ground truth).
+// the wall time each added truck costs, up to 10 trucks, with ground truth and with perception.
 // Prints one line per figure: BENCH <name> <value> <unit>. One core: the runner is serial.
 //
 //   usage: bench_sim_rtf [config/scenarios/paper_scenario1.yaml]
@@ -50,22 +50,27 @@ int main(int argc, char** argv) {
   std::printf("BENCH sim_rtf_scenario1_camera %.2f x\n", Rtf(with_camera));
   std::printf("BENCH sim_rtf_scenario1_perception %.2f x\n", Rtf(perceived));
 
-  // Trucks in a line on the oval, 20 s at 0.8 m/s: wall seconds per simulated second.
-  double previous = 0.0;
-  for (std::uint32_t n = 1; n <= 10; ++n) {
-    Scenario s = scenario;
-    s.duration_s = 20.0;
-    s.trucks.clear();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      s.trucks.push_back({i == 0 ? "LV" : "FV" + std::to_string(i), i});
+  // Trucks in a line on the oval at 0.8 m/s: wall seconds per simulated second. With
+  // perception over 10 s, which still includes most of the floor's baking (a lap is 48 m).
+  const auto per_truck = [](const Scenario& base, double duration_s, const char* suffix) {
+    double previous = 0.0;
+    for (std::uint32_t n = 1; n <= 10; ++n) {
+      Scenario s = base;
+      s.duration_s = duration_s;
+      s.trucks.clear();
+      for (std::uint32_t i = 0; i < n; ++i) {
+        s.trucks.push_back({i == 0 ? "LV" : "FV" + std::to_string(i), i});
+      }
+      s.schedule = {{0.0, 0.8, 1.2, 0.0, false, false}};
+      const double cost = 1.0 / Rtf(s);
+      std::printf("BENCH sim_wall_per_sim_s_%02u_trucks%s %.2f ms\n", n, suffix, cost * 1e3);
+      if (n > 1) {
+        std::printf("BENCH sim_cost_of_truck_%02u%s %.2f ms\n", n, suffix, (cost - previous) * 1e3);
+      }
+      previous = cost;
     }
-    s.schedule = {{0.0, 0.8, 1.2, 0.0, false, false}};
-    const double cost = 1.0 / Rtf(s);
-    std::printf("BENCH sim_wall_per_sim_s_%02u_trucks %.2f ms\n", n, cost * 1e3);
-    if (n > 1) {
-      std::printf("BENCH sim_cost_of_truck_%02u %.2f ms\n", n, (cost - previous) * 1e3);
-    }
-    previous = cost;
-  }
+  };
+  per_truck(scenario, 20.0, "");
+  per_truck(perceived, 10.0, "_perception");
   return 0;
 }

@@ -36,14 +36,56 @@ double LidarSimulator::Cast(Vec2 origin, double heading_rad, std::span<const Seg
   return best;
 }
 
+std::span<const Segment2> LidarSimulator::InWedge(Vec2 origin, double first_rad, double last_rad,
+                                                  std::span<const Segment2> world) {
+  // Only a wedge under a quarter turn is narrow enough to be worth it (and convex).
+  if (!(last_rad - first_rad < 0.5 * std::numbers::pi)) {
+    return world;
+  }
+  const Vec2 first = UnitVector(first_rad);
+  const Vec2 last = UnitVector(last_rad);
+  const Vec2 middle = UnitVector(0.5 * (first_rad + last_rad));
+  // A segment misses the wedge when both its ends lie beyond one of its sides, or behind it. A
+  // micrometre of slack keeps a segment that a beam on a side grazes.
+  constexpr double kSlackM = 1e-6;
+  in_wedge_.clear();
+  for (const Segment2& s : world) {
+    const Vec2 a = s.a - origin;
+    const Vec2 b = s.b - origin;
+    const bool right_of_first = first.Cross(a) < -kSlackM && first.Cross(b) < -kSlackM;
+    const bool left_of_last = last.Cross(a) > kSlackM && last.Cross(b) > kSlackM;
+    const bool behind = middle.Dot(a) < -kSlackM && middle.Dot(b) < -kSlackM;
+    if (!right_of_first && !left_of_last && !behind) {
+      in_wedge_.push_back(s);
+    }
+  }
+  return in_wedge_;
+}
+
 std::vector<LidarScan> LidarSimulator::Step(double time_s, double dt_s, const Pose2& sensor,
                                             std::span<const Segment2> world) {
   std::vector<LidarScan> done;
   const double step_rad = 2.0 * std::numbers::pi / static_cast<double>(beams_);
+  // The beams due in this step sweep a narrow wedge: only the segments in it can be hit.
+  std::uint64_t due = next_beam_;
+  while (static_cast<double>(due) * beam_period_s_ < time_s + dt_s) {
+    ++due;
+  }
+  if (due == next_beam_) {
+    return done;
+  }
+  const auto heading_of = [&](std::uint64_t beam) {
+    return sensor.heading_rad + static_cast<double>(beam % beams_) * step_rad;
+  };
+  const std::uint64_t last_beam = due - 1;
+  const std::span<const Segment2> seen =
+      next_beam_ / beams_ == last_beam / beams_
+          ? InWedge(sensor.position, heading_of(next_beam_), heading_of(last_beam), world)
+          : world;
   const double grazing_cos = std::cos(config_.grazing_limit_deg * std::numbers::pi / 180.0);
   const auto nan = std::numeric_limits<float>::quiet_NaN();
   // Beams fire at fixed times from t = 0: beam n at n * beam_period.
-  while (static_cast<double>(next_beam_) * beam_period_s_ < time_s + dt_s) {
+  while (next_beam_ < due) {
     const std::size_t index = next_beam_ % beams_;
     if (index == 0) {
       current_ = LidarScan{};
@@ -54,7 +96,7 @@ std::vector<LidarScan> LidarSimulator::Step(double time_s, double dt_s, const Po
     }
     double incidence = 1.0;
     const double t =
-        Cast(sensor.position, sensor.heading_rad + static_cast<double>(index) * step_rad, world,
+        Cast(sensor.position, sensor.heading_rad + static_cast<double>(index) * step_rad, seen,
              &incidence);
     if (t >= config_.min_range_m && t <= config_.max_range_m) {
       current_.true_ranges_m[index] = static_cast<float>(t);

@@ -108,6 +108,54 @@ TEST(Lidar, AMovingTruckSeesASkewedScan) {
   EXPECT_NEAR(r_backward, 5.05, 1e-6);
 }
 
+// Each beam sees what it would among every segment, whatever the step that fires it: a beam
+// is cast only against the segments in its step's wedge, and those must be all it can hit.
+TEST(Lidar, EachBeamRangesTheNearestOfAllSegments) {
+  // Boxes all round, near and far, some straddling the sensor's forward axis (where a scan
+  // wraps), one the sensor stands in.
+  std::vector<Segment2> world;
+  const auto box = [&](Vec2 c, double half) {
+    const Vec2 p[4] = {{c.x_m - half, c.y_m - half},
+                       {c.x_m + half, c.y_m - half},
+                       {c.x_m + half, c.y_m + half},
+                       {c.x_m - half, c.y_m + half}};
+    for (int k = 0; k < 4; ++k) {
+      world.push_back({p[k], p[(k + 1) % 4]});
+    }
+  };
+  for (int k = 0; k < 24; ++k) {
+    const double a = 2.0 * kPi * k / 24.0;
+    box({(1.0 + 0.4 * (k % 5)) * std::cos(a), (1.0 + 0.4 * (k % 5)) * std::sin(a)}, 0.1);
+  }
+  box({0.5, 0.0}, 0.05);
+  box({0.0, 0.0}, 3.0);
+  const Pose2 pose{{0.02, -0.01}, 0.3};
+  LidarConfig quiet;
+  quiet.range_noise_m = 0.0;
+  for (const double dt_s : {1e-3, 0.013, 0.25}) {
+    LidarSimulator lidar(quiet, 1);
+    std::vector<LidarScan> scans;
+    for (int i = 0; i * dt_s < 0.35; ++i) {
+      for (LidarScan& s : lidar.Step(i * dt_s, dt_s, pose, world)) {
+        scans.push_back(std::move(s));
+      }
+    }
+    ASSERT_GE(scans.size(), 3u) << dt_s;
+    for (const LidarScan& scan : scans) {
+      int hits = 0;
+      for (std::size_t i = 0; i < scan.true_ranges_m.size(); ++i) {
+        const double t = LidarSimulator::Cast(
+            pose.position, pose.heading_rad + static_cast<double>(i) * scan.angle_step_rad, world);
+        const float expected = t <= quiet.max_range_m ? static_cast<float>(t) : std::nanf("");
+        EXPECT_TRUE(std::memcmp(&expected, &scan.true_ranges_m[i], sizeof(float)) == 0)
+            << "beam " << i << " at dt " << dt_s;
+        hits += std::isnan(expected) ? 0 : 1;
+      }
+      EXPECT_EQ(hits, static_cast<int>(scan.true_ranges_m.size()));  // the enclosing box
+    }
+  }
+}
+
 TEST(Lidar, TheSameSeedGivesTheSameScan) {
   const std::vector<Segment2> world = {{{1.0, -1.0}, {1.0, 1.0}}};
   LidarSimulator a({}, 99);

@@ -61,6 +61,12 @@ class LidarSimulator {
                      double* incidence_cos = nullptr);
 
  private:
+  // The segments of `world` that a beam between first_rad and last_rad (counter-clockwise) from
+  // `origin` may hit: all of them for a wide wedge. Kept in their order, so that a beam finds
+  // what it finds among all of them.
+  std::span<const Segment2> InWedge(Vec2 origin, double first_rad, double last_rad,
+                                    std::span<const Segment2> world);
+
   LidarConfig config_;
   std::size_t beams_;
   double beam_period_s_;
@@ -69,6 +75,7 @@ class LidarSimulator {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::uint64_t next_beam_ = 0;  // beams fired since start
   LidarScan current_;
+  std::vector<Segment2> in_wedge_;  // scratch for InWedge
 };
 
 }  // namespace cyclops::sim
