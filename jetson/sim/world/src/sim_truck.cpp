@@ -36,7 +36,9 @@ SimTruck::SimTruck(const TruckSpec& spec, const SimClock& clock, std::uint64_t s
           spec.firmware, "sim")),
       body_(spec.geometry),
       state_(spec.start),
-      lidar_(spec.lidar, seed) {}
+      lidar_(spec.lidar, seed) {
+  UpdateOutline();
+}
 
 Pose2 SimTruck::LidarPose() const {
   return {state_.rear_axle + spec_.lidar_forward_m * UnitVector(state_.tractor_heading_rad),
@@ -54,6 +56,7 @@ void SimTruck::Step(std::uint64_t dt_us, std::span<const Segment2> obstacles) {
   plant_.Advance(end_us);
   const double speed = 0.5 * (start_speed + static_cast<double>(plant_.speed_mps()));
   state_ = body_.Step(state_, speed, static_cast<double>(plant_.steering_rad()), dt_s);
+  UpdateOutline();
   for (LidarScan& scan : lidar_.Step(t_s, dt_s, LidarPose(), obstacles)) {
     scans_.push_back(std::move(scan));
   }
@@ -77,13 +80,18 @@ void SimTruck::AppendSceneBoxes(std::vector<SceneBox>& out) const {
   out.push_back({cab.centre, cab.heading_rad, cab.length_m, cab.width_m, 0.02, kCabTopM, 120.0});
 }
 
-void SimTruck::AppendOutline(std::vector<Segment2>& out) const {
+void SimTruck::UpdateOutline() {
+  outline_.clear();
   for (const Box2& box : {body_.TractorBox(state_), body_.TrailerBox(state_)}) {
     const auto c = box.Corners();
     for (std::size_t i = 0; i < c.size(); ++i) {
-      out.push_back({c[i], c[(i + 1) % c.size()]});
+      outline_.push_back({c[i], c[(i + 1) % c.size()]});
     }
   }
+}
+
+void SimTruck::AppendOutline(std::vector<Segment2>& out) const {
+  out.insert(out.end(), outline_.begin(), outline_.end());
 }
 
 }  // namespace cyclops::sim

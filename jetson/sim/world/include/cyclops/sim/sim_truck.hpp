@@ -80,6 +80,9 @@ class SimTruck {
   std::unique_ptr<fw::Firmware> firmware_;
   TractorTrailer body_;
   TractorTrailerState state_;
+  // The outline at state_, kept with it: every other truck's lidar reads it every step.
+  std::vector<Segment2> outline_;
+  void UpdateOutline();
   LidarSimulator lidar_;
   std::deque<LidarScan> scans_;
 };
