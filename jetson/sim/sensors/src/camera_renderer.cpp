@@ -114,6 +114,19 @@ void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::
   }
 }
 
+// Pieces of [begin, end) in which `far` does not change.
+template <typename Piece>
+void AppendPieces(const std::uint8_t* far, int begin, int end, std::vector<Piece>& out) {
+  for (int a = begin; a < end;) {
+    int b = a + 1;
+    while (b < end && far[b] == far[a]) {
+      ++b;
+    }
+    out.push_back({a, b, far[a]});
+    a = b;
+  }
+}
+
 // Shading of a box face by its axis (0 end faces, 1 sides, 2 top): a soft light from above
 // and behind the camera.
 constexpr std::array<float, 3> kFaceShade = {1.0f, 0.78f, 0.9f};
@@ -187,6 +200,12 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& f
     }
   }
 
+  tb.row_pieces.resize(static_cast<std::size_t>(in.height_px));
+  for (std::size_t v = 0; v < tb.row_pieces.size(); ++v) {
+    AppendPieces(tb.far.data() + v * static_cast<std::size_t>(in.width_px), 0, in.width_px,
+                 tb.row_pieces[v]);
+  }
+
   std::mt19937_64 rng(seed ^ 0xC0FFEEull);
   tb.noise.resize(kNoiseSamples + kNoiseWrap);
   std::normal_distribution<float> gauss(0.0f, static_cast<float>(config_.noise_dn));
@@ -253,19 +272,14 @@ struct FloorFrame {
   float gx0, gy0, c, s;
 };
 
-// Samples the floor for pixels [0, n) of a piece whose far tags are `far` (0 the fine floor,
-// 1 the far), in runs that each see one floor.
-void SampleFloor(const std::array<FloorFrame, 2>& floors, const float* fx, const float* fy,
-                 const std::uint8_t* far, const float* otherwise, int n, float* out) {
-  for (int a = 0; a < n;) {
-    const std::uint8_t level = far[a];
-    int b = a + 1;
-    while (b < n && far[b] == level) {
-      ++b;
-    }
-    const FloorFrame& f = floors[level];
-    f.floor->SampleRotated(f.gx0, f.gy0, f.c, f.s, fx + a, fy + a, otherwise + a, b - a, out + a);
-    a = b;
+// Samples the floor for the pieces' pixels: fx, fy, otherwise and out are indexed as they are.
+template <typename Piece>
+void SamplePieces(const std::array<FloorFrame, 2>& floors, std::span<const Piece> pieces,
+                  const float* fx, const float* fy, const float* otherwise, float* out) {
+  for (const Piece& p : pieces) {
+    const FloorFrame& f = floors[p.far];
+    f.floor->SampleRotated(f.gx0, f.gy0, f.c, f.s, fx + p.begin, fy + p.begin, otherwise + p.begin,
+                           p.end - p.begin, out + p.begin);
   }
 }
 
@@ -375,6 +389,7 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
 
 void CameraRenderer::SetRegion(const cv::Mat& mask) {
   region_.clear();
+  region_pieces_.clear();
   scattered_ = {};
   if (mask.empty()) {
     return;
@@ -465,6 +480,14 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
   }
   sc.levels.resize(sc.column.size());
   sc.depth.resize(sc.column.size());
+  AppendPieces(sc.far.data(), 0, static_cast<int>(sc.far.size()), sc.pieces);
+  region_pieces_.resize(region_.size());
+  for (std::size_t v = 0; v < region_.size(); ++v) {
+    const std::uint8_t* far = tb.far.data() + v * static_cast<std::size_t>(grown.cols);
+    for (const auto& [begin, end] : region_[v]) {
+      AppendPieces(far, begin, end, region_pieces_[v]);
+    }
+  }
 }
 
 struct CameraRenderer::Frame {
@@ -523,12 +546,14 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px);
     const RowRuns& runs = sparse ? region_[static_cast<std::size_t>(v)] : whole_row;
+    // The floor, or the backdrop beyond it.
+    SamplePieces(frame.floors,
+                 std::span<const FloorPiece>(sparse ? region_pieces_[static_cast<std::size_t>(v)]
+                                                    : tb.row_pieces[static_cast<std::size_t>(v)]),
+                 tb.floor_x.data() + base, tb.floor_y.data() + base, tb.base_level.data() + base,
+                 row_levels_.data());
     for (const auto& [u_begin, u_end] : runs) {
-      // The floor, or the backdrop beyond it.
       const std::size_t first = base + static_cast<std::size_t>(u_begin);
-      SampleFloor(frame.floors, tb.floor_x.data() + first, tb.floor_y.data() + first,
-                  tb.far.data() + first, tb.base_level.data() + first, u_end - u_begin,
-                  row_levels_.data() + u_begin);
       // The bodies in front of that, nearest first.
       bool depth_ready = false;
       for (std::size_t k = 0; k < frame.boxes.size(); ++k) {
@@ -581,8 +606,8 @@ void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
   if (n == 0) {
     return;
   }
-  SampleFloor(frame.floors, sc.floor_x.data(), sc.floor_y.data(), sc.far.data(),
-              sc.base_level.data(), n, sc.levels.data());
+  SamplePieces(frame.floors, std::span<const FloorPiece>(sc.pieces), sc.floor_x.data(),
+               sc.floor_y.data(), sc.base_level.data(), sc.levels.data());
   const int width = image.cols;
   // Depths start at the floor's, in the rows that any box reaches.
   int v_lo = image.rows;

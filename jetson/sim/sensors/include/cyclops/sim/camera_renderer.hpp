@@ -126,6 +126,13 @@ class CameraRenderer {
   const FloorTexture& floor_;
   FarFloor far_;
   Eigen::Matrix3d vehicle_from_camera_;
+  // Pixels [begin, end) of a row (or of a list) that see one floor's detail (far: the far
+  // floor). A pixel's floor is fixed by the mount, so pieces are found once.
+  struct FloorPiece {
+    int begin;
+    int end;
+    std::uint8_t far;
+  };
   // What depends only on the lens, the mount and the optics, computed once and shared by twins.
   struct Tables {
     // Per pixel: the unit ray in the vehicle frame (NaN where the lens model is invalid), the
@@ -139,8 +146,9 @@ class CameraRenderer {
     std::vector<float> floor_x;
     std::vector<float> floor_y;
     std::vector<float> floor_t;
-    // 1 where the floor point is drawn from the far floor.
+    // 1 where the floor point is drawn from the far floor; each row's pieces.
     std::vector<std::uint8_t> far;
+    std::vector<std::vector<FloorPiece>> row_pieces;
     std::vector<float> gain;
     std::vector<float> base_level;
     // Every pixel's ray points ahead of the image plane (a field of view under 180 degrees).
@@ -158,6 +166,8 @@ class CameraRenderer {
   // joined. Empty: the whole frame.
   using RowRuns = std::vector<std::pair<int, int>>;
   std::vector<RowRuns> region_;
+  // The same pixels in the pieces that see one floor's detail.
+  std::vector<std::vector<FloorPiece>> region_pieces_;
   // The region's isolated pixels, row by row (row v's are [row_first[v], row_first[v + 1])),
   // with their per-pixel tables gathered, so that a frame reads them in one contiguous pass.
   struct Scattered {
@@ -169,6 +179,7 @@ class CameraRenderer {
     std::vector<std::uint8_t> far;
     std::vector<float> gain;
     std::vector<float> base_level;
+    std::vector<FloorPiece> pieces;  // of [0, column.size())
     // Scratch for a frame: each pixel's level and depth.
     std::vector<float> levels;
     std::vector<float> depth;
