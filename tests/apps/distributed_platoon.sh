@@ -6,7 +6,8 @@
 #              (tests/scenario/shipped_scenarios_test.cpp) hold. With
 #              CYCLOPS_COMPARE_LOCKSTEP=1 it also runs the scenario in lock step and prints the
 #              differences (docs/distributed-sim.md has them; CI spares the 30 s).
-#   faults     20% packet loss on FV1's cable: no collision, FV1 reports DEGRADED (v2v_lossy);
+#   faults     20% packet loss on FV1's cable: no collision, FV1 reports DEGRADED (v2v_lossy) and
+#              the platoon drives on through it (no stop, every truck in its lane, for 12 s);
 #              a 3 s blackout of FV1 (from 6 s): FV1 degrades for its lost predecessor, its gap reference
 #              widens, and it is back in NORMAL once the blackout ends; no collision. Needs
 #              network namespaces: exits 77 (skipped) where there are none.
@@ -93,7 +94,7 @@ PY
   faults)
     netns_works || { echo "SKIP: this machine makes no network namespaces"; exit 77; }
     scenario="$src/config/scenarios/paper_scenario1.yaml"
-    dist --netns --loss FV1:20 --duration 8 --out "$work/loss" "$scenario" >"$work/loss.txt" 2>&1 ||
+    dist --netns --loss FV1:20 --duration 12 --out "$work/loss" "$scenario" >"$work/loss.txt" 2>&1 ||
       { cat "$work/loss.txt"; fail "the run with 20% loss"; }
     cat "$work/loss.txt"
     check "$work/loss" <<'PY' || fail "20% loss on FV1"
@@ -102,6 +103,13 @@ for name, m in s["trucks"].items():
 degraded = [c for c in s["trucks"]["FV1"]["mode_changes"] if c["to"] == "DEGRADED"]
 want(degraded, "FV1 reports DEGRADED")
 want(any("v2v_lossy" in c["cause"] for c in degraded), f"FV1 DEGRADED for v2v_lossy: {degraded}")
+# Lossy V2V costs FV1 its predecessor's speed, not the platoon its drive: sensor-only following
+# with a widened gap, and no truck stops.
+for name, m in s["trucks"].items():
+    want(m["lane_departures"] == 0, f"{name}: no lane departure")
+    stops = [c for c in m["mode_changes"] if c["to"] in ("SAFE_STOP", "EMERGENCY_STOP")]
+    want(not stops, f"{name}: no stop in the lossy run: {stops}")
+    want(float(rows[name][-1]["speed_mps"]) > 0.4, f"{name} still drives at the end: {rows[name][-1]['speed_mps']} m/s")
 PY
 
     dist --netns --blackout FV1:6:3 --duration 12 --out "$work/blackout" "$scenario" \
