@@ -66,34 +66,46 @@ __attribute__((target("avx2"))) __m128i ExposedEightAvx2(__m256 level, __m256 ga
   return _mm_packus_epi16(words, words);
 }
 
-__attribute__((target("avx2"))) void ExposeEightAvx2(const float* level, const float* gain,
-                                                     const NoiseWalk& noise, std::size_t pixel,
-                                                     std::uint8_t* out) {
-  const __m128i bytes = ExposedEightAvx2(_mm256_loadu_ps(level), _mm256_loadu_ps(gain),
-                                         _mm256_loadu_ps(noise.At(pixel)));
-  _mm_storel_epi64(reinterpret_cast<__m128i*>(out), bytes);  // NOLINT: an unaligned 8-byte store
+// Pixels [0, n) of a run, eight at a time: returns how many it exposed (a multiple of 8).
+__attribute__((target("avx2"))) int ExposeRunAvx2(const float* level, const float* gain,
+                                                  const NoiseWalk& noise, std::size_t pixel, int n,
+                                                  std::uint8_t* out) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m128i bytes =
+        ExposedEightAvx2(_mm256_loadu_ps(level + i), _mm256_loadu_ps(gain + i),
+                         _mm256_loadu_ps(noise.At(pixel + static_cast<std::size_t>(i))));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + i), bytes);  // NOLINT: unaligned 8 bytes
+  }
+  return i;
 }
 
-// The same for eight pixels of a row that are not side by side: `column` holds theirs, and the
-// noise is each one's own sample.
-__attribute__((target("avx2"))) void ExposeScatteredEightAvx2(const float* level, const float* gain,
-                                                              const NoiseWalk& noise,
-                                                              std::size_t row_pixel,
-                                                              const std::uint16_t* column,
-                                                              std::uint8_t* row) {
-  const __m256i index = _mm256_and_si256(
-      _mm256_add_epi32(
-          _mm256_set1_epi32(static_cast<int>((noise.start + row_pixel) & (kNoiseSamples - 1))),
-          _mm256_cvtepu16_epi32(
-              _mm_loadu_si128(reinterpret_cast<const __m128i*>(column)))),  // NOLINT: 8 columns
-      _mm256_set1_epi32(static_cast<int>(kNoiseSamples - 1)));
-  const __m256 n = _mm256_i32gather_ps(noise.samples, index, 4);
-  const __m128i bytes = ExposedEightAvx2(_mm256_loadu_ps(level), _mm256_loadu_ps(gain), n);
-  alignas(16) std::array<std::uint8_t, 16> out{};
-  _mm_store_si128(reinterpret_cast<__m128i*>(out.data()), bytes);  // NOLINT: an aligned store
-  for (std::size_t k = 0; k < 8; ++k) {
-    row[column[k]] = out[k];
+// The same for n pixels of a row that are not side by side, eight at a time: `column` holds
+// theirs, and the noise is each one's own sample. Returns how many it exposed.
+__attribute__((target("avx2"))) int ExposeScatteredAvx2(const float* level, const float* gain,
+                                                        const NoiseWalk& noise,
+                                                        std::size_t row_pixel,
+                                                        const std::uint16_t* column, int n,
+                                                        std::uint8_t* row) {
+  const __m256i start =
+      _mm256_set1_epi32(static_cast<int>((noise.start + row_pixel) & (kNoiseSamples - 1)));
+  const __m256i mask = _mm256_set1_epi32(static_cast<int>(kNoiseSamples - 1));
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256i index = _mm256_and_si256(
+        _mm256_add_epi32(start, _mm256_cvtepu16_epi32(_mm_loadu_si128(
+                                    reinterpret_cast<const __m128i*>(column + i)))),  // NOLINT
+        mask);
+    const __m256 noise_dn = _mm256_i32gather_ps(noise.samples, index, 4);
+    const __m128i bytes =
+        ExposedEightAvx2(_mm256_loadu_ps(level + i), _mm256_loadu_ps(gain + i), noise_dn);
+    alignas(16) std::array<std::uint8_t, 16> out{};
+    _mm_store_si128(reinterpret_cast<__m128i*>(out.data()), bytes);  // NOLINT: an aligned store
+    for (std::size_t k = 0; k < 8; ++k) {
+      row[column[static_cast<std::size_t>(i) + k]] = out[k];
+    }
   }
+  return i;
 }
 #endif
 
@@ -102,9 +114,7 @@ void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::
   int i = 0;
 #if defined(__x86_64__)
   if (vectors) {
-    for (; i + 8 <= n; i += 8) {
-      ExposeEightAvx2(level + i, gain + i, noise, pixel + static_cast<std::size_t>(i), out + i);
-    }
+    i = ExposeRunAvx2(level, gain, noise, pixel, n, out);
   }
 #else
   (void)vectors;
@@ -660,10 +670,9 @@ void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
     const std::uint32_t end = sc.row_first[row + 1];
 #if defined(__x86_64__)
     if (vectors_) {
-      for (; j + 8 <= end; j += 8) {
-        ExposeScatteredEightAvx2(sc.levels.data() + j, sc.gain.data() + j, frame.noise, base,
-                                 sc.column.data() + j, out);
-      }
+      j += static_cast<std::uint32_t>(ExposeScatteredAvx2(sc.levels.data() + j, sc.gain.data() + j,
+                                                          frame.noise, base, sc.column.data() + j,
+                                                          static_cast<int>(end - j), out));
     }
 #endif
     for (; j < end; ++j) {

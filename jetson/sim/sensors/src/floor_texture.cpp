@@ -165,35 +165,46 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
   return at;
 }
 
-void FloorTexture::SampleRotated(float gx0, float gy0, float c, float s, const float* fx,
-                                 const float* fy, const float* otherwise, int n, float* out) const {
-  const auto one = [&](int i) {
+void FloorTexture::SampleOne(float gx0, float gy0, float c, float s, const float* fx,
+                             const float* fy, const float* otherwise, int n, float* out) const {
+  for (int i = 0; i < n; ++i) {
     out[i] = std::isnan(fx[i])
                  ? otherwise[i]
                  : LevelAtTexel(gx0 + c * fx[i] - s * fy[i], gy0 + s * fx[i] + c * fy[i]);
-  };
-  int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    if (!vectors_ || !SampleEightAvx2(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, out + i)) {
-      for (int k = i; k < i + 8; ++k) {
-        one(k);
-      }
-    }
   }
-  for (; i < n; ++i) {
-    one(i);
+}
+
+void FloorTexture::SampleRotated(float gx0, float gy0, float c, float s, const float* fx,
+                                 const float* fy, const float* otherwise, int n, float* out) const {
+  if (vectors_) {
+    SampleRotatedAvx2(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+  } else {
+    SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
   }
 }
 
 #if defined(__x86_64__)
 
 // The one-point path's arithmetic, operation for operation, eight lanes at a time: the results
-// are the same bits. No FMA: the scalar path rounds every product.
-__attribute__((target("avx2"))) bool FloorTexture::SampleEightAvx2(float gx0, float gy0, float c,
-                                                                   float s, const float* fx,
-                                                                   const float* fy,
-                                                                   const float* otherwise,
-                                                                   float* out) const {
+// are the same bits. No FMA: the scalar path rounds every product. Eights the vectors cannot
+// take (off the grid, or a tile not baked yet) and the last few points take the one-point path.
+__attribute__((target("avx2"))) void FloorTexture::SampleRotatedAvx2(float gx0, float gy0, float c,
+                                                                     float s, const float* fx,
+                                                                     const float* fy,
+                                                                     const float* otherwise, int n,
+                                                                     float* out) const {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    if (!SampleEightAvx2(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, out + i)) {
+      SampleOne(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, 8, out + i);
+    }
+  }
+  SampleOne(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, n - i, out + i);
+}
+
+__attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleEightAvx2(
+    float gx0, float gy0, float c, float s, const float* fx, const float* fy,
+    const float* otherwise, float* out) const {
   const __m256 x = _mm256_loadu_ps(fx);
   const __m256 y = _mm256_loadu_ps(fy);
   const __m256 valid = _mm256_cmp_ps(x, x, _CMP_ORD_Q);
@@ -269,9 +280,10 @@ __attribute__((target("avx2"))) bool FloorTexture::SampleEightAvx2(float gx0, fl
 
 #else
 
-bool FloorTexture::SampleEightAvx2(float, float, float, float, const float*, const float*,
-                                   const float*, float*) const {
-  return false;
+void FloorTexture::SampleRotatedAvx2(float gx0, float gy0, float c, float s, const float* fx,
+                                     const float* fy, const float* otherwise, int n,
+                                     float* out) const {
+  SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
 }
 
 #endif

@@ -118,6 +118,11 @@ class FloorTexture {
   float LevelOffGrid(float gx, float gy) const;
   // Bakes a tile into the arena and returns its offset there.
   std::int32_t Bake(std::int32_t tx, std::int32_t ty) const;
+  // SampleRotated point by point, and eight at a time with AVX2.
+  void SampleOne(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
+                 const float* otherwise, int n, float* out) const;
+  void SampleRotatedAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
+                         const float* otherwise, int n, float* out) const;
   // Returns false, having written nothing, where a point needs the one-point path (off the
   // grid, or a tile not baked yet).
   bool SampleEightAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
