@@ -416,15 +416,15 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
   // near rows read every other pixel.
   constexpr int kRunPx = 8;
   constexpr int kRunGapPx = 8;
-  constexpr int kPieceGapPx = 2;
+  constexpr int kShortGapPx = 2;
   const Tables& tb = *tables_;
   Scattered& sc = scattered_;
   region_.resize(static_cast<std::size_t>(grown.rows));
-  RowRuns pieces;
+  RowRuns spans;
   for (int v = 0; v < grown.rows; ++v) {
     sc.row_first.push_back(static_cast<std::uint32_t>(sc.column.size()));
     const std::uint8_t* row = grown.ptr<std::uint8_t>(v);
-    pieces.clear();
+    spans.clear();
     for (int u = 0; u < grown.cols;) {
       if (row[u] == 0) {
         ++u;
@@ -434,41 +434,41 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
       while (u < grown.cols && row[u] != 0) {
         ++u;
       }
-      if (!pieces.empty() && start - pieces.back().second <= 1) {
-        pieces.back().second = u;
+      if (!spans.empty() && start - spans.back().second <= 1) {
+        spans.back().second = u;
       } else {
-        pieces.emplace_back(start, u);
+        spans.emplace_back(start, u);
       }
     }
     RowRuns& runs = region_[static_cast<std::size_t>(v)];
-    // Pieces too short to be runs, not yet joined to one: drawn alone unless a run comes near.
+    // Spans too short to be runs, not yet joined to one: drawn alone unless a run comes near.
     std::vector<std::pair<int, int>> alone;
-    const auto scatter = [&](const std::pair<int, int>& piece) {
-      for (int u = piece.first; u < piece.second; ++u) {
+    const auto scatter = [&](const std::pair<int, int>& span) {
+      for (int u = span.first; u < span.second; ++u) {
         sc.column.push_back(static_cast<std::uint16_t>(u));
       }
     };
-    for (const auto& piece : pieces) {
-      const bool is_run = piece.second - piece.first >= kRunPx;
-      const int gap = runs.empty() ? grown.cols : piece.first - runs.back().second;
-      if (alone.empty() && !runs.empty() && gap <= (is_run ? kRunGapPx : kPieceGapPx)) {
-        runs.back().second = piece.second;
+    for (const auto& span : spans) {
+      const bool is_run = span.second - span.first >= kRunPx;
+      const int gap = runs.empty() ? grown.cols : span.first - runs.back().second;
+      if (alone.empty() && !runs.empty() && gap <= (is_run ? kRunGapPx : kShortGapPx)) {
+        runs.back().second = span.second;
         continue;
       }
       if (!is_run) {
-        alone.push_back(piece);
+        alone.push_back(span);
         continue;
       }
-      int start = piece.first;
-      while (!alone.empty() && start - alone.back().second <= kPieceGapPx) {
+      int start = span.first;
+      while (!alone.empty() && start - alone.back().second <= kShortGapPx) {
         start = alone.back().first;
         alone.pop_back();
       }
       if (alone.empty() && !runs.empty() && start - runs.back().second <= kRunGapPx) {
-        runs.back().second = piece.second;
+        runs.back().second = span.second;
       } else {
         std::for_each(alone.begin(), alone.end(), scatter);
-        runs.emplace_back(start, piece.second);
+        runs.emplace_back(start, span.second);
       }
       alone.clear();
     }
@@ -550,8 +550,6 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
                       static_cast<float>(cos_h * inv_texel), static_cast<float>(sin_h * inv_texel)};
   };
   frame.floors = {frame_of(floor_), frame_of(far_.floor ? *far_.floor : floor_)};
-  const float cos_f = frame.cos_h;
-  const float sin_f = frame.sin_h;
   for (int v = 0; v < in.height_px; ++v) {
     std::uint8_t* row = image.ptr<std::uint8_t>(v);
     const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width_px);
@@ -580,20 +578,8 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
           depth_ready = true;
         }
         for (int u = lo; u < hi; ++u) {
-          const std::size_t i = base + static_cast<std::size_t>(u);
-          const float rx = tb.ray_x[i];
-          if (std::isnan(rx)) {
-            continue;
-          }
-          const float ry = tb.ray_y[i];
-          int axis = 0;
-          const float t = SlabHit(frame.boxes[k], cos_f * rx - sin_f * ry, sin_f * rx + cos_f * ry,
-                                  tb.ray_z[i], &axis);
           const auto at = static_cast<std::size_t>(u);
-          if (t < row_depth_[at]) {
-            row_depth_[at] = t;
-            row_levels_[at] = frame.boxes[k].level * kFaceShade[static_cast<std::size_t>(axis)];
-          }
+          HitBox(frame, k, base + at, row_depth_[at], row_levels_[at]);
         }
       }
       // Exposed, vignetted and noised.
@@ -609,8 +595,24 @@ void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxe
   }
 }
 
-void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
+void CameraRenderer::HitBox(const Frame& frame, std::size_t k, std::size_t pixel, float& depth,
+                            float& level) const {
   const Tables& tb = *tables_;
+  const float rx = tb.ray_x[pixel];
+  if (std::isnan(rx)) {
+    return;
+  }
+  const float ry = tb.ray_y[pixel];
+  int axis = 0;
+  const float t = SlabHit(frame.boxes[k], frame.cos_h * rx - frame.sin_h * ry,
+                          frame.sin_h * rx + frame.cos_h * ry, tb.ray_z[pixel], &axis);
+  if (t < depth) {
+    depth = t;
+    level = frame.boxes[k].level * kFaceShade[static_cast<std::size_t>(axis)];
+  }
+}
+
+void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
   Scattered& sc = scattered_;
   const auto n = static_cast<int>(sc.column.size());
   if (n == 0) {
@@ -646,19 +648,7 @@ void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
         if (u < rect.u0 || u >= rect.u1) {
           continue;
         }
-        const std::size_t i = base + static_cast<std::size_t>(u);
-        const float rx = tb.ray_x[i];
-        if (std::isnan(rx)) {
-          continue;
-        }
-        const float ry = tb.ray_y[i];
-        int axis = 0;
-        const float t = SlabHit(frame.boxes[k], frame.cos_h * rx - frame.sin_h * ry,
-                                frame.sin_h * rx + frame.cos_h * ry, tb.ray_z[i], &axis);
-        if (t < sc.depth[j]) {
-          sc.depth[j] = t;
-          sc.levels[j] = frame.boxes[k].level * kFaceShade[static_cast<std::size_t>(axis)];
-        }
+        HitBox(frame, k, base + static_cast<std::size_t>(u), sc.depth[j], sc.levels[j]);
       }
     }
   }

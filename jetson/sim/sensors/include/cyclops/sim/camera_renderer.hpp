@@ -188,6 +188,10 @@ class CameraRenderer {
   // What the drawing of one frame shares: the floors' frames, the boxes, the noise draws.
   struct Frame;
   void RenderScattered(const Frame& frame, cv::Mat& image);
+  // Where pixel `pixel`'s ray meets box k of the frame nearer than `depth`: that depth, and the
+  // face's level.
+  void HitBox(const Frame& frame, std::size_t k, std::size_t pixel, float& depth,
+              float& level) const;
   std::uint64_t rng_state_;
   bool vectors_;
 };
