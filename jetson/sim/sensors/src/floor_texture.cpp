@@ -33,8 +33,11 @@ std::vector<float> ValueNoise(std::mt19937_64& rng) {
   return v;
 }
 
-// floor() by hand, for the magnitudes here: baseline x86-64 calls libm for std::floor.
+// floor() by hand where an int32 holds it: baseline x86-64 calls libm for std::floor.
 float Floor(float g) {
+  if (!(std::fabs(g) < 2.0e9f)) {
+    return std::floor(g);  // a floor point some 20,000 km out, or NaN
+  }
   const auto i = static_cast<float>(static_cast<std::int32_t>(g));
   return i > g ? i - 1.0f : i;
 }
