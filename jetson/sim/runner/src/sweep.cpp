@@ -43,7 +43,7 @@ const std::vector<std::string>& OverrideKeys() {
 }
 
 Status ApplyOverride(Scenario& s, const std::string& key, double value) {
-  const auto bad = [&](const char* why) {
+  const auto bad = [&](const std::string& why) {
     return Status(StatusCode::kInvalidArgument, key + " = " + Number(value) + ": " + why);
   };
   if (!std::isfinite(value)) {
@@ -74,7 +74,9 @@ Status ApplyOverride(Scenario& s, const std::string& key, double value) {
   } else if (key == "max_speed_mps") {
     if (value < truck::TruckStackConfig::kLowestSpeedLimitMps ||
         value > truck::TruckStackConfig::kHighestSpeedLimitMps) {
-      return bad("0.1 to 2.0 m/s (the firmware's speed limit)");
+      return bad(Number(truck::TruckStackConfig::kLowestSpeedLimitMps) + " to " +
+                 Number(truck::TruckStackConfig::kHighestSpeedLimitMps) +
+                 " m/s (the firmware's speed limit)");
     }
     s.max_speed_mps = value;
   } else if (key == "network.loss") {

@@ -48,17 +48,10 @@ bool PaintMap::MayBePainted(std::int64_t tx, std::int64_t ty) const {
   const double tile_m = kTileTexels * texel_m_;
   const Vec2 centre{origin_x_m_ + (static_cast<double>(tx) + 0.5) * tile_m,
                     origin_y_m_ + (static_cast<double>(ty) + 0.5) * tile_m};
-  // Half the tile's diagonal, and a texel for the anti-aliasing footprint.
-  const double reach = tile_m * std::numbers::sqrt2 * 0.5 + texel_m_;
-  for (const Road& road : track_.roads()) {
-    const RoadPoint p = road.Locate(centre);
-    for (const Marking& m : road.markings()) {
-      if (std::fabs(p.offset_m - m.offset_m) <= reach + 0.5 * m.width_m) {
-        return true;
-      }
-    }
-  }
-  return false;
+  // Bare within half the tile's diagonal (and half a texel more, for the anti-aliasing
+  // footprint of the texels at its corners): bare throughout.
+  const double reach = tile_m * std::numbers::sqrt2 * 0.5 + 0.5 * texel_m_;
+  return track_.PaintAround(centre, texel_m_).bare_within_m <= reach;
 }
 
 const PaintMap::Tile* PaintMap::TileAt(std::int64_t tx, std::int64_t ty) const {
