@@ -3,12 +3,12 @@
 // 1 renders 3 trucks x 30 frames per simulated second.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
 #include <opencv2/core.hpp>
 
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/camera_health.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
+#include "cyclops/sim/runner.hpp"
 
 namespace cyclops::sim {
 namespace {
@@ -95,9 +95,7 @@ void BM_CameraFrameForPerception(benchmark::State& state) {
     state.SkipWithError(view.status().message().c_str());
     return;
   }
-  const double far_from_m =
-      std::hypot(calibration.far_m - m.forward_m, calibration.half_width_m) + 0.3;
-  CameraRenderer camera(config, floor, 1, {&far_floor, far_from_m});
+  CameraRenderer camera(config, floor, 1, {&far_floor, FarFloorFrom(config)});
   cv::Mat read = view->footprint().clone();
   if (state.range(0) != 0) {
     read |= perception::CameraHealth().PixelsRead(read.size());

@@ -52,14 +52,6 @@ CameraConfig CameraConfigFor(const Scenario& scenario, std::size_t i) {
   return config;
 }
 
-// Where a camera's floor may be drawn at less detail: beyond the lane detector's view (as
-// PerceptionOf leaves it) with a margin for the remap's neighbours; camera health's grid reads
-// farther, but no finer than the far floor's texels.
-double FarFloorFrom(const CameraConfig& camera) {
-  const perception::BirdsEyeCalibration view;
-  return std::hypot(view.far_m - camera.mount.forward_m, view.half_width_m) + 0.3;
-}
-
 // The truck's perception for its simulated camera (perfectly calibrated: the detector's
 // calibration is the renderer's) and lidar.
 truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const CameraConfig& camera,
@@ -953,6 +945,11 @@ Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& option
     return run.status();  // a recording that could not be written
   }
   return record;
+}
+
+double FarFloorFrom(const CameraConfig& camera) {
+  const perception::BirdsEyeCalibration view;  // as PerceptionOf leaves it
+  return std::hypot(view.far_m - camera.mount.forward_m, view.half_width_m) + 0.3;
 }
 
 }  // namespace cyclops::sim

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cyclops/common/byte_stream.hpp"
+#include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/run_record.hpp"
 #include "cyclops/sim/scenario.hpp"
 #include "cyclops/truck/truck_perception.hpp"
@@ -105,5 +106,10 @@ Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& option
 // instead of handing it to a pool whose hand-offs cost more than they save (and whose workers
 // compete with a sweep's runs). Process-wide.
 void KeepImageWorkOnTheCallingThread();
+
+// How far from its foot a run's camera draws the floor at full detail (FarFloor::from_m):
+// beyond the lane detector's view, with a margin for the remap's neighbours. Camera health's
+// grid reads farther, but no finer than the far floor's texels.
+double FarFloorFrom(const CameraConfig& camera);
 
 }  // namespace cyclops::sim
