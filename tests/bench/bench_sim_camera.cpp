@@ -100,7 +100,10 @@ void BM_CameraFrameForPerception(benchmark::State& state) {
   if (state.range(0) != 0) {
     read |= perception::CameraHealth().PixelsRead(read.size());
   }
-  camera.SetRegion(read);
+  if (const Status set = camera.SetRegion(read); !set.ok()) {
+    state.SkipWithError(set.message().c_str());
+    return;
+  }
   Drive(state, camera, true);
   state.counters["pixels"] = cv::countNonZero(read);
 }

@@ -126,7 +126,7 @@ class Run {
         }
         if (sensing_) {
           // Only the pixels perception reads are drawn; snapshots are drawn whole.
-          cameras_.back()->SetRegion(programs_[i]->perception()->PixelsRead());
+          status_ = cameras_.back()->SetRegion(programs_[i]->perception()->PixelsRead());
         } else if (host_ != nullptr) {
           // The truck's process reads what its own perception would here (it runs the same
           // configuration); drawing only that keeps three cameras in real time.
@@ -138,7 +138,10 @@ class Run {
             status_ = reads.status();
             return;
           }
-          cameras_.back()->SetRegion(reads->PixelsRead());
+          status_ = cameras_.back()->SetRegion(reads->PixelsRead());
+        }
+        if (!status_.ok()) {
+          return;
         }
       }
       frames_.resize(n);

@@ -397,12 +397,19 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
           clamp_to(u_max + 3.0, in.width_px), clamp_to(v_max + 3.0, in.height_px)};
 }
 
-void CameraRenderer::SetRegion(const cv::Mat& mask) {
+Status CameraRenderer::SetRegion(const cv::Mat& mask) {
   region_.clear();
   region_pieces_.clear();
   scattered_ = {};
   if (mask.empty()) {
-    return;
+    return Status::Ok();
+  }
+  const CameraIntrinsics& in = config_.intrinsics;
+  if (mask.type() != CV_8UC1 || mask.cols != in.width_px || mask.rows != in.height_px) {
+    return {StatusCode::kInvalidArgument,
+            "a camera region must be an 8-bit mask of the frame's " + std::to_string(in.width_px) +
+                "x" + std::to_string(in.height_px) + " pixels, not " + std::to_string(mask.cols) +
+                "x" + std::to_string(mask.rows) + " of type " + std::to_string(mask.type())};
   }
   cv::Mat grown = mask;
   if (config_.blur_px > 0.0) {
@@ -498,6 +505,7 @@ void CameraRenderer::SetRegion(const cv::Mat& mask) {
       AppendPieces(far, begin, end, region_pieces_[v]);
     }
   }
+  return Status::Ok();
 }
 
 struct CameraRenderer::Frame {

@@ -260,7 +260,7 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   row.colRange(36, 46).setTo(255);
   row.at<std::uint8_t>(48) = 255;
   row.at<std::uint8_t>(60) = 255;
-  part.SetRegion(mask);
+  ASSERT_TRUE(part.SetRegion(mask).ok());
   const Pose2 pose{{2.0, -0.175}, 0.0};
   const std::vector<SceneBox> trailer = {{{2.54 + 0.6, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0}};
   cv::Mat full;
@@ -276,10 +276,18 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   EXPECT_EQ(cv::countNonZero(sparse != expected), 0);
   // The trailer is drawn on the grid's lone pixels too (above the block), not just the floor.
   CameraRenderer no_trailer(config, scene.floor, 3);  // the same noise draws as `part`'s first
-  no_trailer.SetRegion(mask);
+  ASSERT_TRUE(no_trailer.SetRegion(mask).ok());
   cv::Mat floor_only;
   no_trailer.Render(pose, {}, floor_only);
   EXPECT_GT(cv::countNonZero(floor_only.rowRange(0, 250) != sparse.rowRange(0, 250)), 20);
+  // A mask of another size is refused, by its size, and the whole frame is drawn.
+  CameraRenderer misfit(config, scene.floor, 3);
+  const Status refused = misfit.SetRegion(cv::Mat::zeros(240, 320, CV_8UC1));
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("not 320x240"), std::string::npos) << refused.message();
+  cv::Mat misfit_frame;
+  misfit.Render(pose, trailer, misfit_frame);
+  EXPECT_EQ(cv::countNonZero(misfit_frame != full), 0);
   cv::Mat again;
   whole.Render(pose, trailer, full);  // each renderer's second frame: the same noise draws
   part.Render(pose, trailer, again, /*whole_frame=*/true);
@@ -328,8 +336,8 @@ TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
       CameraRenderer one_pixel(config, one_point_floor, 4);
       one_pixel.AllowVectors(false);
       if (sparse) {
-        vectorised.SetRegion(grid);
-        one_pixel.SetRegion(grid);
+        ASSERT_TRUE(vectorised.SetRegion(grid).ok());
+        ASSERT_TRUE(one_pixel.SetRegion(grid).ok());
       }
       const std::vector<SceneBox> trailer = {
           {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};

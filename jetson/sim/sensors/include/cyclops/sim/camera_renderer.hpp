@@ -18,6 +18,7 @@
 
 #include "cyclops/common/camera_model.hpp"
 #include "cyclops/common/geometry.hpp"
+#include "cyclops/common/status.hpp"
 #include "cyclops/sim/floor_texture.hpp"
 
 namespace cyclops::sim {
@@ -99,7 +100,8 @@ class CameraRenderer {
   // a pixel or two beside them); its isolated pixels, such as a sparse grid's, are drawn one by
   // one. The rest of the frame is 0. An empty mask draws all.
   // With blur the region grows by the kernel, so that blurred pixels see their neighbours.
-  void SetRegion(const cv::Mat& mask);
+  // A mask of another size or type is refused (and the whole frame drawn).
+  [[nodiscard]] Status SetRegion(const cv::Mat& mask);
 
   // Whether Render may use AVX2 (on CPUs that have it; the frames are the same bits either way,
   // which tests check with this).
