@@ -3,7 +3,8 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-add_library(cyclops_perception_lane STATIC src/birds_eye.cpp src/lane_detector.cpp
+add_library(cyclops_perception_lane STATIC src/bilinear_remap.cpp src/birds_eye.cpp
+  src/lane_detector.cpp
   src/lane_config.cpp src/lane_overlay.cpp src/baseline_lane_detector.cpp)
 target_include_directories(cyclops_perception_lane PUBLIC include)
 target_include_directories(cyclops_perception_lane SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -16,7 +17,7 @@ if(BUILD_TESTING)
   # Checked against the simulator's renderer (ground truth) and on real road frames.
   find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
   cyclops_add_gtest(perception_lane_test
-    SOURCES test/birds_eye_test.cpp test/lane_detector_test.cpp test/lane_config_test.cpp
+    SOURCES test/bilinear_remap_test.cpp test/birds_eye_test.cpp test/lane_detector_test.cpp test/lane_config_test.cpp
       test/real_frames_test.cpp test/baseline_lane_detector_test.cpp
     LIBS cyclops_perception_lane cyclops_sim_sensors cyclops_sim_track opencv_imgproc
       opencv_imgcodecs

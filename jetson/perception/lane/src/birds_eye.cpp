@@ -152,10 +152,15 @@ Status BirdsEyeView::Build() {
   // Fixed point: remap then reads integer offsets and a 5-bit interpolation table, about
   // twice as fast as float maps.
   cv::convertMaps(map_x, map_y, map_xy_, map_frac_, CV_16SC2);
+  remap_ = BilinearRemap(map_xy_, map_frac_, {in.width_px, in.height_px});
   return Status::Ok();
 }
 
 void BirdsEyeView::Warp(const cv::Mat& frame, cv::Mat& view) const {
+  if (remap_.Accepts(frame)) {
+    remap_.Apply(frame, view);
+    return;
+  }
   cv::remap(frame, view, map_xy_, map_frac_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
 }
 

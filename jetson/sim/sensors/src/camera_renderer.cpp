@@ -12,7 +12,7 @@
 #include <immintrin.h>
 #endif
 
-#include "cpu_features.hpp"
+#include "cyclops/common/cpu_features.hpp"
 
 namespace cyclops::sim {
 namespace {

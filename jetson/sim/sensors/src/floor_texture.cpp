@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "cpu_features.hpp"
+#include "cyclops/common/cpu_features.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>

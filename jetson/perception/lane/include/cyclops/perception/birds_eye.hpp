@@ -23,6 +23,7 @@
 #include "cyclops/common/camera_model.hpp"
 #include "cyclops/common/config.hpp"
 #include "cyclops/common/status.hpp"
+#include "cyclops/perception/bilinear_remap.hpp"
 
 namespace cyclops::perception {
 
@@ -113,8 +114,9 @@ class BirdsEyeView {
   Eigen::Matrix3d camera_from_vehicle_ = Eigen::Matrix3d::Identity();
   // kHomography: undistorted image pixel from view pixel.
   Eigen::Matrix3d image_from_view_ = Eigen::Matrix3d::Identity();
-  cv::Mat map_xy_;    // CV_16SC2: integer source pixel
-  cv::Mat map_frac_;  // CV_16UC1: its interpolation table index
+  cv::Mat map_xy_;       // CV_16SC2: integer source pixel
+  cv::Mat map_frac_;     // CV_16UC1: its interpolation table index
+  BilinearRemap remap_;  // the same maps, for grey frames
   cv::Mat valid_;
   cv::Mat footprint_;
 };

@@ -2,7 +2,7 @@
 
 // What the CPU can do beyond the baseline the project is built for, asked once.
 
-namespace cyclops::sim {
+namespace cyclops {
 
 inline bool CpuHasAvx2() {
 #if defined(__x86_64__)
@@ -13,4 +13,4 @@ inline bool CpuHasAvx2() {
 #endif
 }
 
-}  // namespace cyclops::sim
+}  // namespace cyclops

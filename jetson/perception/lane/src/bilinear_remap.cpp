@@ -1,0 +1,161 @@
+#include "cyclops/perception/bilinear_remap.hpp"
+
+#include <cstring>
+
+#include "cyclops/common/cpu_features.hpp"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace cyclops::perception {
+namespace {
+
+constexpr int kFractionBits = 5;  // cv::remap's INTER_BITS
+constexpr int kFractions = 1 << kFractionBits;
+constexpr int kWeightBits = 2 * kFractionBits;
+
+inline std::uint8_t Blend(int top_left, int top_right, int bottom_left, int bottom_right,
+                          unsigned frac) {
+  const int fy = static_cast<int>(frac >> kFractionBits);
+  const int fx = static_cast<int>(frac & (kFractions - 1));
+  const int sum = (top_left * (kFractions - fx) + top_right * fx) * (kFractions - fy) +
+                  (bottom_left * (kFractions - fx) + bottom_right * fx) * fy;
+  return static_cast<std::uint8_t>((sum + (1 << (kWeightBits - 1))) >> kWeightBits);
+}
+
+}  // namespace
+
+BilinearRemap::BilinearRemap(const cv::Mat& map_xy, const cv::Mat& map_frac, cv::Size frame_size)
+    : frame_size_(frame_size), view_size_(map_xy.size()), vectors_(CpuHasAvx2()) {
+  CV_Assert(map_xy.type() == CV_16SC2 && map_frac.type() == CV_16UC1 &&
+            map_frac.size() == map_xy.size());
+  const int w = frame_size.width;
+  const int h = frame_size.height;
+  const auto frame_bytes = static_cast<std::int64_t>(w) * h;
+  const auto pixels = static_cast<std::size_t>(view_size_.area());
+  offsets_.resize(pixels);
+  fracs_.resize(pixels);
+  std::size_t i = 0;
+  for (int v = 0; v < view_size_.height; ++v) {
+    for (int u = 0; u < view_size_.width; ++u, ++i) {
+      const cv::Vec2s& xy = map_xy.at<cv::Vec2s>(v, u);
+      const auto frac = static_cast<std::uint16_t>(map_frac.at<std::uint16_t>(v, u) &
+                                                   (kFractions * kFractions - 1));
+      const int x = xy[0];
+      const int y = xy[1];
+      fracs_[i] = frac;
+      // The vector path reads four bytes at each row's read: they must all lie in the frame.
+      const bool inside = x >= 0 && y >= 0 && x + 1 < w && y + 1 < h &&
+                          static_cast<std::int64_t>(y + 1) * w + x + 4 <= frame_bytes;
+      if (inside) {
+        offsets_[i] = y * w + x;
+      } else {
+        offsets_[i] = 0;
+        edges_.push_back({static_cast<std::int32_t>(i), xy[0], xy[1], frac});
+      }
+    }
+  }
+}
+
+void BilinearRemap::AllowVectors(bool allow) {
+  vectors_ = allow && CpuHasAvx2();
+}
+
+bool BilinearRemap::Accepts(const cv::Mat& frame) const {
+  return frame.type() == CV_8UC1 && frame.dims == 2 && frame.size() == frame_size_ &&
+         frame.isContinuous() && !offsets_.empty();
+}
+
+void BilinearRemap::Apply(const cv::Mat& frame, cv::Mat& view) const {
+  CV_Assert(Accepts(frame));
+  view.create(view_size_, CV_8UC1);
+  if (!view.isContinuous()) {
+    view = cv::Mat(view_size_, CV_8UC1);
+  }
+  const std::uint8_t* in = frame.ptr<std::uint8_t>();
+  std::uint8_t* out = view.ptr<std::uint8_t>();
+  if (vectors_) {
+    ApplyAvx2(in, out);
+  } else {
+    ApplyScalar(in, out);
+  }
+  const int w = frame_size_.width;
+  const int h = frame_size_.height;
+  const auto read = [&](int x, int y) -> int {
+    return x >= 0 && y >= 0 && x < w && y < h ? in[static_cast<std::ptrdiff_t>(y) * w + x] : 0;
+  };
+  for (const EdgePixel& e : edges_) {
+    const bool all_outside = e.x >= w || e.x + 1 < 0 || e.y >= h || e.y + 1 < 0;
+    out[static_cast<std::size_t>(e.index)] =
+        all_outside ? std::uint8_t{0}
+                    : Blend(read(e.x, e.y), read(e.x + 1, e.y), read(e.x, e.y + 1),
+                            read(e.x + 1, e.y + 1), e.frac);
+  }
+}
+
+void BilinearRemap::ApplyScalar(const std::uint8_t* frame, std::uint8_t* view) const {
+  const std::ptrdiff_t w = frame_size_.width;
+  const std::size_t n = offsets_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = frame + offsets_[i];
+    view[i] = Blend(p[0], p[1], p[w], p[w + 1], fracs_[i]);
+  }
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) void BilinearRemap::ApplyAvx2(const std::uint8_t* frame,
+                                                              std::uint8_t* view) const {
+  const std::size_t n = offsets_.size();
+  const auto* base = reinterpret_cast<const int*>(frame);
+  const __m256i row = _mm256_set1_epi32(frame_size_.width);
+  // Each lane's first two bytes (a row's two reads) widened to two 16-bit lanes.
+  const __m256i pair_bytes =
+      _mm256_setr_epi8(0, -1, 1, -1, 4, -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1, 0, -1, 1, -1, 4,
+                       -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1);
+  const __m256i half = _mm256_set1_epi32(1 << (kWeightBits - 1));
+  const __m128i low_bits = _mm_set1_epi16(kFractions - 1);
+  const __m128i whole = _mm_set1_epi16(kFractions);
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256i offset =
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(offsets_.data() + i));
+    const __m128i frac = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fracs_.data() + i));
+    const __m256i top = _mm256_i32gather_epi32(base, offset, 1);
+    const __m256i bottom = _mm256_i32gather_epi32(base, _mm256_add_epi32(offset, row), 1);
+    // The weights from the fractions, as 16-bit pairs: (32 - fx, fx) times 32 - fy and fy.
+    const __m128i fx = _mm_and_si128(frac, low_bits);
+    const __m128i fy = _mm_srli_epi16(frac, kFractionBits);
+    const __m128i rest_x = _mm_sub_epi16(whole, fx);
+    const __m128i rest_y = _mm_sub_epi16(whole, fy);
+    const __m256i x_pairs =
+        _mm256_setr_m128i(_mm_unpacklo_epi16(rest_x, fx), _mm_unpackhi_epi16(rest_x, fx));
+    const __m256i top_weights = _mm256_mullo_epi16(
+        x_pairs,
+        _mm256_setr_m128i(_mm_unpacklo_epi16(rest_y, rest_y), _mm_unpackhi_epi16(rest_y, rest_y)));
+    const __m256i bottom_weights = _mm256_mullo_epi16(
+        x_pairs, _mm256_setr_m128i(_mm_unpacklo_epi16(fy, fy), _mm_unpackhi_epi16(fy, fy)));
+    __m256i sum = _mm256_add_epi32(
+        _mm256_madd_epi16(_mm256_shuffle_epi8(top, pair_bytes), top_weights),
+        _mm256_madd_epi16(_mm256_shuffle_epi8(bottom, pair_bytes), bottom_weights));
+    sum = _mm256_srli_epi32(_mm256_add_epi32(sum, half), kWeightBits);
+    const __m256i words = _mm256_packus_epi32(sum, sum);
+    const __m256i bytes = _mm256_packus_epi16(words, words);
+    const auto low = static_cast<std::uint32_t>(_mm256_cvtsi256_si32(bytes));
+    const auto high = static_cast<std::uint32_t>(_mm256_extract_epi32(bytes, 4));
+    std::memcpy(view + i, &low, sizeof low);
+    std::memcpy(view + i + 4, &high, sizeof high);
+  }
+  const std::ptrdiff_t w = frame_size_.width;
+  for (; i < n; ++i) {
+    const std::uint8_t* p = frame + offsets_[i];
+    view[i] = Blend(p[0], p[1], p[w], p[w + 1], fracs_[i]);
+  }
+}
+#else
+void BilinearRemap::ApplyAvx2(const std::uint8_t* frame, std::uint8_t* view) const {
+  ApplyScalar(frame, view);
+}
+#endif
+
+}  // namespace cyclops::perception
