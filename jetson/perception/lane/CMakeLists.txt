@@ -4,7 +4,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_library(cyclops_perception_lane STATIC src/bilinear_remap.cpp src/birds_eye.cpp
-  src/lane_detector.cpp
+  src/lane_detector.cpp src/row_scan.cpp src/view_binariser.cpp
   src/lane_config.cpp src/lane_overlay.cpp src/baseline_lane_detector.cpp)
 target_include_directories(cyclops_perception_lane PUBLIC include)
 target_include_directories(cyclops_perception_lane SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -17,7 +17,7 @@ if(BUILD_TESTING)
   # Checked against the simulator's renderer (ground truth) and on real road frames.
   find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
   cyclops_add_gtest(perception_lane_test
-    SOURCES test/bilinear_remap_test.cpp test/birds_eye_test.cpp test/lane_detector_test.cpp test/lane_config_test.cpp
+    SOURCES test/bilinear_remap_test.cpp test/row_scan_test.cpp test/view_binariser_test.cpp test/birds_eye_test.cpp test/lane_detector_test.cpp test/lane_config_test.cpp
       test/real_frames_test.cpp test/baseline_lane_detector_test.cpp
     LIBS cyclops_perception_lane cyclops_sim_sensors cyclops_sim_track opencv_imgproc
       opencv_imgcodecs
@@ -38,3 +38,8 @@ if(CYCLOPS_BENCHMARKS)
     CYCLOPS_SHARED_DATA="${CYCLOPS_SHARED_DATA}" CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   cyclops_set_warnings(bench_lane_detector)
 endif()
+
+# The fused per-pixel loops are written to be vectorised, which GCC does at -O3 (its -O2 only
+# vectorises loops whose trip count it knows). Not in Debug: sanitiser builds stay as they are.
+set_source_files_properties(src/view_binariser.cpp src/bilinear_remap.cpp
+  PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")

@@ -135,6 +135,21 @@ void BM_Stage_BlurAndThreshold(benchmark::State& state) {
 }
 BENCHMARK(BM_Stage_BlurAndThreshold)->Unit(benchmark::kMicrosecond);
 
+// The same binarisation (and the valid mask) in the detector's own fused loops.
+void BM_Stage_FusedBinarise(benchmark::State& state) {
+  Synthetic& s = SyntheticFrame();
+  cv::Mat view;
+  s.detector.view().Warp(s.frame, view);
+  const cv::Mat valid = s.detector.view().valid() / 255;
+  ViewBinariser binariser({5, true, 25, 30});
+  cv::Mat binary;
+  for (auto _ : state) {
+    binariser.Apply(view, valid, binary);
+    benchmark::DoNotOptimize(binary.data);
+  }
+}
+BENCHMARK(BM_Stage_FusedBinarise)->Unit(benchmark::kMicrosecond);
+
 // For comparison: the original's two steps, undistortion then a full-frame perspective warp.
 void BM_Original_UndistortThenWarp(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -7,6 +7,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "row_scan.hpp"
+
 namespace cyclops::perception {
 namespace {
 
@@ -47,6 +49,14 @@ LaneDetector::LaneDetector(BirdsEyeView view, const LaneDetectorParams& params)
     inner = view_.valid();
   }
   cv::threshold(inner, valid_inner_, 127, 1, cv::THRESH_BINARY);
+  const bool adaptive = params_.binarisation == Binarisation::kAdaptive;
+  const double threshold_dn = adaptive ? params_.adaptive_offset_dn : params_.global_threshold_dn;
+  // cv::threshold compares with the threshold's floor.
+  const ViewBinariser::Params fused{params_.blur_kernel_px, adaptive, box_px_,
+                                    static_cast<int>(std::floor(threshold_dn))};
+  if (ViewBinariser::Supports(fused)) {
+    binariser_.emplace(fused);
+  }
   const auto w = static_cast<std::size_t>(view_.width_px());
   const auto h = static_cast<std::size_t>(view_.height_px());
   stride_ = w + 1;
@@ -139,6 +149,10 @@ void LaneDetector::Binarise(const cv::Mat& frame) {
   } else {
     view_.Warp(frame, debug_.view);
   }
+  if (binariser_) {
+    binariser_->Apply(debug_.view, valid_inner_, debug_.binary);
+    return;
+  }
   if (params_.blur_kernel_px > 1) {
     cv::GaussianBlur(debug_.view, blurred_, {params_.blur_kernel_px, params_.blur_kernel_px}, 0.0);
   } else {
@@ -201,21 +215,9 @@ void LaneDetector::PrefixSums() {
   const int h = view_.height_px();
   const std::size_t stride = stride_;
   for (int v = 0; v < h; ++v) {
-    const std::uint8_t* row = debug_.binary.ptr<std::uint8_t>(v);
-    std::int32_t* count = count_prefix_.data() + static_cast<std::size_t>(v) * stride;
-    std::int32_t* column = column_prefix_.data() + static_cast<std::size_t>(v) * stride;
-    // Running sums in locals: through the arrays, every step would reload what it just stored,
-    // since the byte-wide row may alias them.
-    std::int32_t count_sum = 0;
-    std::int32_t column_sum = 0;
-    count[0] = 0;
-    column[0] = 0;
-    for (int u = 0; u < w; ++u) {
-      count_sum += row[u];
-      column_sum += row[u] * u;
-      count[u + 1] = count_sum;
-      column[u + 1] = column_sum;
-    }
+    RunningCountsAndColumns(debug_.binary.ptr<std::uint8_t>(v), static_cast<std::size_t>(w),
+                            count_prefix_.data() + static_cast<std::size_t>(v) * stride,
+                            column_prefix_.data() + static_cast<std::size_t>(v) * stride);
   }
 }
 

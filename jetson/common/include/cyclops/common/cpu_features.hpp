@@ -14,3 +14,11 @@ inline bool CpuHasAvx2() {
 }
 
 }  // namespace cyclops
+
+// On a function whose loops the compiler vectorises (at -O3): built once for AVX2 and once for
+// the baseline, the CPU's picked when the program loads.
+#if defined(__x86_64__)
+#define CYCLOPS_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CYCLOPS_VECTOR_CLONES
+#endif

@@ -22,6 +22,7 @@
 
 #include "cyclops/common/config.hpp"
 #include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/view_binariser.hpp"
 
 namespace cyclops::perception {
 
@@ -191,6 +192,8 @@ class LaneDetector {
   std::size_t stride_ = 1;  // of the prefix sums: the view's width + 1
   cv::Mat valid_inner_;     // 0/1: where the adaptive threshold's box sees only valid pixels
   cv::Mat colour_view_;
+  // The fused binarisation where it reproduces the OpenCV one below; OpenCV's otherwise.
+  std::optional<ViewBinariser> binariser_;
   cv::Mat blurred_;
   cv::Mat mean_;
   cv::Mat diff_;
