@@ -202,7 +202,26 @@ __attribute__((target("avx2"))) void FloorTexture::SampleRotatedAvx2(float gx0, 
       SampleOne(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, 8, out + i);
     }
   }
-  SampleOne(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, n - i, out + i);
+  if (i == n) {
+    return;
+  }
+  // The last few points as an eight whose other lanes see nothing (NaN), which the vector
+  // path masks out: a run's tail costs one eight, not a point at a time.
+  const auto tail = static_cast<std::size_t>(n - i);
+  std::array<float, 8> x;
+  std::array<float, 8> y;
+  std::array<float, 8> backdrop{};
+  std::array<float, 8> level;
+  x.fill(std::numeric_limits<float>::quiet_NaN());
+  y.fill(std::numeric_limits<float>::quiet_NaN());
+  std::copy_n(fx + i, tail, x.begin());
+  std::copy_n(fy + i, tail, y.begin());
+  std::copy_n(otherwise + i, tail, backdrop.begin());
+  if (SampleEightAvx2(gx0, gy0, c, s, x.data(), y.data(), backdrop.data(), level.data())) {
+    std::copy_n(level.begin(), tail, out + i);
+  } else {
+    SampleOne(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, n - i, out + i);
+  }
 }
 
 __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleEightAvx2(
