@@ -494,10 +494,12 @@ class Run {
     const bool snapshot =
         std::any_of(scenario_.camera.snapshots_s.begin(), scenario_.camera.snapshots_s.end(),
                     [&](double at) { return at <= t && at > t - period_s; });
+    // frames_[i] shares the pixels of the renderer's own frame (or of the frozen one): a fault
+    // that changes them writes a frame of its own instead.
     if (camera_freeze_[i] && !frozen_[i].empty()) {
-      frozen_[i].copyTo(frames_[i]);  // the driver hands out the last frame again
+      frames_[i] = frozen_[i];  // the driver hands out the last frame again
     } else {
-      cameras_[i]->Render({s.rear_axle, s.tractor_heading_rad}, boxes_, frames_[i], snapshot);
+      frames_[i] = cameras_[i]->RenderFrame({s.rear_axle, s.tractor_heading_rad}, boxes_, snapshot);
     }
     if (camera_freeze_[i] && frozen_[i].empty()) {
       frozen_[i] = frames_[i].clone();
@@ -505,7 +507,7 @@ class Run {
       frozen_[i].release();
     }
     if (camera_black_[i]) {
-      frames_[i].setTo(0);
+      frames_[i] = cv::Mat::zeros(frames_[i].size(), CV_8UC1);
     }
     if (camera_noise_dn_[i] > 0.0) {
       cv::Mat noise(frames_[i].size(), CV_16SC1);
@@ -513,7 +515,9 @@ class Run {
       cv::Mat level;
       frames_[i].convertTo(level, CV_16SC1);
       level += noise;
-      level.convertTo(frames_[i], CV_8UC1);  // saturates at 0 and 255
+      cv::Mat noisy;
+      level.convertTo(noisy, CV_8UC1);  // saturates at 0 and 255
+      frames_[i] = noisy;
     }
     ++record_.camera_frames;
     if (snapshot) {

@@ -80,6 +80,26 @@ __attribute__((target("avx2"))) int ExposeRunAvx2(const float* level, const floa
   return i;
 }
 
+// The last n < 8 pixels of a run as one eight.
+__attribute__((target("avx2"))) void ExposeTailAvx2(const float* level, const float* gain,
+                                                    const NoiseWalk& noise, std::size_t pixel,
+                                                    int n, std::uint8_t* out) {
+  const auto tail = static_cast<std::size_t>(n);
+  std::array<float, 8> levels{};
+  std::array<float, 8> gains{};
+  std::array<float, 8> noise_dn{};
+  std::copy_n(level, tail, levels.begin());
+  std::copy_n(gain, tail, gains.begin());
+  for (std::size_t k = 0; k < tail; ++k) {
+    noise_dn[k] = *noise.At(pixel + k);
+  }
+  alignas(16) std::array<std::uint8_t, 16> bytes{};
+  _mm_store_si128(reinterpret_cast<__m128i*>(bytes.data()),  // NOLINT: an aligned store
+                  ExposedEightAvx2(_mm256_loadu_ps(levels.data()), _mm256_loadu_ps(gains.data()),
+                                   _mm256_loadu_ps(noise_dn.data())));
+  std::copy_n(bytes.begin(), tail, out);
+}
+
 // The same for n pixels of a row that are not side by side, eight at a time: `column` holds
 // theirs, and the noise is each one's own sample. Returns how many it exposed.
 __attribute__((target("avx2"))) int ExposeScatteredAvx2(const float* level, const float* gain,
@@ -115,6 +135,11 @@ void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::
 #if defined(__x86_64__)
   if (vectors) {
     i = ExposeRunAvx2(level, gain, noise, pixel, n, out);
+    if (i < n) {
+      ExposeTailAvx2(level + i, gain + i, noise, pixel + static_cast<std::size_t>(i), n - i,
+                     out + i);
+    }
+    return;
   }
 #else
   (void)vectors;
@@ -399,6 +424,7 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
 
 Status CameraRenderer::SetRegion(const cv::Mat& mask) {
   region_.clear();
+  own_.zero_outside_region = false;
   region_pieces_.clear();
   scattered_ = {};
   if (mask.empty()) {
@@ -518,11 +544,24 @@ struct CameraRenderer::Frame {
 
 void CameraRenderer::Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
                             bool whole_frame) {
+  Draw(vehicle, boxes, image, whole_frame, true);
+}
+
+const cv::Mat& CameraRenderer::RenderFrame(const Pose2& vehicle, std::span<const SceneBox> boxes,
+                                           bool whole_frame) {
+  const bool clear = !own_.zero_outside_region;
+  Draw(vehicle, boxes, own_.image, whole_frame, clear);
+  own_.zero_outside_region = !whole_frame && !region_.empty() && !(config_.blur_px > 0.0);
+  return own_.image;
+}
+
+void CameraRenderer::Draw(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
+                          bool whole_frame, bool clear_outside_region) {
   const Tables& tb = *tables_;
   const CameraIntrinsics& in = config_.intrinsics;
   image.create(in.height_px, in.width_px, CV_8UC1);
   const bool sparse = !whole_frame && !region_.empty();
-  if (sparse) {
+  if (sparse && clear_outside_region) {
     image.setTo(0);
   }
   const RowRuns whole_row{{0, in.width_px}};

@@ -294,6 +294,41 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   EXPECT_EQ(cv::countNonZero(again != full), 0);
 }
 
+// The renderer's own frame is what Render draws into a fresh image, frame after frame, though
+// it clears outside the region only after a whole frame or a new region; a copy of the
+// renderer has a frame of its own.
+TEST(CameraRenderer, ItsOwnFrameIsTheSameAsAFreshOne) {
+  Scene scene;
+  CameraConfig config;
+  config.noise_dn = 2.0;
+  CameraRenderer fresh(config, scene.floor, 5);
+  CameraRenderer own(config, scene.floor, 5);
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  mask(cv::Rect(200, 300, 240, 150)).setTo(255);
+  cv::Mat other = cv::Mat::zeros(480, 640, CV_8UC1);
+  other(cv::Rect(0, 0, 640, 200)).setTo(255);
+  ASSERT_TRUE(fresh.SetRegion(mask).ok());
+  ASSERT_TRUE(own.SetRegion(mask).ok());
+  const std::vector<SceneBox> trailer = {{{2.54 + 0.6, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0}};
+  for (int k = 0; k < 6; ++k) {
+    const Pose2 pose{{2.0 + 0.04 * k, -0.175}, 0.01 * k};
+    const bool whole = k == 2;
+    if (k == 4) {  // a new region: the old one's pixels must go
+      ASSERT_TRUE(fresh.SetRegion(other).ok());
+      ASSERT_TRUE(own.SetRegion(other).ok());
+    }
+    cv::Mat expected;
+    fresh.Render(pose, trailer, expected, whole);
+    const cv::Mat& frame = own.RenderFrame(pose, trailer, whole);
+    ASSERT_EQ(cv::countNonZero(frame != expected), 0) << "frame " << k;
+  }
+  CameraRenderer copy = own;
+  const Pose2 pose{{2.3, -0.175}, 0.0};
+  const cv::Mat& mine = own.RenderFrame(pose, trailer);
+  const cv::Mat& its = copy.RenderFrame(pose, trailer);
+  EXPECT_NE(mine.data, its.data);
+}
+
 // The far floor is drawn only where the floor is farther than its distance: the near rows are
 // the same bits, and beyond, the coarser floor differs by little more than its fine mottle.
 TEST(CameraRenderer, AFarFloorIsDrawnOnlyBeyondItsDistance) {

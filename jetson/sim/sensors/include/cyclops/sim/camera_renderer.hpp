@@ -92,6 +92,12 @@ class CameraRenderer {
   // unless `whole_frame`.
   void Render(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
               bool whole_frame = false);
+  // The same into the renderer's own frame, valid until its next render (copies of the
+  // renderer do not share it). With a region set, the pixels outside it are cleared only when
+  // something else was drawn there (a whole frame, a blur, another region), not every frame:
+  // 300 KB of memset a frame saved. A caller that must change the frame copies it.
+  const cv::Mat& RenderFrame(const Pose2& vehicle, std::span<const SceneBox> boxes,
+                             bool whole_frame = false);
 
   // Draw only where `mask` (CV_8UC1, the frame's size) is non-zero: the pixels a consumer
   // reads, such as the lane detector's bird's-eye remap and camera health's grid. The frame's
@@ -194,8 +200,28 @@ class CameraRenderer {
   // face's level.
   void HitBox(const Frame& frame, std::size_t k, std::size_t pixel, float& depth,
               float& level) const;
+  void Draw(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image, bool whole_frame,
+            bool clear_outside_region);
   std::uint64_t rng_state_;
   bool vectors_;
+  // RenderFrame's frame, and whether it is 0 outside the region. A copy starts without one.
+  struct OwnFrame {
+    cv::Mat image;
+    bool zero_outside_region = false;
+    OwnFrame() = default;
+    OwnFrame(const OwnFrame& /*other*/) {}
+    OwnFrame& operator=(const OwnFrame& other) {
+      if (this != &other) {
+        image = cv::Mat();
+        zero_outside_region = false;
+      }
+      return *this;
+    }
+    OwnFrame(OwnFrame&&) = default;
+    OwnFrame& operator=(OwnFrame&&) = default;
+    ~OwnFrame() = default;
+  };
+  OwnFrame own_;
 };
 
 }  // namespace cyclops::sim
