@@ -84,20 +84,16 @@ __attribute__((target("avx2"))) int ExposeRunAvx2(const float* level, const floa
 __attribute__((target("avx2"))) void ExposeTailAvx2(const float* level, const float* gain,
                                                     const NoiseWalk& noise, std::size_t pixel,
                                                     int n, std::uint8_t* out) {
-  const auto tail = static_cast<std::size_t>(n);
-  std::array<float, 8> levels{};
-  std::array<float, 8> gains{};
-  std::array<float, 8> noise_dn{};
-  std::copy_n(level, tail, levels.begin());
-  std::copy_n(gain, tail, gains.begin());
-  for (std::size_t k = 0; k < tail; ++k) {
-    noise_dn[k] = *noise.At(pixel + k);
-  }
+  // The noise run is readable eight samples past any start (it repeats its first eight).
+  const __m256i used =
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   alignas(16) std::array<std::uint8_t, 16> bytes{};
   _mm_store_si128(reinterpret_cast<__m128i*>(bytes.data()),  // NOLINT: an aligned store
-                  ExposedEightAvx2(_mm256_loadu_ps(levels.data()), _mm256_loadu_ps(gains.data()),
-                                   _mm256_loadu_ps(noise_dn.data())));
-  std::copy_n(bytes.begin(), tail, out);
+                  ExposedEightAvx2(_mm256_maskload_ps(level, used), _mm256_maskload_ps(gain, used),
+                                   _mm256_loadu_ps(noise.At(pixel))));
+  for (int k = 0; k < n; ++k) {
+    out[k] = bytes[static_cast<std::size_t>(k)];
+  }
 }
 
 // The same for n pixels of a row that are not side by side, eight at a time: `column` holds

@@ -188,6 +188,29 @@ void FloorTexture::SampleRotated(float gx0, float gy0, float c, float s, const f
 
 #if defined(__x86_64__)
 
+namespace {
+
+// The first `lanes` of eight floats, the others NaN; and their store.
+__attribute__((target("avx2"), always_inline)) inline __m256 LoadLanes(const float* p, int lanes,
+                                                                       __m256i used) {
+  if (lanes == 8) {
+    return _mm256_loadu_ps(p);
+  }
+  return _mm256_blendv_ps(_mm256_set1_ps(std::numeric_limits<float>::quiet_NaN()),
+                          _mm256_maskload_ps(p, used), _mm256_castsi256_ps(used));
+}
+
+__attribute__((target("avx2"), always_inline)) inline void StoreLanes(float* p, __m256 v, int lanes,
+                                                                      __m256i used) {
+  if (lanes == 8) {
+    _mm256_storeu_ps(p, v);
+  } else {
+    _mm256_maskstore_ps(p, used, v);
+  }
+}
+
+}  // namespace
+
 // The one-point path's arithmetic, operation for operation, eight lanes at a time: the results
 // are the same bits. No FMA: the scalar path rounds every product. Eights the vectors cannot
 // take (off the grid, or a tile not baked yet) and the last few points take the one-point path.
@@ -207,31 +230,22 @@ __attribute__((target("avx2"))) void FloorTexture::SampleRotatedAvx2(float gx0, 
   }
   // The last few points as an eight whose other lanes see nothing (NaN), which the vector
   // path masks out: a run's tail costs one eight, not a point at a time.
-  const auto tail = static_cast<std::size_t>(n - i);
-  std::array<float, 8> x;
-  std::array<float, 8> y;
-  std::array<float, 8> backdrop{};
-  std::array<float, 8> level;
-  x.fill(std::numeric_limits<float>::quiet_NaN());
-  y.fill(std::numeric_limits<float>::quiet_NaN());
-  std::copy_n(fx + i, tail, x.begin());
-  std::copy_n(fy + i, tail, y.begin());
-  std::copy_n(otherwise + i, tail, backdrop.begin());
-  if (SampleEightAvx2(gx0, gy0, c, s, x.data(), y.data(), backdrop.data(), level.data())) {
-    std::copy_n(level.begin(), tail, out + i);
-  } else {
+  if (!SampleEightAvx2(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, out + i, n - i)) {
     SampleOne(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, n - i, out + i);
   }
 }
 
 __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleEightAvx2(
     float gx0, float gy0, float c, float s, const float* fx, const float* fy,
-    const float* otherwise, float* out) const {
-  const __m256 x = _mm256_loadu_ps(fx);
-  const __m256 y = _mm256_loadu_ps(fy);
+    const float* otherwise, float* out, int lanes) const {
+  // With fewer lanes, the others are read as NaN (nothing seen) and not written.
+  const __m256i used =
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(lanes), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  const __m256 x = LoadLanes(fx, lanes, used);
+  const __m256 y = LoadLanes(fy, lanes, used);
   const __m256 valid = _mm256_cmp_ps(x, x, _CMP_ORD_Q);
   if (_mm256_movemask_ps(valid) == 0) {
-    _mm256_storeu_ps(out, _mm256_loadu_ps(otherwise));
+    StoreLanes(out, LoadLanes(otherwise, lanes, used), lanes, used);
     return true;
   }
   const __m256 vc = _mm256_set1_ps(c);
@@ -293,9 +307,9 @@ __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleE
   const __m256 bottom = _mm256_add_ps(t01, _mm256_mul_ps(ax, _mm256_sub_ps(t11, t01)));
   const __m256 level = _mm256_add_ps(top, _mm256_mul_ps(ay, _mm256_sub_ps(bottom, top)));
   if (_mm256_movemask_ps(valid) == 0xFF) {
-    _mm256_storeu_ps(out, level);  // the common case: every pixel sees the floor
+    StoreLanes(out, level, lanes, used);  // the common case: every pixel sees the floor
   } else {
-    _mm256_storeu_ps(out, _mm256_blendv_ps(_mm256_loadu_ps(otherwise), level, valid));
+    StoreLanes(out, _mm256_blendv_ps(LoadLanes(otherwise, lanes, used), level, valid), lanes, used);
   }
   return true;
 }

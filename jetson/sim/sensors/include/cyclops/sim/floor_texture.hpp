@@ -124,9 +124,9 @@ class FloorTexture {
   void SampleRotatedAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
                          const float* otherwise, int n, float* out) const;
   // Returns false, having written nothing, where a point needs the one-point path (off the
-  // grid, or a tile not baked yet).
+  // grid, or a tile not baked yet). Fewer `lanes` than eight: only those are read and written.
   bool SampleEightAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
-                       const float* otherwise, float* out) const;
+                       const float* otherwise, float* out, int lanes = 8) const;
 
   const PaintMap& paint_;
   FloorLook look_;
