@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "cyclops/common/cpu_features.hpp"
+
 namespace cyclops::perception {
 namespace {
 
@@ -14,6 +16,44 @@ constexpr double kTimeEpsilon_s = 1e-9;
 // BT.601 luma in 8-bit fixed point, the weights cv::cvtColor uses for BGR to gray.
 inline std::uint8_t Luma(const std::uint8_t* bgr) {
   return static_cast<std::uint8_t>((29U * bgr[0] + 150U * bgr[1] + 77U * bgr[2] + 128U) >> 8U);
+}
+
+// Sums over samples [0, n): n is at most kChunk, so that 32 bits hold the squares' sum.
+constexpr std::size_t kChunk = 65536;
+struct ChunkSums {
+  std::uint32_t sum = 0;
+  std::uint32_t sum_sq = 0;
+  std::uint32_t saturated = 0;
+  std::uint32_t abs_diff = 0;
+};
+
+CYCLOPS_VECTOR_CLONES ChunkSums SumChunk(const std::uint8_t* samples, const std::uint8_t* previous,
+                                         std::size_t n, std::uint32_t level) {
+  std::uint32_t sum = 0;
+  std::uint32_t sum_sq = 0;
+  std::uint32_t saturated = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t v = samples[i];
+    sum += v;
+    sum_sq += v * v;
+    saturated += v >= level ? 1U : 0U;
+  }
+  std::uint32_t abs_diff = 0;
+  if (previous != nullptr) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const int d = int{samples[i]} - int{previous[i]};
+      abs_diff += static_cast<std::uint32_t>(d < 0 ? -d : d);
+    }
+  }
+  return {sum, sum_sq, saturated, abs_diff};
+}
+
+// Every `step`-th of n pixels of a grey row; a stride the compiler knows vectorises.
+template <std::size_t kStep>
+CYCLOPS_VECTOR_CLONES void EveryStepth(const std::uint8_t* in, std::size_t n, std::uint8_t* out) {
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i] = in[i * kStep];
+  }
 }
 
 }  // namespace
@@ -65,7 +105,10 @@ bool CameraHealth::Sample(const cv::Mat& frame, CameraFrameStats& stats) {
   for (int y = y0; y < frame.rows; y += step) {
     const std::uint8_t* in =
         frame.ptr<std::uint8_t>(y) + static_cast<std::ptrdiff_t>(x0) * channels;
-    if (channels == 1) {
+    if (channels == 1 && step == 4) {
+      EveryStepth<4>(in, per_row, out);
+      out += per_row;
+    } else if (channels == 1) {
       for (std::size_t i = 0; i < per_row; ++i, in += stride) {
         *out++ = *in;
       }
@@ -80,11 +123,18 @@ bool CameraHealth::Sample(const cv::Mat& frame, CameraFrameStats& stats) {
   std::uint64_t sum = 0;
   std::uint64_t sum_sq = 0;
   std::uint64_t saturated = 0;
+  std::uint64_t abs_diff = 0;
   const auto level = static_cast<std::uint32_t>(std::clamp(params_.saturated_level_dn, 0.0, 256.0));
-  for (const std::uint8_t v : samples_) {
-    sum += v;
-    sum_sq += static_cast<std::uint64_t>(v) * v;
-    saturated += v >= level ? 1U : 0U;
+  const bool comparable = frame.size() == previous_size_ && frame.type() == previous_type_ &&
+                          previous_.size() == samples_.size();
+  for (std::size_t first = 0; first < samples_.size(); first += kChunk) {
+    const std::size_t n = std::min(kChunk, samples_.size() - first);
+    const ChunkSums s = SumChunk(samples_.data() + first,
+                                 comparable ? previous_.data() + first : nullptr, n, level);
+    sum += s.sum;
+    sum_sq += s.sum_sq;
+    saturated += s.saturated;
+    abs_diff += s.abs_diff;
   }
   const auto n = static_cast<double>(samples_.size());
   stats.mean_dn = static_cast<double>(sum) / n;
@@ -93,12 +143,7 @@ bool CameraHealth::Sample(const cv::Mat& frame, CameraFrameStats& stats) {
   stats.saturated_fraction = static_cast<double>(saturated) / n;
 
   stats.mean_abs_diff_dn.reset();
-  if (frame.size() == previous_size_ && frame.type() == previous_type_ &&
-      previous_.size() == samples_.size()) {
-    std::uint64_t abs_diff = 0;
-    for (std::size_t i = 0; i < samples_.size(); ++i) {
-      abs_diff += static_cast<std::uint64_t>(std::abs(int{samples_[i]} - int{previous_[i]}));
-    }
+  if (comparable) {
     stats.mean_abs_diff_dn = static_cast<double>(abs_diff) / n;
   }
   previous_.swap(samples_);

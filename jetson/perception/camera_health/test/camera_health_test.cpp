@@ -291,6 +291,48 @@ TEST(CameraHealth, BgrStatisticsMatchGray) {
   EXPECT_NEAR(b.std_dn, stddev[0], 0.5);
 }
 
+// Exact figures over a grid of every pixel of a large frame (more samples than one pass of
+// 32-bit sums can hold) and over the usual grid of every 4th, against OpenCV's.
+TEST(CameraHealth, GridStatisticsAreExactForLargeFramesAndEveryStep) {
+  for (const int step : {1, 3, 4}) {
+    CameraHealthParams params;
+    params.grid_step_px = step;
+    CameraHealth health(params);
+    cv::RNG rng(static_cast<std::uint64_t>(20 + step));
+    cv::Mat first(1024, 1100, CV_8UC1);
+    rng.fill(first, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat second(first.size(), CV_8UC1);
+    rng.fill(second, cv::RNG::UNIFORM, 0, 256);
+    health.Update(first, 0.0, kMoving_mps);
+    const CameraFrameStats stats = health.Update(second, kFramePeriod_s, kMoving_mps).stats;
+    // The grid as CameraHealth reads it: from half a step in, every step-th row and column.
+    const auto grid_of = [step](const cv::Mat& frame) {
+      cv::Mat grid((frame.rows - 1 - step / 2) / step + 1, (frame.cols - 1 - step / 2) / step + 1,
+                   CV_8UC1);
+      for (int r = 0; r < grid.rows; ++r) {
+        for (int c = 0; c < grid.cols; ++c) {
+          grid.at<std::uint8_t>(r, c) =
+              frame.at<std::uint8_t>(step / 2 + r * step, step / 2 + c * step);
+        }
+      }
+      return grid;
+    };
+    const cv::Mat grid = grid_of(second);
+    const cv::Mat before = grid_of(first);
+    cv::Scalar mean;
+    cv::Scalar stddev;
+    cv::meanStdDev(grid, mean, stddev);
+    const double n = static_cast<double>(grid.total());
+    EXPECT_NEAR(stats.mean_dn, mean[0], 1e-9) << step;
+    EXPECT_NEAR(stats.std_dn, stddev[0], 1e-6) << step;
+    EXPECT_NEAR(stats.saturated_fraction, cv::countNonZero(grid >= params.saturated_level_dn) / n,
+                1e-12)
+        << step;
+    ASSERT_TRUE(stats.mean_abs_diff_dn.has_value());
+    EXPECT_NEAR(*stats.mean_abs_diff_dn, cv::norm(grid, before, cv::NORM_L1) / n, 1e-9) << step;
+  }
+}
+
 TEST(CameraHealth, SizeChangeRestartsTheComparison) {
   CameraHealth health;
   cv::RNG rng(12);
