@@ -131,19 +131,44 @@ void PaintMap::SampleRow(double y_m, std::span<const double> x_m, std::span<floa
     return;
   }
   const GridPoint row = OnGrid((y_m - origin_y_m_) * inv_texel_ - 0.5);
+  // Neighbouring points mostly share a tile: it is looked up once for them.
+  std::int64_t cached_tx = std::numeric_limits<std::int64_t>::min();
+  const Tile* cached = nullptr;
+  const std::int64_t iy = row.index;
+  const std::int64_t ty = iy >= 0 ? iy / kTileTexels : -1;
+  const std::int64_t ly = iy - ty * kTileTexels;
   for (std::size_t i = 0; i < x_m.size() && i < out.size(); ++i) {
-    out[i] = SampleOnRow(row.index, row.fraction, x_m[i]);
+    const GridPoint column = OnGrid((x_m[i] - origin_x_m_) * inv_texel_ - 0.5);
+    const std::int64_t ix = column.index;
+    const std::int64_t tx = ix >= 0 ? ix / kTileTexels : -1;
+    const std::int64_t lx = ix - tx * kTileTexels;
+    if (!(ix >= 0 && iy >= 0 && lx + 1 < kTileTexels && ly + 1 < kTileTexels)) {
+      out[i] = SampleOnRow(iy, row.fraction, x_m[i]);  // across a tile's edge
+      continue;
+    }
+    if (tx != cached_tx) {
+      cached_tx = tx;
+      cached = TileAt(tx, ty);
+    }
+    out[i] = cached == nullptr ? 0.0f : Bilinear(*cached, lx, ly, column.fraction, row.fraction);
   }
+}
+
+float PaintMap::Bilinear(const Tile& tile, std::int64_t lx, std::int64_t ly, float ax, float ay) {
+  const std::uint8_t* row = tile.data() + ly * kTileTexels + lx;
+  const float t00 = row[0];
+  const float t10 = row[1];
+  const float t01 = row[kTileTexels];
+  const float t11 = row[kTileTexels + 1];
+  const float top = t00 + ax * (t10 - t00);
+  const float bottom = t01 + ax * (t11 - t01);
+  return (top + ay * (bottom - top)) * (1.0f / 255.0f);
 }
 
 float PaintMap::SampleOnRow(std::int64_t iy, float ay, double x_m) const {
   const GridPoint column = OnGrid((x_m - origin_x_m_) * inv_texel_ - 0.5);
   const std::int64_t ix = column.index;
   const float ax = column.fraction;
-  float t00 = 0.0f;
-  float t10 = 0.0f;
-  float t01 = 0.0f;
-  float t11 = 0.0f;
   const std::int64_t tx = ix >= 0 ? ix / kTileTexels : -1;
   const std::int64_t ty = iy >= 0 ? iy / kTileTexels : -1;
   const std::int64_t lx = ix - tx * kTileTexels;
@@ -151,20 +176,13 @@ float PaintMap::SampleOnRow(std::int64_t iy, float ay, double x_m) const {
   if (ix >= 0 && iy >= 0 && lx + 1 < kTileTexels && ly + 1 < kTileTexels) {
     // All four texels in one tile: the common case.
     const Tile* tile = TileAt(tx, ty);
-    if (tile == nullptr) {
-      return 0.0f;
-    }
-    const std::uint8_t* row = tile->data() + ly * kTileTexels + lx;
-    t00 = row[0];
-    t10 = row[1];
-    t01 = row[kTileTexels];
-    t11 = row[kTileTexels + 1];
-  } else {
-    t00 = Texel(ix, iy);
-    t10 = Texel(ix + 1, iy);
-    t01 = Texel(ix, iy + 1);
-    t11 = Texel(ix + 1, iy + 1);
+    return tile == nullptr ? 0.0f : Bilinear(*tile, lx, ly, ax, ay);
   }
+  // Across a tile's edge (or off the map): texel by texel.
+  const float t00 = Texel(ix, iy);
+  const float t10 = Texel(ix + 1, iy);
+  const float t01 = Texel(ix, iy + 1);
+  const float t11 = Texel(ix + 1, iy + 1);
   const float top = t00 + ax * (t10 - t00);
   const float bottom = t01 + ax * (t11 - t01);
   return (top + ay * (bottom - top)) * (1.0f / 255.0f);

@@ -45,6 +45,8 @@ class PaintMap {
   const Tile* TileAt(std::int64_t tx, std::int64_t ty) const;
   // Sample on texel row iy, a fraction ay towards the next.
   float SampleOnRow(std::int64_t iy, float ay, double x_m) const;
+  // Texel (lx, ly) of a tile and its neighbours to the right and below, interpolated.
+  static float Bilinear(const Tile& tile, std::int64_t lx, std::int64_t ly, float ax, float ay);
   bool MayBePainted(std::int64_t tx, std::int64_t ty) const;
 
   const Track& track_;
