@@ -56,17 +56,27 @@ class Periodic {
     row1_ = table.data() + (static_cast<std::size_t>((iy + 1) & kMask) * kMottleSize);
   }
 
-  float At(float x_m) const {
-    const float gx = x_m * inv_scale_;
+  // Where a point falls in the table's columns: the two it lies between and the fraction.
+  struct Column {
+    std::uint32_t i0;
+    std::uint32_t i1;
+    float ax;
+  };
+  static Column ColumnOf(float x_m, float inv_scale) {
+    const float gx = x_m * inv_scale;
     const float fx = Floor(gx);
-    const float ax = gx - fx;
     const auto ix = static_cast<std::int32_t>(fx);
-    const auto i0 = static_cast<std::size_t>(ix & kMask);
-    const auto i1 = static_cast<std::size_t>((ix + 1) & kMask);
-    const float top = row0_[i0] + ax * (row0_[i1] - row0_[i0]);
-    const float bottom = row1_[i0] + ax * (row1_[i1] - row1_[i0]);
+    return {static_cast<std::uint32_t>(ix & kMask), static_cast<std::uint32_t>((ix + 1) & kMask),
+            gx - fx};
+  }
+
+  float At(float x_m) const { return At(ColumnOf(x_m, inv_scale_)); }
+  float At(const Column& c) const {
+    const float top = row0_[c.i0] + c.ax * (row0_[c.i1] - row0_[c.i0]);
+    const float bottom = row1_[c.i0] + c.ax * (row1_[c.i1] - row1_[c.i0]);
     return top + ay_ * (bottom - top);
   }
+  float inv_scale() const { return inv_scale_; }
 
  private:
   static constexpr std::int32_t kMask = kMottleSize - 1;
@@ -75,6 +85,17 @@ class Periodic {
   const float* row0_ = nullptr;
   const float* row1_ = nullptr;
 };
+
+// The floor's level where the mottle's octaves read these columns, under this much paint.
+float ShadeAt(const FloorLook& look, bool fine_mottle, const Periodic& fine_row,
+              const Periodic& coarse_row, const Periodic::Column& fine_column,
+              const Periodic::Column& coarse_column, float paint) {
+  const float fine = fine_mottle ? 0.6f * fine_row.At(fine_column) : 0.0f;
+  const float mottle = fine + 0.4f * coarse_row.At(coarse_column);
+  const float floor =
+      static_cast<float>(look.floor_level_dn) * (1.0f + static_cast<float>(look.mottle) * mottle);
+  return floor + paint * (static_cast<float>(look.paint_level_dn) - floor);
+}
 
 }  // namespace
 
@@ -120,13 +141,23 @@ FloorTexture::MottleRow FloorTexture::MottleAt(double y_m) const {
           Periodic(mottle_coarse_, yf, static_cast<float>(1.0 / kMottleCoarseM))};
 }
 
+// A tile's texel columns in the mottle's tables: the same on each of its rows.
+struct FloorTexture::MottleColumns {
+  std::array<Periodic::Column, kStride> fine;
+  std::array<Periodic::Column, kStride> coarse;
+};
+
 float FloorTexture::Shade(const MottleRow& row, double x_m, float paint) const {
   const auto xf = static_cast<float>(x_m);
-  const float fine = detail_.fine_mottle ? 0.6f * row.fine.At(xf) : 0.0f;
-  const float mottle = fine + 0.4f * row.coarse.At(xf);
-  const float floor =
-      static_cast<float>(look_.floor_level_dn) * (1.0f + static_cast<float>(look_.mottle) * mottle);
-  return floor + paint * (static_cast<float>(look_.paint_level_dn) - floor);
+  return ShadeAt(look_, detail_.fine_mottle, row.fine, row.coarse,
+                 Periodic::ColumnOf(xf, row.fine.inv_scale()),
+                 Periodic::ColumnOf(xf, row.coarse.inv_scale()), paint);
+}
+
+float FloorTexture::Shade(const MottleRow& row, const MottleColumns& columns, std::size_t i,
+                          float paint) const {
+  return ShadeAt(look_, detail_.fine_mottle, row.fine, row.coarse, columns.fine[i],
+                 columns.coarse[i], paint);
 }
 
 float FloorTexture::Shade(double x_m, double y_m) const {
@@ -151,13 +182,21 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
         origin_x_m_ + (static_cast<double>(tx * kTileTexels + i) + 0.5) * texel_m_;
   }
   std::array<float, kStride> paint{};
+  // The mottle's columns are the same on every row of the tile: found once.
+  MottleColumns columns{};
+  const MottleRow first = MottleAt(origin_y_m_);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto xf = static_cast<float>(x[i]);
+    columns.fine[i] = Periodic::ColumnOf(xf, first.fine.inv_scale());
+    columns.coarse[i] = Periodic::ColumnOf(xf, first.coarse.inv_scale());
+  }
   for (int j = 0; j < kStride; ++j) {
     const double y = origin_y_m_ + (static_cast<double>(ty * kTileTexels + j) + 0.5) * texel_m_;
     const MottleRow mottle = MottleAt(y);
     paint_.SampleRow(y, x, paint);
     for (std::size_t i = 0; i < x.size(); ++i) {
       // Rounded: non-negative after the clamp, so a half added and truncated.
-      const float level = std::clamp(Shade(mottle, x[i], paint[i]), 0.0f, 255.0f) + 0.5f;
+      const float level = std::clamp(Shade(mottle, columns, i, paint[i]), 0.0f, 255.0f) + 0.5f;
       tile[(static_cast<std::size_t>(j) * kStride) + i] =
           static_cast<std::uint8_t>(level);  // NOLINT(*-incorrect-roundings)
     }

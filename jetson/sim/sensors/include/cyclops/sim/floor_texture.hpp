@@ -115,6 +115,8 @@ class FloorTexture {
   struct MottleRow;
   MottleRow MottleAt(double y_m) const;
   float Shade(const MottleRow& row, double x_m, float paint) const;
+  struct MottleColumns;
+  float Shade(const MottleRow& row, const MottleColumns& columns, std::size_t i, float paint) const;
   float LevelOffGrid(float gx, float gy) const;
   // Bakes a tile into the arena and returns its offset there.
   std::int32_t Bake(std::int32_t tx, std::int32_t ty) const;
