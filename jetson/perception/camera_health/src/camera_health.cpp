@@ -48,11 +48,11 @@ CYCLOPS_VECTOR_CLONES ChunkSums SumChunk(const std::uint8_t* samples, const std:
   return {sum, sum_sq, saturated, abs_diff};
 }
 
-// Every `step`-th of n pixels of a grey row; a stride the compiler knows vectorises.
-template <std::size_t kStep>
-CYCLOPS_VECTOR_CLONES void EveryStepth(const std::uint8_t* in, std::size_t n, std::uint8_t* out) {
+// Every 4th of n pixels of a grey row (the default grid): a stride the compiler knows
+// vectorises.
+CYCLOPS_VECTOR_CLONES void EveryFourth(const std::uint8_t* in, std::size_t n, std::uint8_t* out) {
   for (std::size_t i = 0; i < n; ++i) {
-    out[i] = in[i * kStep];
+    out[i] = in[4 * i];
   }
 }
 
@@ -106,7 +106,7 @@ bool CameraHealth::Sample(const cv::Mat& frame, CameraFrameStats& stats) {
     const std::uint8_t* in =
         frame.ptr<std::uint8_t>(y) + static_cast<std::ptrdiff_t>(x0) * channels;
     if (channels == 1 && step == 4) {
-      EveryStepth<4>(in, per_row, out);
+      EveryFourth(in, per_row, out);
       out += per_row;
     } else if (channels == 1) {
       for (std::size_t i = 0; i < per_row; ++i, in += stride) {
