@@ -157,7 +157,7 @@ Status BirdsEyeView::Build() {
 }
 
 void BirdsEyeView::Warp(const cv::Mat& frame, cv::Mat& view) const {
-  if (remap_.Accepts(frame)) {
+  if (remap_.vectorised() && remap_.Accepts(frame)) {
     remap_.Apply(frame, view);
     return;
   }

@@ -7,7 +7,8 @@
 // blocks, testing each pixel against the border) is done once here, and what is left is each
 // view pixel's four reads and their weights, eight pixels at a time where the CPU has AVX2.
 // The interpolation is exactly OpenCV's: 1/32-pixel fractions, weights (32 - fy)(32 - fx) and
-// so on, and the sum rounded to nearest. Elsewhere the same loop runs one pixel at a time.
+// so on, and the sum rounded to nearest. Elsewhere the same loop runs one pixel at a time (for
+// tests; the bird's-eye view then uses cv::remap).
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -28,6 +29,9 @@ class BilinearRemap {
   void Apply(const cv::Mat& frame, cv::Mat& view) const;
   // Eight pixels at a time where the CPU can (the default), or one by one: for tests.
   void AllowVectors(bool allow);
+  // Whether Apply runs eight pixels at a time. One by one it is slower than cv::remap, which
+  // has its own vector code on every CPU (NEON on the Jetson): callers use that instead.
+  bool vectorised() const { return vectors_; }
 
  private:
   // A view pixel whose four reads are not all inside the frame, or whose 4-byte reads would
