@@ -26,6 +26,13 @@ struct Scene {
   const Road& road() const { return track.roads().front(); }
 };
 
+// A region mask of the frame's size with one block set.
+cv::Mat BlockMask(const cv::Rect& block) {
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  mask(block).setTo(255);
+  return mask;
+}
+
 // Sub-pixel columns where a row's level crosses halfway between floor and paint, rising and
 // falling, searched in [u0, u1).
 std::vector<double> HalfwayCrossings(const cv::Mat& image, int v, int u0, int u1, double floor,
@@ -247,8 +254,7 @@ TEST(CameraRenderer, ARegionDrawsOnlyItsPixelsAndThemUnchanged) {
   config.noise_dn = 2.0;
   CameraRenderer whole(config, scene.floor, 3);
   CameraRenderer part(config, scene.floor, 3);
-  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
-  mask(cv::Rect(100, 250, 400, 220)).setTo(255);
+  cv::Mat mask = BlockMask(cv::Rect(100, 250, 400, 220));
   for (int v = 0; v < 480; v += 4) {
     for (int u = 0; u < 640; u += 4) {
       mask.at<std::uint8_t>(v, u) = 255;
@@ -303,12 +309,10 @@ TEST(CameraRenderer, ItsOwnFrameIsTheSameAsAFreshOne) {
   config.noise_dn = 2.0;
   CameraRenderer fresh(config, scene.floor, 5);
   CameraRenderer own(config, scene.floor, 5);
-  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
-  mask(cv::Rect(200, 300, 240, 150)).setTo(255);
-  cv::Mat other = cv::Mat::zeros(480, 640, CV_8UC1);
-  other(cv::Rect(0, 0, 640, 200)).setTo(255);
-  ASSERT_TRUE(fresh.SetRegion(mask).ok());
-  ASSERT_TRUE(own.SetRegion(mask).ok());
+  const cv::Mat other = BlockMask(cv::Rect(0, 0, 640, 200));
+  for (CameraRenderer* camera : {&fresh, &own}) {
+    ASSERT_TRUE(camera->SetRegion(BlockMask(cv::Rect(200, 300, 240, 150))).ok());
+  }
   const std::vector<SceneBox> trailer = {{{2.54 + 0.6, -0.175}, 0.0, 0.6, 0.2, 0.06, 0.3, 230.0}};
   for (int k = 0; k < 6; ++k) {
     const Pose2 pose{{2.0 + 0.04 * k, -0.175}, 0.01 * k};
