@@ -110,19 +110,22 @@ FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::ui
   std::mt19937_64 rng(seed ^ 0xC0FFEEull);
   mottle_fine_ = ValueNoise(rng);
   mottle_coarse_ = ValueNoise(rng);
-  if (paint.width_m() <= 0.0 || paint.height_m() <= 0.0) {
-    return;  // no roads: every level is computed where it is asked for
-  }
   // On the paint map's texel grid, so that at full detail baking reads its texels without
-  // interpolating.
-  const double margin_texels = std::ceil(kMarginM * inv_texel_);
-  origin_x_m_ = paint.origin_x_m() - margin_texels * texel_m_;
-  origin_y_m_ = paint.origin_y_m() - margin_texels * texel_m_;
-  const double tile_m = kTileTexels * texel_m_;
-  tiles_x_ = static_cast<std::int32_t>(std::ceil((paint.width_m() + 2.0 * kMarginM) / tile_m)) + 1;
-  tiles_y_ = static_cast<std::int32_t>(std::ceil((paint.height_m() + 2.0 * kMarginM) / tile_m)) + 1;
-  tile_offsets_.assign(static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_), -1);
-  arena_.resize(kArenaPad);
+  // interpolating. With no roads, no tiles: every level is computed where it is asked for.
+  if (paint.width_m() > 0.0 && paint.height_m() > 0.0) {
+    const double margin_texels = std::ceil(kMarginM * inv_texel_);
+    origin_x_m_ = paint.origin_x_m() - margin_texels * texel_m_;
+    origin_y_m_ = paint.origin_y_m() - margin_texels * texel_m_;
+    const double tile_m = kTileTexels * texel_m_;
+    tiles_x_ =
+        static_cast<std::int32_t>(std::ceil((paint.width_m() + 2.0 * kMarginM) / tile_m)) + 1;
+    tiles_y_ =
+        static_cast<std::int32_t>(std::ceil((paint.height_m() + 2.0 * kMarginM) / tile_m)) + 1;
+  }
+  while ((1 << slot_row_shift_) < tiles_x_ + 2) {
+    ++slot_row_shift_;
+  }
+  tile_offsets_.assign(static_cast<std::size_t>(tiles_y_ + 2) << slot_row_shift_, -1);
 }
 
 void FloorTexture::AllowVectors(bool allow) {
@@ -202,7 +205,7 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
     }
   }
   const auto at = static_cast<std::int32_t>(offset);
-  tile_offsets_[(static_cast<std::size_t>(ty) * tiles_x_u()) + static_cast<std::size_t>(tx)] = at;
+  tile_offsets_[TileSlot(tx, ty)] = at;
   ++tiles_baked_;
   return at;
 }
@@ -294,54 +297,54 @@ __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleE
   const __m256 gy =
       _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(gy0), _mm256_mul_ps(vs, x)), _mm256_mul_ps(vc, y));
   const __m256i valid_i = _mm256_castps_si256(valid);
-  // Invalid lanes index texel 0 and are masked out of every check and gather.
-  const __m256i tx_raw = _mm256_cvttps_epi32(gx);
-  const __m256i ty_raw = _mm256_cvttps_epi32(gy);
-  const __m256i ix = _mm256_and_si256(
-      _mm256_add_epi32(
-          tx_raw, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(tx_raw), gx, _CMP_GT_OQ))),
-      valid_i);
-  const __m256i iy = _mm256_and_si256(
-      _mm256_add_epi32(
-          ty_raw, _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(ty_raw), gy, _CMP_GT_OQ))),
-      valid_i);
-  const __m256i tx = _mm256_srai_epi32(ix, kTileShift);
-  const __m256i ty = _mm256_srai_epi32(iy, kTileShift);
-  // On the grid: 0 <= t < tiles. (tx | ty is negative when either is; a cast out of range
-  // gives INT_MIN, which is.)
+  // floor(): exact, so each fraction below is the scalar path's. A point too far for an int32
+  // gets INT_MIN, and so the border's tile.
+  const __m256 floor_x = _mm256_floor_ps(gx);
+  const __m256 floor_y = _mm256_floor_ps(gy);
+  const __m256i ix = _mm256_cvttps_epi32(floor_x);
+  const __m256i iy = _mm256_cvttps_epi32(floor_y);
+  // Each point's tile, clamped into the grid's border: invalid lanes too, so every lane's slot
+  // lies in tile_offsets_, and a point off the grid reads a border tile's -1.
+  const __m256i minus_one = _mm256_set1_epi32(-1);
+  const __m256i tx = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_srai_epi32(ix, kTileShift), minus_one), _mm256_set1_epi32(tiles_x_));
+  const __m256i ty = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_srai_epi32(iy, kTileShift), minus_one), _mm256_set1_epi32(tiles_y_));
+  const __m256i slot =
+      _mm256_add_epi32(_mm256_sll_epi32(ty, _mm_cvtsi32_si128(slot_row_shift_)), tx);
+  const std::int32_t* slots = tile_offsets_.data() + TileSlot(0, 0);
   const __m256i zero = _mm256_setzero_si256();
-  const __m256i below_x = _mm256_cmpgt_epi32(_mm256_set1_epi32(tiles_x_), tx);
-  const __m256i below_y = _mm256_cmpgt_epi32(_mm256_set1_epi32(tiles_y_), ty);
-  const __m256i negative = _mm256_cmpgt_epi32(zero, _mm256_or_si256(tx, ty));
-  const __m256i inside = _mm256_andnot_si256(negative, _mm256_and_si256(below_x, below_y));
-  if (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(inside, valid_i))) != 0) {
-    return false;
-  }
-  const __m256i tile_index =
-      _mm256_add_epi32(_mm256_mullo_epi32(ty, _mm256_set1_epi32(tiles_x_)), tx);
+  // Eight points of a run mostly lie in one tile: then one offset is read, not gathered.
+  const __m256i first_slot = _mm256_permutevar8x32_epi32(slot, zero);
   const __m256i offset =
-      _mm256_mask_i32gather_epi32(zero, tile_offsets_.data(), tile_index, valid_i, 4);
+      _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(slot, first_slot))) == 0xFF
+          ? _mm256_set1_epi32(slots[_mm256_cvtsi256_si32(slot)])
+          : _mm256_mask_i32gather_epi32(zero, slots, slot, valid_i, 4);
   if (_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(offset, valid_i))) != 0) {
-    return false;  // a tile not baked yet (offset -1)
+    return false;  // off the grid, or a tile not baked yet (offset -1)
   }
+  static_assert(kStride == (1 << kTileShift) + 1);
   const __m256i mask = _mm256_set1_epi32(kTileMask);
+  const __m256i row = _mm256_and_si256(iy, mask);
   const __m256i within =
-      _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(iy, mask), _mm256_set1_epi32(kStride)),
+      _mm256_add_epi32(_mm256_add_epi32(_mm256_slli_epi32(row, kTileShift), row),  // row * kStride
                        _mm256_and_si256(ix, mask));
   const __m256i address = _mm256_add_epi32(offset, within);
   const auto* arena = reinterpret_cast<const int*>(arena_.data());  // NOLINT: byte-addressed gather
-  const __m256i top_pair =
-      _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), arena, address, valid_i, 1);
+  const __m256i top_pair = _mm256_mask_i32gather_epi32(zero, arena, address, valid_i, 1);
   const __m256i bottom_pair = _mm256_mask_i32gather_epi32(
-      _mm256_setzero_si256(), arena, _mm256_add_epi32(address, _mm256_set1_epi32(kStride)), valid_i,
-      1);
-  const __m256i byte = _mm256_set1_epi32(0xFF);
-  const __m256 t00 = _mm256_cvtepi32_ps(_mm256_and_si256(top_pair, byte));
-  const __m256 t10 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(top_pair, 8), byte));
-  const __m256 t01 = _mm256_cvtepi32_ps(_mm256_and_si256(bottom_pair, byte));
-  const __m256 t11 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(bottom_pair, 8), byte));
-  const __m256 ax = _mm256_sub_ps(gx, _mm256_cvtepi32_ps(ix));
-  const __m256 ay = _mm256_sub_ps(gy, _mm256_cvtepi32_ps(iy));
+      zero, arena, _mm256_add_epi32(address, _mm256_set1_epi32(kStride)), valid_i, 1);
+  const __m256i low_byte = _mm256_set1_epi32(0xFF);
+  // Byte 1 of each lane into its byte 0, the rest zero.
+  const __m256i second_byte =
+      _mm256_setr_epi8(1, -1, -1, -1, 5, -1, -1, -1, 9, -1, -1, -1, 13, -1, -1, -1, 1, -1, -1, -1,
+                       5, -1, -1, -1, 9, -1, -1, -1, 13, -1, -1, -1);
+  const __m256 t00 = _mm256_cvtepi32_ps(_mm256_and_si256(top_pair, low_byte));
+  const __m256 t10 = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(top_pair, second_byte));
+  const __m256 t01 = _mm256_cvtepi32_ps(_mm256_and_si256(bottom_pair, low_byte));
+  const __m256 t11 = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(bottom_pair, second_byte));
+  const __m256 ax = _mm256_sub_ps(gx, floor_x);
+  const __m256 ay = _mm256_sub_ps(gy, floor_y);
   const __m256 top = _mm256_add_ps(t00, _mm256_mul_ps(ax, _mm256_sub_ps(t10, t00)));
   const __m256 bottom = _mm256_add_ps(t01, _mm256_mul_ps(ax, _mm256_sub_ps(t11, t01)));
   const __m256 level = _mm256_add_ps(top, _mm256_mul_ps(ay, _mm256_sub_ps(bottom, top)));

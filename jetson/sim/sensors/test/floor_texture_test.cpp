@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -124,6 +126,79 @@ TEST(FloorTexture, VectorisedSpansMatchTheOnePointPathBitForBit) {
       }
     }
   }
+}
+
+// Runs as a camera's rows sample them: points a fraction of a texel apart, so that most eights
+// lie in one tile, along lines that cross the whole grid and its edges (just inside and just
+// outside the first row and column of tiles), straight and slanted, at both details.
+TEST(FloorTexture, DenseRunsAcrossTheGridsEdgesMatchTheOnePointPathBitForBit) {
+  const Oval oval;
+  for (const FloorDetail detail : {FloorDetail{}, FloorDetail::Far()}) {
+    const FloorTexture vectorised(oval.paint, {}, 5, detail);
+    FloorTexture one_point(oval.paint, {}, 5, detail);
+    one_point.AllowVectors(false);
+    const double texel = vectorised.texel_m();
+    const double length_m = std::max(oval.paint.width_m(), oval.paint.height_m()) + 12.0;
+    const auto points = static_cast<std::size_t>(length_m / (0.4 * texel)) + 3;
+    std::vector<float> fx(points);
+    std::vector<float> fy(points, 0.0f);
+    const std::vector<float> otherwise(points, -7.0f);
+    for (std::size_t i = 0; i < points; ++i) {
+      fx[i] = static_cast<float>(0.4 * texel * static_cast<double>(i));
+    }
+    // Where the lines start, in texels from the grid's first texel centre: beside its lower
+    // and left edges (-0.5 is the edge itself), and across its first tile's boundary.
+    const std::vector<float> across = {-1.5f, -0.51f, -0.49f, 0.3f, 63.6f, 64.2f};
+    const auto start = static_cast<float>(-2.0 / texel);
+    for (const double heading : {0.0, 0.5 * std::numbers::pi, 0.3}) {
+      const auto c = static_cast<float>(std::cos(heading) / texel);
+      const auto s = static_cast<float>(std::sin(heading) / texel);
+      for (const float lateral : across) {
+        // Along x at `lateral` texels up; along y at `lateral` texels right.
+        const float gx0 = heading == 0.0 ? start : lateral;
+        const float gy0 = heading == 0.0 ? lateral : start;
+        std::vector<float> a(points, 0.0f);
+        std::vector<float> b(points, 0.0f);
+        vectorised.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(),
+                                 static_cast<int>(points), a.data());
+        one_point.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(),
+                                static_cast<int>(points), b.data());
+        for (std::size_t i = 0; i < points; ++i) {
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i]))
+              << "texel " << texel << " heading " << heading << " from " << lateral << " point "
+              << i << ": " << a[i] << " vs " << b[i];
+        }
+      }
+    }
+    EXPECT_GT(vectorised.tiles_baked(), 100u);
+  }
+}
+
+// A floor with no roads has no tiles: the vector path finds every point off the grid.
+TEST(FloorTexture, WithoutRoadsEveryPathShadesPointByPoint) {
+  const Track empty("empty", {});
+  const PaintMap paint(empty);
+  const FloorTexture vectorised(paint, {}, 2);
+  FloorTexture one_point(paint, {}, 2);
+  one_point.AllowVectors(false);
+  std::vector<float> fx(37);
+  std::vector<float> fy(37);
+  for (std::size_t i = 0; i < fx.size(); ++i) {
+    fx[i] = 0.25f * static_cast<float>(i);
+    fy[i] = -0.5f * static_cast<float>(i);
+  }
+  const std::vector<float> otherwise(fx.size(), 0.0f);
+  std::vector<float> a(fx.size());
+  std::vector<float> b(fx.size());
+  vectorised.SampleRotated(3.0f, -2.0f, 0.8f, 0.6f, fx.data(), fy.data(), otherwise.data(), 37,
+                           a.data());
+  one_point.SampleRotated(3.0f, -2.0f, 0.8f, 0.6f, fx.data(), fy.data(), otherwise.data(), 37,
+                          b.data());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i])) << i;
+    EXPECT_GT(a[i], 50.0f) << i;  // the grey floor, not `otherwise`
+  }
+  EXPECT_EQ(vectorised.tiles_baked(), 0u);
 }
 
 }  // namespace

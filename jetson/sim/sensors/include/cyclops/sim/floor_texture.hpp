@@ -64,8 +64,7 @@ class FloorTexture {
     if (tx < 0 || ty < 0 || tx >= tiles_x_ || ty >= tiles_y_) {
       return LevelOffGrid(gx, gy);
     }
-    std::int32_t offset =
-        tile_offsets_[(static_cast<std::size_t>(ty) * tiles_x_u()) + static_cast<std::size_t>(tx)];
+    std::int32_t offset = tile_offsets_[TileSlot(tx, ty)];
     if (offset < 0) {
       offset = Bake(tx, ty);
       if (offset < 0) {
@@ -108,7 +107,10 @@ class FloorTexture {
   static constexpr float kFarTexels = 1e9f;
 
  private:
-  std::size_t tiles_x_u() const { return static_cast<std::size_t>(tiles_x_); }
+  // Tile (tx, ty)'s place in tile_offsets_, for -1 <= tx <= tiles_x_ and -1 <= ty <= tiles_y_.
+  std::size_t TileSlot(std::int32_t tx, std::int32_t ty) const {
+    return (static_cast<std::size_t>(ty + 1) << slot_row_shift_) + static_cast<std::size_t>(tx + 1);
+  }
   // The exact level at a floor point, from the noise tables and the paint map; in two steps
   // for baking, the mottle's row and a point on it with its paint.
   float Shade(double x_m, double y_m) const;
@@ -142,8 +144,12 @@ class FloorTexture {
   std::vector<float> mottle_fine_;
   std::vector<float> mottle_coarse_;
   // Each tile's offset in the arena, -1 until it is baked. Offsets, not pointers, so that the
-  // arena may grow, and so that eight can be gathered at once.
+  // arena may grow, and so that eight can be gathered at once. The grid has a border of tiles
+  // that are never baked, so that the vector path clamps a point's tile into it instead of
+  // testing it against the grid's bounds, and rows of a power of two, so that it shifts instead
+  // of multiplying.
   mutable std::vector<std::int32_t> tile_offsets_;
+  int slot_row_shift_ = 1;
   mutable std::vector<std::uint8_t> arena_;
   mutable std::size_t tiles_baked_ = 0;
   bool vectors_ = false;
