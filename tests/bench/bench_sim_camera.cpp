@@ -51,6 +51,31 @@ void Drive(benchmark::State& state, CameraRenderer& camera, bool trailer_ahead) 
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// As Drive with the trailer ahead, but each frame meets caches that other work has filled, as
+// in a run, where two more trucks' frames, perception and physics run between a truck's frames.
+void DriveCold(benchmark::State& state, CameraRenderer& camera) {
+  const Road& road = Oval().roads().front();
+  std::vector<std::uint8_t> other(std::size_t{8} << 20, 1);
+  double s = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (std::size_t i = 0; i < other.size(); i += 64) {
+      other[i] = static_cast<std::uint8_t>(other[i] + 1);
+    }
+    benchmark::DoNotOptimize(other.data());
+    state.ResumeTiming();
+    const Pose2 ref = road.PoseAt(s);
+    const Pose2 pose{road.PointAt(s, -0.175), ref.heading_rad};
+    const Pose2 ahead = road.PoseAt(s + 1.6);
+    const SceneBox trailer{
+        road.PointAt(s + 1.6 + 0.3, -0.175), ahead.heading_rad, 0.6, 0.2, 0.06, 0.3, 230.0};
+    benchmark::DoNotOptimize(camera.RenderFrame(pose, std::span<const SceneBox>(&trailer, 1)).data);
+    s += 1.0 / 30.0;
+  }
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 // `far`: the floor beyond 1.5 m drawn from the far detail, as the runner draws it.
 void BM_CameraFrame(benchmark::State& state) {
   const PaintMap paint(Oval());
@@ -104,13 +129,18 @@ void BM_CameraFrameForPerception(benchmark::State& state) {
     state.SkipWithError(set.message().c_str());
     return;
   }
-  Drive(state, camera, true);
+  if (state.range(1) == 0) {
+    Drive(state, camera, true);
+  } else {
+    DriveCold(state, camera);
+  }
   state.counters["pixels"] = cv::countNonZero(read);
 }
 BENCHMARK(BM_CameraFrameForPerception)
-    ->ArgName("health")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"health", "cold"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_CameraSetup(benchmark::State& state) {
