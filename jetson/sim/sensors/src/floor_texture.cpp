@@ -106,7 +106,7 @@ FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::ui
       detail_(detail),
       texel_m_(paint.texel_m() * std::max(detail.texel_scale, 1)),
       inv_texel_(1.0 / texel_m_),
-      vectors_(CpuHasAvx2()) {
+      vectors_(CpuVectorWidth()) {
   std::mt19937_64 rng(seed ^ 0xC0FFEEull);
   mottle_fine_ = ValueNoise(rng);
   mottle_coarse_ = ValueNoise(rng);
@@ -128,8 +128,8 @@ FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::ui
   tile_offsets_.assign(static_cast<std::size_t>(tiles_y_ + 2) << slot_row_shift_, -1);
 }
 
-void FloorTexture::AllowVectors(bool allow) {
-  vectors_ = allow && CpuHasAvx2();
+void FloorTexture::AllowVectors(VectorWidth widest) {
+  vectors_ = AtMostCpus(widest);
 }
 
 // The mottle's octaves along one row of the floor.
@@ -221,10 +221,16 @@ void FloorTexture::SampleOne(float gx0, float gy0, float c, float s, const float
 
 void FloorTexture::SampleRotated(float gx0, float gy0, float c, float s, const float* fx,
                                  const float* fy, const float* otherwise, int n, float* out) const {
-  if (vectors_) {
-    SampleRotatedAvx2(gx0, gy0, c, s, fx, fy, otherwise, n, out);
-  } else {
-    SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+  switch (vectors_) {
+    case VectorWidth::kAvx512:
+      SampleRotatedAvx512(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+      break;
+    case VectorWidth::kAvx2:
+      SampleRotatedAvx2(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+      break;
+    case VectorWidth::kNone:
+      SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+      break;
   }
 }
 
@@ -356,11 +362,116 @@ __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleE
   return true;
 }
 
+#define CYCLOPS_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2")))
+// GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
+// reports as maybe used uninitialised, in its own headers.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// SampleRotatedAvx2 sixteen lanes at a time: the same operations in the same order (this file
+// is built without contracting multiplies and adds into FMAs), so the same bits.
+CYCLOPS_AVX512 void FloorTexture::SampleRotatedAvx512(float gx0, float gy0, float c, float s,
+                                                      const float* fx, const float* fy,
+                                                      const float* otherwise, int n,
+                                                      float* out) const {
+  int i = 0;
+  for (; i + 16 <= n; i += 16) {
+    if (!SampleSixteenAvx512(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, out + i)) {
+      SampleRotatedAvx2(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, 16, out + i);
+    }
+  }
+  if (i < n &&
+      !SampleSixteenAvx512(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, out + i, n - i)) {
+    SampleRotatedAvx2(gx0, gy0, c, s, fx + i, fy + i, otherwise + i, n - i, out + i);
+  }
+}
+
+CYCLOPS_AVX512 inline bool FloorTexture::SampleSixteenAvx512(float gx0, float gy0, float c, float s,
+                                                             const float* fx, const float* fy,
+                                                             const float* otherwise, float* out,
+                                                             int lanes) const {
+  // Lanes past `lanes` are read as NaN (nothing seen) and not written.
+  const auto used = static_cast<__mmask16>(lanes >= 16 ? 0xFFFFu : (1u << lanes) - 1u);
+  const __m512 nan = _mm512_set1_ps(std::numeric_limits<float>::quiet_NaN());
+  const __m512 x = _mm512_mask_loadu_ps(nan, used, fx);
+  const __m512 y = _mm512_mask_loadu_ps(nan, used, fy);
+  const __mmask16 valid = _mm512_cmp_ps_mask(x, x, _CMP_ORD_Q);
+  const __m512 other = _mm512_mask_loadu_ps(nan, used, otherwise);
+  if (valid == 0) {
+    _mm512_mask_storeu_ps(out, used, other);
+    return true;
+  }
+  const __m512 vc = _mm512_set1_ps(c);
+  const __m512 vs = _mm512_set1_ps(s);
+  const __m512 gx =
+      _mm512_sub_ps(_mm512_add_ps(_mm512_set1_ps(gx0), _mm512_mul_ps(vc, x)), _mm512_mul_ps(vs, y));
+  const __m512 gy =
+      _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(gy0), _mm512_mul_ps(vs, x)), _mm512_mul_ps(vc, y));
+  constexpr int kFloor = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
+  const __m512 floor_x = _mm512_roundscale_ps(gx, kFloor);
+  const __m512 floor_y = _mm512_roundscale_ps(gy, kFloor);
+  const __m512i ix = _mm512_cvttps_epi32(floor_x);
+  const __m512i iy = _mm512_cvttps_epi32(floor_y);
+  const __m512i minus_one = _mm512_set1_epi32(-1);
+  const __m512i tx = _mm512_min_epi32(
+      _mm512_max_epi32(_mm512_srai_epi32(ix, kTileShift), minus_one), _mm512_set1_epi32(tiles_x_));
+  const __m512i ty = _mm512_min_epi32(
+      _mm512_max_epi32(_mm512_srai_epi32(iy, kTileShift), minus_one), _mm512_set1_epi32(tiles_y_));
+  const __m512i slot =
+      _mm512_add_epi32(_mm512_sll_epi32(ty, _mm_cvtsi32_si128(slot_row_shift_)), tx);
+  const std::int32_t* slots = tile_offsets_.data() + TileSlot(0, 0);
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i first_slot = _mm512_broadcastd_epi32(_mm512_castsi512_si128(slot));
+  const __m512i offset =
+      _mm512_cmpeq_epi32_mask(slot, first_slot) == 0xFFFF
+          ? _mm512_set1_epi32(slots[_mm_cvtsi128_si32(_mm512_castsi512_si128(slot))])
+          : _mm512_mask_i32gather_epi32(zero, valid, slot, slots, 4);
+  if (_mm512_mask_cmplt_epi32_mask(valid, offset, zero) != 0) {
+    return false;  // off the grid, or a tile not baked yet
+  }
+  const __m512i mask = _mm512_set1_epi32(kTileMask);
+  const __m512i row = _mm512_and_si512(iy, mask);
+  const __m512i within = _mm512_add_epi32(_mm512_add_epi32(_mm512_slli_epi32(row, kTileShift), row),
+                                          _mm512_and_si512(ix, mask));
+  const __m512i address = _mm512_add_epi32(offset, within);
+  const std::uint8_t* arena = arena_.data();
+  const __m512i top_pair = _mm512_mask_i32gather_epi32(zero, valid, address, arena, 1);
+  const __m512i bottom_pair = _mm512_mask_i32gather_epi32(
+      zero, valid, _mm512_add_epi32(address, _mm512_set1_epi32(kStride)), arena, 1);
+  const __m512i low_byte = _mm512_set1_epi32(0xFF);
+  const __m512i second_byte = _mm512_broadcast_i32x4(
+      _mm_setr_epi8(1, -1, -1, -1, 5, -1, -1, -1, 9, -1, -1, -1, 13, -1, -1, -1));
+  const __m512 t00 = _mm512_cvtepi32_ps(_mm512_and_si512(top_pair, low_byte));
+  const __m512 t10 = _mm512_cvtepi32_ps(_mm512_shuffle_epi8(top_pair, second_byte));
+  const __m512 t01 = _mm512_cvtepi32_ps(_mm512_and_si512(bottom_pair, low_byte));
+  const __m512 t11 = _mm512_cvtepi32_ps(_mm512_shuffle_epi8(bottom_pair, second_byte));
+  const __m512 ax = _mm512_sub_ps(gx, floor_x);
+  const __m512 ay = _mm512_sub_ps(gy, floor_y);
+  const __m512 top = _mm512_add_ps(t00, _mm512_mul_ps(ax, _mm512_sub_ps(t10, t00)));
+  const __m512 bottom = _mm512_add_ps(t01, _mm512_mul_ps(ax, _mm512_sub_ps(t11, t01)));
+  const __m512 level = _mm512_add_ps(top, _mm512_mul_ps(ay, _mm512_sub_ps(bottom, top)));
+  _mm512_mask_storeu_ps(out, used, _mm512_mask_blend_ps(valid, other, level));
+  return true;
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#undef CYCLOPS_AVX512
+
 #else
 
 void FloorTexture::SampleRotatedAvx2(float gx0, float gy0, float c, float s, const float* fx,
                                      const float* fy, const float* otherwise, int n,
                                      float* out) const {
+  SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+}
+
+void FloorTexture::SampleRotatedAvx512(float gx0, float gy0, float c, float s, const float* fx,
+                                       const float* fy, const float* otherwise, int n,
+                                       float* out) const {
   SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
 }
 

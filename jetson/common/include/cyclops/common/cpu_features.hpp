@@ -13,6 +13,33 @@ inline bool CpuHasAvx2() {
 #endif
 }
 
+// AVX-512 with the byte, word and double-word instructions and 256-bit forms (Skylake-SP and
+// later Xeons, Ice Lake, Zen 4), with the OS saving its registers.
+inline bool CpuHasAvx512() {
+#if defined(__x86_64__)
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+  return has;
+#else
+  return false;
+#endif
+}
+
+// The widest vectors a path may use, narrowest first.
+enum class VectorWidth { kNone, kAvx2, kAvx512 };
+
+inline VectorWidth CpuVectorWidth() {
+  if (CpuHasAvx512() && CpuHasAvx2()) {
+    return VectorWidth::kAvx512;
+  }
+  return CpuHasAvx2() ? VectorWidth::kAvx2 : VectorWidth::kNone;
+}
+
+// `wanted`, or as wide as the CPU goes if that is narrower.
+inline VectorWidth AtMostCpus(VectorWidth wanted) {
+  return static_cast<int>(wanted) < static_cast<int>(CpuVectorWidth()) ? wanted : CpuVectorWidth();
+}
+
 }  // namespace cyclops
 
 // On a function whose loops the compiler vectorises (at -O3): built once for AVX2 and once for

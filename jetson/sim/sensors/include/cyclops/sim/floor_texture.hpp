@@ -4,13 +4,15 @@
 // of value noise) and the track's white markings, baked into tiles of 8-bit levels on the paint
 // map's grid the first time a camera looks at them. A pixel then costs one bilinear lookup in a
 // tile instead of three (two octaves and the paint). One floor serves every truck, as on the
-// real floor, and is deterministic for its seed. Spans of points are sampled eight at a time
-// with AVX2 where the CPU has it, with results identical to the one-point path.
+// real floor, and is deterministic for its seed. Spans of points are sampled sixteen at a time
+// with AVX-512, or eight with AVX2, where the CPU has them, with results identical to the
+// one-point path.
 
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "cyclops/common/cpu_features.hpp"
 #include "cyclops/sim/paint_map.hpp"
 
 namespace cyclops::sim {
@@ -89,8 +91,10 @@ class FloorTexture {
   // otherwise[i]. The renderer's rotation of each pixel's floor point into the world.
   void SampleRotated(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
                      const float* otherwise, int n, float* out) const;
-  // Whether SampleRotated may use AVX2 (on CPUs that have it); for tests of the two paths.
-  void AllowVectors(bool allow);
+  // The widest vectors SampleRotated may use (on CPUs that have them); for tests of the paths.
+  void AllowVectors(VectorWidth widest);
+  void AllowVectors(bool allow) { AllowVectors(allow ? VectorWidth::kAvx512 : VectorWidth::kNone); }
+  VectorWidth vectors() const { return vectors_; }
 
   double origin_x_m() const { return origin_x_m_; }
   double origin_y_m() const { return origin_y_m_; }
@@ -131,6 +135,11 @@ class FloorTexture {
   // grid, or a tile not baked yet). Fewer `lanes` than eight: only those are read and written.
   bool SampleEightAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
                        const float* otherwise, float* out, int lanes = 8) const;
+  // The same sixteen at a time with AVX-512; eights it cannot take go to the AVX2 path.
+  void SampleRotatedAvx512(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
+                           const float* otherwise, int n, float* out) const;
+  bool SampleSixteenAvx512(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
+                           const float* otherwise, float* out, int lanes = 16) const;
 
   const PaintMap& paint_;
   FloorLook look_;
@@ -152,7 +161,7 @@ class FloorTexture {
   int slot_row_shift_ = 1;
   mutable std::vector<std::uint8_t> arena_;
   mutable std::size_t tiles_baked_ = 0;
-  bool vectors_ = false;
+  VectorWidth vectors_ = VectorWidth::kNone;
 };
 
 }  // namespace cyclops::sim
