@@ -378,6 +378,17 @@ CameraRenderer::PixelRect CameraRenderer::Outline(const Pose2& vehicle, const Sc
     const Vec2 p = box.centre + a * along + b * across;
     return Eigen::Vector3d(p.x_m, p.y_m, (i & 4) != 0 ? box.top_m : box.bottom_m);
   };
+  // A box whose corners are all behind the image plane is, all of it: no pixel of a lens under
+  // 180 degrees sees it. So are the trucks behind this one, half the boxes of a platoon.
+  if (tb.forward_only) {
+    bool corners_behind = true;
+    for (int i = 0; i < 8 && corners_behind; ++i) {
+      corners_behind = (camera_from_world * (corner(i) - camera)).z() <= 0.0;
+    }
+    if (corners_behind) {
+      return {0, 0, 0, 0};
+    }
+  }
   for (int i = 0; i < 8; ++i) {
     for (const int bit : {1, 2, 4}) {
       if ((i & bit) != 0) {
