@@ -27,7 +27,7 @@ inline std::uint8_t Blend(int top_left, int top_right, int bottom_left, int bott
 }  // namespace
 
 BilinearRemap::BilinearRemap(const cv::Mat& map_xy, const cv::Mat& map_frac, cv::Size frame_size)
-    : frame_size_(frame_size), view_size_(map_xy.size()), vectors_(CpuHasAvx2()) {
+    : frame_size_(frame_size), view_size_(map_xy.size()), vectors_(CpuVectorWidth()) {
   CV_Assert(map_xy.type() == CV_16SC2 && map_frac.type() == CV_16UC1 &&
             map_frac.size() == map_xy.size());
   const int w = frame_size.width;
@@ -58,8 +58,8 @@ BilinearRemap::BilinearRemap(const cv::Mat& map_xy, const cv::Mat& map_frac, cv:
   }
 }
 
-void BilinearRemap::AllowVectors(bool allow) {
-  vectors_ = allow && CpuHasAvx2();
+void BilinearRemap::AllowVectors(VectorWidth widest) {
+  vectors_ = AtMostCpus(widest);
 }
 
 bool BilinearRemap::Accepts(const cv::Mat& frame) const {
@@ -75,11 +75,14 @@ void BilinearRemap::Apply(const cv::Mat& frame, cv::Mat& view) const {
   }
   const std::uint8_t* in = frame.ptr<std::uint8_t>();
   std::uint8_t* out = view.ptr<std::uint8_t>();
-  if (vectors_) {
-    ApplyAvx2(in, out);
-  } else {
-    ApplyScalar(in, out);
+  std::size_t done = 0;
+  if (vectors_ == VectorWidth::kAvx512) {
+    done = ApplyAvx512(in, out);
   }
+  if (vectors_ != VectorWidth::kNone) {
+    done += ApplyAvx2(in, out, done);
+  }
+  ApplyScalar(in, out, done);
   const int w = frame_size_.width;
   const int h = frame_size_.height;
   const auto read = [&](int x, int y) -> int {
@@ -94,18 +97,20 @@ void BilinearRemap::Apply(const cv::Mat& frame, cv::Mat& view) const {
   }
 }
 
-void BilinearRemap::ApplyScalar(const std::uint8_t* frame, std::uint8_t* view) const {
+void BilinearRemap::ApplyScalar(const std::uint8_t* frame, std::uint8_t* view,
+                                std::size_t first) const {
   const std::ptrdiff_t w = frame_size_.width;
   const std::size_t n = offsets_.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < n; ++i) {
     const std::uint8_t* p = frame + offsets_[i];
     view[i] = Blend(p[0], p[1], p[w], p[w + 1], fracs_[i]);
   }
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) void BilinearRemap::ApplyAvx2(const std::uint8_t* frame,
-                                                              std::uint8_t* view) const {
+__attribute__((target("avx2"))) std::size_t BilinearRemap::ApplyAvx2(const std::uint8_t* frame,
+                                                                     std::uint8_t* view,
+                                                                     std::size_t first) const {
   const std::size_t n = offsets_.size();
   const auto* base = reinterpret_cast<const int*>(frame);
   const __m256i row = _mm256_set1_epi32(frame_size_.width);
@@ -116,7 +121,7 @@ __attribute__((target("avx2"))) void BilinearRemap::ApplyAvx2(const std::uint8_t
   const __m256i half = _mm256_set1_epi32(1 << (kWeightBits - 1));
   const __m128i low_bits = _mm_set1_epi16(kFractions - 1);
   const __m128i whole = _mm_set1_epi16(kFractions);
-  std::size_t i = 0;
+  std::size_t i = first;
   for (; i + 8 <= n; i += 8) {
     const __m256i offset =
         _mm256_loadu_si256(reinterpret_cast<const __m256i*>(offsets_.data() + i));
@@ -146,15 +151,68 @@ __attribute__((target("avx2"))) void BilinearRemap::ApplyAvx2(const std::uint8_t
     std::memcpy(view + i, &low, sizeof low);
     std::memcpy(view + i + 4, &high, sizeof high);
   }
-  const std::ptrdiff_t w = frame_size_.width;
-  for (; i < n; ++i) {
-    const std::uint8_t* p = frame + offsets_[i];
-    view[i] = Blend(p[0], p[1], p[w], p[w + 1], fracs_[i]);
-  }
+  return i - first;
 }
+
+// GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
+// reports as (maybe) used uninitialised, in its own headers.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+
+// A value in both 16-bit halves of each lane.
+__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2"), always_inline)) inline __m512i
+InBothHalves(__m512i v) {
+  return _mm512_or_si512(v, _mm512_slli_epi32(v, 16));
+}
+
+// ApplyAvx2's arithmetic sixteen pixels at a time: the weights as 16-bit pairs in each 32-bit
+// lane, built by shifts instead of unpacking.
+__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2"))) std::size_t
+BilinearRemap::ApplyAvx512(const std::uint8_t* frame, std::uint8_t* view) const {
+  const std::size_t n = offsets_.size();
+  const __m512i row = _mm512_set1_epi32(frame_size_.width);
+  const __m512i pair_bytes = _mm512_broadcast_i32x4(
+      _mm_setr_epi8(0, -1, 1, -1, 4, -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1));
+  const __m512i half = _mm512_set1_epi32(1 << (kWeightBits - 1));
+  const __m512i low_bits = _mm512_set1_epi32(kFractions - 1);
+  const __m512i whole = _mm512_set1_epi32(kFractions);
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) {
+    const __m512i offset = _mm512_loadu_si512(offsets_.data() + i);
+    const __m512i frac = _mm512_cvtepu16_epi32(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fracs_.data() + i)));  // NOLINT
+    const __m512i top = _mm512_i32gather_epi32(offset, frame, 1);
+    const __m512i bottom = _mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1);
+    const __m512i fx = _mm512_and_si512(frac, low_bits);
+    const __m512i fy = _mm512_srli_epi32(frac, kFractionBits);
+    const __m512i x_pairs = _mm512_or_si512(_mm512_sub_epi32(whole, fx), _mm512_slli_epi32(fx, 16));
+    const __m512i top_weights =
+        _mm512_mullo_epi16(x_pairs, InBothHalves(_mm512_sub_epi32(whole, fy)));
+    const __m512i bottom_weights = _mm512_mullo_epi16(x_pairs, InBothHalves(fy));
+    __m512i sum = _mm512_add_epi32(
+        _mm512_madd_epi16(_mm512_shuffle_epi8(top, pair_bytes), top_weights),
+        _mm512_madd_epi16(_mm512_shuffle_epi8(bottom, pair_bytes), bottom_weights));
+    sum = _mm512_srli_epi32(_mm512_add_epi32(sum, half), kWeightBits);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(view + i),  // NOLINT: unaligned 16 bytes
+                     _mm512_cvtusepi32_epi8(sum));
+  }
+  return i;
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #else
-void BilinearRemap::ApplyAvx2(const std::uint8_t* frame, std::uint8_t* view) const {
-  ApplyScalar(frame, view);
+std::size_t BilinearRemap::ApplyAvx2(const std::uint8_t* /*frame*/, std::uint8_t* /*view*/,
+                                     std::size_t /*first*/) const {
+  return 0;
+}
+std::size_t BilinearRemap::ApplyAvx512(const std::uint8_t* /*frame*/,
+                                       std::uint8_t* /*view*/) const {
+  return 0;
 }
 #endif
 

@@ -64,7 +64,7 @@ TEST(BilinearRemap, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
   ASSERT_EQ(std::count(fractions.begin(), fractions.end(), 0), 0) << "a fraction is untested";
 
   BilinearRemap remap(map_xy, map_frac, frame_size);
-  for (const bool vectors : {true, false}) {
+  for (const VectorWidth vectors : {VectorWidth::kAvx512, VectorWidth::kAvx2, VectorWidth::kNone}) {
     remap.AllowVectors(vectors);
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
       const cv::Mat frame = RandomFrame(frame_size, CV_8UC1, seed);
@@ -76,7 +76,7 @@ TEST(BilinearRemap, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
       remap.Apply(frame, mine);
       ASSERT_EQ(mine.size(), view_size);
       EXPECT_EQ(cv::countNonZero(mine != expected), 0)
-          << "vectors " << vectors << ", seed " << seed;
+          << "vectors " << static_cast<int>(vectors) << ", seed " << seed;
     }
   }
 }

@@ -5,7 +5,8 @@
 // 2.4 times less time on x86 (bench_lane_detector's BM_Stage_Warp: 120 -> 50 us for the
 // simulator's 192x272 view): the work cv::remap redoes on every frame (splitting the maps into
 // blocks, testing each pixel against the border) is done once here, and what is left is each
-// view pixel's four reads and their weights, eight pixels at a time where the CPU has AVX2.
+// view pixel's four reads and their weights, sixteen pixels at a time where the CPU has
+// AVX-512, eight where it has AVX2.
 // The interpolation is exactly OpenCV's: 1/32-pixel fractions, weights (32 - fy)(32 - fx) and
 // so on, and the sum rounded to nearest. Elsewhere the same loop runs one pixel at a time (for
 // tests; the bird's-eye view then uses cv::remap).
@@ -13,6 +14,8 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
+
+#include "cyclops/common/cpu_features.hpp"
 
 namespace cyclops::perception {
 
@@ -27,11 +30,13 @@ class BilinearRemap {
   bool Accepts(const cv::Mat& frame) const;
   // Writes the view (reallocated to the maps' size if needed). `frame` must be accepted.
   void Apply(const cv::Mat& frame, cv::Mat& view) const;
-  // Eight pixels at a time where the CPU can (the default), or one by one: for tests.
-  void AllowVectors(bool allow);
-  // Whether Apply runs eight pixels at a time. One by one it is slower than cv::remap, which
+  // The widest vectors Apply may use where the CPU has them (the default: the widest it has),
+  // or none, one pixel at a time: for tests.
+  void AllowVectors(VectorWidth widest);
+  void AllowVectors(bool allow) { AllowVectors(allow ? VectorWidth::kAvx512 : VectorWidth::kNone); }
+  // Whether Apply runs many pixels at a time. One by one it is slower than cv::remap, which
   // has its own vector code on every CPU (NEON on the Jetson): callers use that instead.
-  bool vectorised() const { return vectors_; }
+  bool vectorised() const { return vectors_ != VectorWidth::kNone; }
 
  private:
   // A view pixel whose four reads are not all inside the frame, or whose 4-byte reads would
@@ -43,8 +48,10 @@ class BilinearRemap {
     std::uint16_t frac;
   };
 
-  void ApplyScalar(const std::uint8_t* frame, std::uint8_t* view) const;
-  void ApplyAvx2(const std::uint8_t* frame, std::uint8_t* view) const;
+  void ApplyScalar(const std::uint8_t* frame, std::uint8_t* view, std::size_t first) const;
+  // Return how many pixels, from the first, they wrote.
+  std::size_t ApplyAvx2(const std::uint8_t* frame, std::uint8_t* view, std::size_t first) const;
+  std::size_t ApplyAvx512(const std::uint8_t* frame, std::uint8_t* view) const;
 
   cv::Size frame_size_;
   cv::Size view_size_;
@@ -53,7 +60,7 @@ class BilinearRemap {
   std::vector<std::int32_t> offsets_;
   std::vector<std::uint16_t> fracs_;
   std::vector<EdgePixel> edges_;
-  bool vectors_ = false;
+  VectorWidth vectors_ = VectorWidth::kNone;
 };
 
 }  // namespace cyclops::perception
