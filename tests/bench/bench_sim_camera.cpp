@@ -168,14 +168,16 @@ void BM_PaintMapWholeOval(benchmark::State& state) {
 }
 BENCHMARK(BM_PaintMapWholeOval)->Unit(benchmark::kMillisecond);
 
-// What a run pays once per 25.6 cm floor tile (4 mm texels) a camera looks at: the lane's
-// width, one lap.
+// What a run pays once per 25.6 cm floor tile (4 mm texels) a camera looks at, over one lap:
+// `half_width_cm` 40, the lane's width, mostly painted; 150, the band a truck's wide lens sees
+// within the near floor's 1.56 m, mostly bare.
 void BM_FloorTilesOfALap(benchmark::State& state) {
   const Road& road = Oval().roads().front();
   const PaintMap paint(Oval());
+  const double half_width_m = static_cast<double>(state.range(0)) * 0.01;
   const auto lane_width = [&](const auto& at) {
     for (double s = 0.0; s < road.length_m(); s += 0.05) {
-      for (double offset = -0.4; offset <= 0.4; offset += 0.05) {
+      for (double offset = -half_width_m; offset <= half_width_m; offset += 0.05) {
         const Vec2 p = road.PointAt(s, offset);
         at(p);
       }
@@ -195,7 +197,11 @@ void BM_FloorTilesOfALap(benchmark::State& state) {
       static_cast<double>(tiles) * static_cast<double>(state.iterations()) * 1e-6,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_FloorTilesOfALap)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FloorTilesOfALap)
+    ->ArgName("half_width_cm")
+    ->Arg(40)
+    ->Arg(150)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cyclops::sim

@@ -193,10 +193,17 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
     columns.fine[i] = Periodic::ColumnOf(xf, first.fine.inv_scale());
     columns.coarse[i] = Periodic::ColumnOf(xf, first.coarse.inv_scale());
   }
+  // Most tiles a camera sees lie beside the track, far from any paint: their rows are not
+  // sampled, paint being 0 throughout.
+  const double y_first = origin_y_m_ + (static_cast<double>(ty * kTileTexels) + 0.5) * texel_m_;
+  const double y_last = y_first + static_cast<double>(kStride - 1) * texel_m_;
+  const bool bare = paint_.BareWithin(x.front(), y_first, x.back(), y_last);
   for (int j = 0; j < kStride; ++j) {
     const double y = origin_y_m_ + (static_cast<double>(ty * kTileTexels + j) + 0.5) * texel_m_;
     const MottleRow mottle = MottleAt(y);
-    paint_.SampleRow(y, x, paint);
+    if (!bare) {
+      paint_.SampleRow(y, x, paint);
+    }
     for (std::size_t i = 0; i < x.size(); ++i) {
       // Rounded: non-negative after the clamp, so a half added and truncated.
       const float level = std::clamp(Shade(mottle, columns, i, paint[i]), 0.0f, 255.0f) + 0.5f;
@@ -364,10 +371,11 @@ __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleE
 
 #define CYCLOPS_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2")))
 // GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
-// reports as maybe used uninitialised, in its own headers.
+// reports as (maybe) used uninitialised, in its own headers.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 // SampleRotatedAvx2 sixteen lanes at a time: the same operations in the same order (this file

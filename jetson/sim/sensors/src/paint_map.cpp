@@ -154,6 +154,31 @@ void PaintMap::SampleRow(double y_m, std::span<const double> x_m, std::span<floa
   }
 }
 
+bool PaintMap::BareWithin(double x_min_m, double y_min_m, double x_max_m, double y_max_m) const {
+  if (tiles_x_ == 0) {
+    return true;
+  }
+  // The tiles of the texels below and beside each corner, a texel more each way for the
+  // rounding in placing a point on the grid.
+  const auto tile_of = [&](double m, double origin_m) {
+    const std::int64_t i = OnGrid((m - origin_m) * inv_texel_ - 0.5).index;
+    return i >= 0 ? i / kTileTexels : -1;
+  };
+  const std::int64_t tx0 = tile_of(x_min_m - texel_m_, origin_x_m_);
+  const std::int64_t tx1 = tile_of(x_max_m + 2.0 * texel_m_, origin_x_m_);
+  const std::int64_t ty0 = tile_of(y_min_m - texel_m_, origin_y_m_);
+  const std::int64_t ty1 = tile_of(y_max_m + 2.0 * texel_m_, origin_y_m_);
+  for (std::int64_t ty = std::max<std::int64_t>(ty0, 0); ty <= std::min(ty1, tiles_y_ - 1); ++ty) {
+    for (std::int64_t tx = std::max<std::int64_t>(tx0, 0); tx <= std::min(tx1, tiles_x_ - 1);
+         ++tx) {
+      if (TileAt(tx, ty) != nullptr) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 float PaintMap::Bilinear(const Tile& tile, std::int64_t lx, std::int64_t ly, float ax, float ay) {
   const std::uint8_t* row = tile.data() + ly * kTileTexels + lx;
   const float t00 = row[0];

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace cyclops::sim {
@@ -68,6 +69,36 @@ TEST(PaintMap, RasterisesOnlyTheTilesLookedAtThatHoldPaint) {
   const Vec2 line = oval.PointAt(3.0, 0.35);
   EXPECT_GT(map.Sample(line.x_m, line.y_m), 0.99f);
   EXPECT_EQ(map.tiles_rasterised(), 1u);
+}
+
+// A rectangle called bare has no paint at any point of it, edges included; one that reaches a
+// line is not bare. Squares of a floor tile's size are laid over the oval and around it, each
+// sampled a texel apart (a painted texel colours an open square two texels wide).
+TEST(PaintMap, ABareRectangleSamplesNoPaintAnywhere) {
+  const Track track("oval", {KTrackOval()});
+  const PaintMap map(track);
+  const double side_m = 64 * map.texel_m();
+  int bare = 0;
+  int painted = 0;
+  for (double y = map.origin_y_m() - 0.5; y < map.origin_y_m() + map.height_m() + 0.5; y += 0.73) {
+    for (double x = map.origin_x_m() - 0.5; x < map.origin_x_m() + map.width_m() + 0.5; x += 0.83) {
+      float most = 0.0f;
+      for (double v = 0.0; v <= side_m + 1e-12; v += map.texel_m()) {
+        for (double u = 0.0; u <= side_m + 1e-12; u += map.texel_m()) {
+          most = std::max(most, map.Sample(x + u, y + v));
+        }
+      }
+      if (map.BareWithin(x, y, x + side_m, y + side_m)) {
+        ++bare;
+        ASSERT_EQ(most, 0.0f) << "called bare at " << x << ", " << y;
+      } else {
+        painted += most > 0.0f ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(bare, 50);
+  EXPECT_GT(painted, 50);
+  EXPECT_TRUE(map.BareWithin(100.0, 100.0, 101.0, 101.0));  // far off the map
 }
 
 }  // namespace

@@ -27,6 +27,8 @@ class PaintMap {
   float Sample(double x_m, double y_m) const;
   // Sample at (x_m[i], y_m) into out[i]: the same values, for a row of points.
   void SampleRow(double y_m, std::span<const double> x_m, std::span<float> out) const;
+  // Whether Sample is 0 at every point of the rectangle: no texel it would read is painted.
+  bool BareWithin(double x_min_m, double y_min_m, double x_max_m, double y_max_m) const;
 
   double texel_m() const { return texel_m_; }
   // The painted extent's grid: texel (i, j) is centred at origin + (i + 0.5, j + 0.5) texels.
