@@ -155,11 +155,13 @@ __attribute__((target("avx2"))) std::size_t BilinearRemap::ApplyAvx2(const std::
 }
 
 // GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
-// reports as (maybe) used uninitialised, in its own headers.
+// reports as (maybe) used uninitialised, in its own headers; and unoptimised, some are macros
+// that pass a 16-bit mask to a builtin taking a signed one.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
 #endif
 
 // A value in both 16-bit halves of each lane.

@@ -77,6 +77,10 @@ class Periodic {
     return top + ay_ * (bottom - top);
   }
   float inv_scale() const { return inv_scale_; }
+  // The row's two table rows and the fraction between them, for the vector path.
+  const float* row0() const { return row0_; }
+  const float* row1() const { return row1_; }
+  float ay() const { return ay_; }
 
  private:
   static constexpr std::int32_t kMask = kMottleSize - 1;
@@ -144,10 +148,24 @@ FloorTexture::MottleRow FloorTexture::MottleAt(double y_m) const {
           Periodic(mottle_coarse_, yf, static_cast<float>(1.0 / kMottleCoarseM))};
 }
 
-// A tile's texel columns in the mottle's tables: the same on each of its rows.
+// A tile's texel columns in the mottle's tables: the same on each of its rows. Each field an
+// array of its own, for the vector path's gathers.
 struct FloorTexture::MottleColumns {
-  std::array<Periodic::Column, kStride> fine;
-  std::array<Periodic::Column, kStride> coarse;
+  struct Octave {
+    std::array<std::int32_t, kStride> i0;
+    std::array<std::int32_t, kStride> i1;
+    std::array<float, kStride> ax;
+    void Set(std::size_t i, const Periodic::Column& c) {
+      i0[i] = static_cast<std::int32_t>(c.i0);
+      i1[i] = static_cast<std::int32_t>(c.i1);
+      ax[i] = c.ax;
+    }
+    Periodic::Column At(std::size_t i) const {
+      return {static_cast<std::uint32_t>(i0[i]), static_cast<std::uint32_t>(i1[i]), ax[i]};
+    }
+  };
+  Octave fine;
+  Octave coarse;
 };
 
 float FloorTexture::Shade(const MottleRow& row, double x_m, float paint) const {
@@ -159,8 +177,8 @@ float FloorTexture::Shade(const MottleRow& row, double x_m, float paint) const {
 
 float FloorTexture::Shade(const MottleRow& row, const MottleColumns& columns, std::size_t i,
                           float paint) const {
-  return ShadeAt(look_, detail_.fine_mottle, row.fine, row.coarse, columns.fine[i],
-                 columns.coarse[i], paint);
+  return ShadeAt(look_, detail_.fine_mottle, row.fine, row.coarse, columns.fine.At(i),
+                 columns.coarse.At(i), paint);
 }
 
 float FloorTexture::Shade(double x_m, double y_m) const {
@@ -190,8 +208,8 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
   const MottleRow first = MottleAt(origin_y_m_);
   for (std::size_t i = 0; i < x.size(); ++i) {
     const auto xf = static_cast<float>(x[i]);
-    columns.fine[i] = Periodic::ColumnOf(xf, first.fine.inv_scale());
-    columns.coarse[i] = Periodic::ColumnOf(xf, first.coarse.inv_scale());
+    columns.fine.Set(i, Periodic::ColumnOf(xf, first.fine.inv_scale()));
+    columns.coarse.Set(i, Periodic::ColumnOf(xf, first.coarse.inv_scale()));
   }
   // Most tiles a camera sees lie beside the track, far from any paint: their rows are not
   // sampled, paint being 0 throughout.
@@ -204,11 +222,13 @@ std::int32_t FloorTexture::Bake(std::int32_t tx, std::int32_t ty) const {
     if (!bare) {
       paint_.SampleRow(y, x, paint);
     }
-    for (std::size_t i = 0; i < x.size(); ++i) {
+    std::uint8_t* row = tile + (static_cast<std::size_t>(j) * kStride);
+    const std::size_t done =
+        vectors_ == VectorWidth::kNone ? 0 : ShadeRowAvx2(mottle, columns, paint.data(), row);
+    for (std::size_t i = done; i < x.size(); ++i) {
       // Rounded: non-negative after the clamp, so a half added and truncated.
       const float level = std::clamp(Shade(mottle, columns, i, paint[i]), 0.0f, 255.0f) + 0.5f;
-      tile[(static_cast<std::size_t>(j) * kStride) + i] =
-          static_cast<std::uint8_t>(level);  // NOLINT(*-incorrect-roundings)
+      row[i] = static_cast<std::uint8_t>(level);  // NOLINT(*-incorrect-roundings)
     }
   }
   const auto at = static_cast<std::int32_t>(offset);
@@ -369,13 +389,72 @@ __attribute__((target("avx2"), always_inline)) inline bool FloorTexture::SampleE
   return true;
 }
 
+namespace {
+
+// Periodic::At for eight columns of a row, operation for operation.
+__attribute__((target("avx2"), always_inline)) inline __m256 PeriodicAtAvx2(
+    const Periodic& row, const FloorTexture::MottleColumns::Octave& columns, std::size_t i) {
+  const __m256i i0 =
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&columns.i0[i]));  // NOLINT
+  const __m256i i1 =
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&columns.i1[i]));  // NOLINT
+  const __m256 ax = _mm256_loadu_ps(&columns.ax[i]);
+  const __m256 a0 = _mm256_i32gather_ps(row.row0(), i0, 4);
+  const __m256 a1 = _mm256_i32gather_ps(row.row0(), i1, 4);
+  const __m256 b0 = _mm256_i32gather_ps(row.row1(), i0, 4);
+  const __m256 b1 = _mm256_i32gather_ps(row.row1(), i1, 4);
+  const __m256 top = _mm256_add_ps(a0, _mm256_mul_ps(ax, _mm256_sub_ps(a1, a0)));
+  const __m256 bottom = _mm256_add_ps(b0, _mm256_mul_ps(ax, _mm256_sub_ps(b1, b0)));
+  return _mm256_add_ps(top, _mm256_mul_ps(_mm256_set1_ps(row.ay()), _mm256_sub_ps(bottom, top)));
+}
+
+}  // namespace
+
+// Bake's loop over a row, ShadeAt's arithmetic in its order eight texels at a time: returns
+// how many it shaded (a multiple of 8).
+__attribute__((target("avx2"))) std::size_t FloorTexture::ShadeRowAvx2(const MottleRow& mottle,
+                                                                       const MottleColumns& columns,
+                                                                       const float* paint,
+                                                                       std::uint8_t* out) const {
+  const __m256 floor_level = _mm256_set1_ps(static_cast<float>(look_.floor_level_dn));
+  const __m256 contrast = _mm256_set1_ps(static_cast<float>(look_.mottle));
+  const __m256 paint_level = _mm256_set1_ps(static_cast<float>(look_.paint_level_dn));
+  const __m256 one = _mm256_set1_ps(1.0f);
+  std::size_t i = 0;
+  for (; i + 8 <= static_cast<std::size_t>(kStride); i += 8) {
+    const __m256 fine =
+        detail_.fine_mottle
+            ? _mm256_mul_ps(_mm256_set1_ps(0.6f), PeriodicAtAvx2(mottle.fine, columns.fine, i))
+            : _mm256_setzero_ps();
+    const __m256 mottled = _mm256_add_ps(
+        fine,
+        _mm256_mul_ps(_mm256_set1_ps(0.4f), PeriodicAtAvx2(mottle.coarse, columns.coarse, i)));
+    const __m256 floor =
+        _mm256_mul_ps(floor_level, _mm256_add_ps(one, _mm256_mul_ps(contrast, mottled)));
+    const __m256 shade = _mm256_add_ps(
+        floor, _mm256_mul_ps(_mm256_loadu_ps(paint + i), _mm256_sub_ps(paint_level, floor)));
+    // std::clamp's result for a number (the shade never is NaN), then rounded as Bake rounds.
+    const __m256 level = _mm256_add_ps(
+        _mm256_max_ps(_mm256_min_ps(shade, _mm256_set1_ps(255.0f)), _mm256_setzero_ps()),
+        _mm256_set1_ps(0.5f));
+    const __m256i ints = _mm256_cvttps_epi32(level);
+    const __m128i words =
+        _mm_packus_epi32(_mm256_castsi256_si128(ints), _mm256_extracti128_si256(ints, 1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + i),  // NOLINT: unaligned 8 bytes
+                     _mm_packus_epi16(words, words));
+  }
+  return i;
+}
+
 #define CYCLOPS_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2")))
 // GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
-// reports as (maybe) used uninitialised, in its own headers.
+// reports as (maybe) used uninitialised, in its own headers; and unoptimised, some are macros
+// that pass a 16-bit mask to a builtin taking a signed one.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
 #endif
 
 // SampleRotatedAvx2 sixteen lanes at a time: the same operations in the same order (this file
@@ -481,6 +560,12 @@ void FloorTexture::SampleRotatedAvx512(float gx0, float gy0, float c, float s, c
                                        const float* fy, const float* otherwise, int n,
                                        float* out) const {
   SampleOne(gx0, gy0, c, s, fx, fy, otherwise, n, out);
+}
+
+std::size_t FloorTexture::ShadeRowAvx2(const MottleRow& /*mottle*/,
+                                       const MottleColumns& /*columns*/, const float* /*paint*/,
+                                       std::uint8_t* /*out*/) const {
+  return 0;
 }
 
 #endif

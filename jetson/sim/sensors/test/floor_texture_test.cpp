@@ -91,7 +91,8 @@ TEST(FloorTexture, TheFarDetailKeepsTheLinesAndTheCoarseMottle) {
   EXPECT_GT(differs / n, 0.5);  // the fine octave is gone, not the texture
 }
 
-// The vector paths (sixteen or eight at a time) and the one-point path give the same bits, for
+// The vector paths (sixteen or eight at a time, baking with AVX2 too) and the one-point path
+// give the same bits, for
 // points on baked and unbaked tiles, off the grid, and without a floor point (NaN).
 TEST(FloorTexture, VectorisedSpansMatchTheOnePointPathBitForBit) {
   const Oval oval;

@@ -101,6 +101,9 @@ class FloorTexture {
   double texel_m() const { return texel_m_; }
   std::size_t tiles_baked() const { return tiles_baked_; }
 
+  // A tile's texel columns in the mottle's tables (for Bake; public for its vector helper).
+  struct MottleColumns;
+
   // The tiled layout, for the vectorised sampler.
   static constexpr int kTileShift = 6;
   static constexpr int kTileTexels = 1 << kTileShift;
@@ -121,8 +124,10 @@ class FloorTexture {
   struct MottleRow;
   MottleRow MottleAt(double y_m) const;
   float Shade(const MottleRow& row, double x_m, float paint) const;
-  struct MottleColumns;
   float Shade(const MottleRow& row, const MottleColumns& columns, std::size_t i, float paint) const;
+  // A row of Bake's levels eight texels at a time (AVX2): returns how many, from the first.
+  std::size_t ShadeRowAvx2(const MottleRow& mottle, const MottleColumns& columns,
+                           const float* paint, std::uint8_t* out) const;
   float LevelOffGrid(float gx, float gy) const;
   // Bakes a tile into the arena and returns its offset there.
   std::int32_t Bake(std::int32_t tx, std::int32_t ty) const;
