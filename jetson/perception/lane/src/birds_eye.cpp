@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "cyclops/common/cpu_features.hpp"
+
 namespace cyclops::perception {
 
 Eigen::Matrix3d CameraPose::VehicleFromCamera() const {
@@ -152,7 +154,10 @@ Status BirdsEyeView::Build() {
   // Fixed point: remap then reads integer offsets and a 5-bit interpolation table, about
   // twice as fast as float maps.
   cv::convertMaps(map_x, map_y, map_xy_, map_frac_, CV_16SC2);
-  remap_ = BilinearRemap(map_xy_, map_frac_, {in.width_px, in.height_px});
+  // Its own remap's tables (some 300 KB) only where it runs: with vectors (see Warp).
+  if (CpuVectorWidth() != VectorWidth::kNone) {
+    remap_ = BilinearRemap(map_xy_, map_frac_, {in.width_px, in.height_px});
+  }
   return Status::Ok();
 }
 

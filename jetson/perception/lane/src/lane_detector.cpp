@@ -51,11 +51,15 @@ LaneDetector::LaneDetector(BirdsEyeView view, const LaneDetectorParams& params)
   cv::threshold(inner, valid_inner_, 127, 1, cv::THRESH_BINARY);
   const bool adaptive = params_.binarisation == Binarisation::kAdaptive;
   const double threshold_dn = adaptive ? params_.adaptive_offset_dn : params_.global_threshold_dn;
-  // cv::threshold compares with the threshold's floor.
-  const ViewBinariser::Params fused{params_.blur_kernel_px, adaptive, box_px_,
-                                    static_cast<int>(std::floor(threshold_dn))};
-  if (ViewBinariser::Supports(fused)) {
-    binariser_.emplace(fused);
+  // cv::threshold compares with the threshold's floor. One outside 0..255 (or NaN, from a
+  // hand-made params) is left to OpenCV's path, before it is made an int.
+  const double threshold_floor_dn = std::floor(threshold_dn);
+  if (threshold_floor_dn >= 0.0 && threshold_floor_dn <= 255.0) {
+    const ViewBinariser::Params fused{params_.blur_kernel_px, adaptive, box_px_,
+                                      static_cast<int>(threshold_floor_dn)};
+    if (ViewBinariser::Supports(fused)) {
+      binariser_.emplace(fused);
+    }
   }
   const auto w = static_cast<std::size_t>(view_.width_px());
   const auto h = static_cast<std::size_t>(view_.height_px());

@@ -25,8 +25,6 @@ void CountsAndColumnsOneByOne(const std::uint8_t* bits, std::size_t first, std::
                               std::int32_t* count, std::int32_t* column) {
   std::int32_t count_sum = first == 0 ? 0 : count[first];
   std::int32_t column_sum = first == 0 ? 0 : column[first];
-  count[0] = 0;
-  column[0] = 0;
   for (std::size_t u = first; u < n; ++u) {
     count_sum += bits[u];
     column_sum += bits[u] * static_cast<std::int32_t>(u);
