@@ -3,11 +3,16 @@
 // camera frame rendered, and with the real perception on every frame and scan (as shipped), and
 // the wall time each added truck costs, up to 10 trucks, with ground truth and with perception.
 // Prints one line per figure: BENCH <name> <value> <unit>. One core: the runner is serial.
+// Each figure is the best of a few runs (and Scenario 1's with perception also their median):
+// on a shared machine a run is only ever slowed by others, so the fastest is the nearest to
+// the simulator's own cost.
 //
 //   usage: bench_sim_rtf [config/scenarios/paper_scenario1.yaml]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "cyclops/sim/runner.hpp"
 
@@ -23,6 +28,16 @@ double Rtf(const Scenario& scenario) {
     std::exit(1);
   }
   return run->real_time_factor();
+}
+
+// The real-time factors of `runs` runs, fastest first.
+std::vector<double> Rtfs(const Scenario& scenario, int runs) {
+  std::vector<double> rtf;
+  for (int i = 0; i < runs; ++i) {
+    rtf.push_back(Rtf(scenario));
+  }
+  std::sort(rtf.rbegin(), rtf.rend());
+  return rtf;
 }
 
 }  // namespace
@@ -43,12 +58,14 @@ int main(int argc, char** argv) {
   Scenario scenario = *loaded;
   scenario.perception.mode = cyclops::sim::PerceptionMode::kGroundTruth;
   scenario.camera.render = false;
-  std::printf("BENCH sim_rtf_scenario1_ground_truth %.1f x\n", Rtf(scenario));
+  std::printf("BENCH sim_rtf_scenario1_ground_truth %.1f x\n", Rtfs(scenario, 3).front());
   Scenario with_camera = scenario;
   with_camera.camera.render = true;
   with_camera.duration_s = 20.0;
-  std::printf("BENCH sim_rtf_scenario1_camera %.2f x\n", Rtf(with_camera));
-  std::printf("BENCH sim_rtf_scenario1_perception %.2f x\n", Rtf(perceived));
+  std::printf("BENCH sim_rtf_scenario1_camera %.2f x\n", Rtfs(with_camera, 3).front());
+  const std::vector<double> perceived_rtf = Rtfs(perceived, 5);
+  std::printf("BENCH sim_rtf_scenario1_perception %.2f x\n", perceived_rtf.front());
+  std::printf("BENCH sim_rtf_scenario1_perception_median %.2f x\n", perceived_rtf[2]);
 
   // Trucks in a line on the oval at 0.8 m/s: wall seconds per simulated second. With
   // perception over 10 s, which still includes most of the floor's baking (a lap is 48 m).
@@ -62,7 +79,7 @@ int main(int argc, char** argv) {
         s.trucks.push_back({i == 0 ? "LV" : "FV" + std::to_string(i), i});
       }
       s.schedule = {{0.0, 0.8, 1.2, 0.0, false, false}};
-      const double cost = 1.0 / Rtf(s);
+      const double cost = 1.0 / Rtfs(s, 2).front();
       std::printf("BENCH sim_wall_per_sim_s_%02u_trucks%s %.2f ms\n", n, suffix, cost * 1e3);
       if (n > 1) {
         std::printf("BENCH sim_cost_of_truck_%02u%s %.2f ms\n", n, suffix, (cost - previous) * 1e3);
