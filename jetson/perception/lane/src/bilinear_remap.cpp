@@ -154,26 +154,17 @@ __attribute__((target("avx2"))) std::size_t BilinearRemap::ApplyAvx2(const std::
   return i - first;
 }
 
-// GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
-// reports as (maybe) used uninitialised, in its own headers; and unoptimised, some are macros
-// that pass a 16-bit mask to a builtin taking a signed one.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#endif
+CYCLOPS_AVX512_BEGIN
 
 // A value in both 16-bit halves of each lane.
-__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2"), always_inline)) inline __m512i
-InBothHalves(__m512i v) {
+CYCLOPS_AVX512 __attribute__((always_inline)) inline __m512i InBothHalves(__m512i v) {
   return _mm512_or_si512(v, _mm512_slli_epi32(v, 16));
 }
 
 // ApplyAvx2's arithmetic sixteen pixels at a time: the weights as 16-bit pairs in each 32-bit
 // lane, built by shifts instead of unpacking.
-__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2"))) std::size_t
-BilinearRemap::ApplyAvx512(const std::uint8_t* frame, std::uint8_t* view) const {
+CYCLOPS_AVX512 std::size_t BilinearRemap::ApplyAvx512(const std::uint8_t* frame,
+                                                      std::uint8_t* view) const {
   const std::size_t n = offsets_.size();
   const __m512i row = _mm512_set1_epi32(frame_size_.width);
   const __m512i pair_bytes = _mm512_broadcast_i32x4(
@@ -204,9 +195,7 @@ BilinearRemap::ApplyAvx512(const std::uint8_t* frame, std::uint8_t* view) const 
   return i;
 }
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+CYCLOPS_AVX512_END
 #else
 std::size_t BilinearRemap::ApplyAvx2(const std::uint8_t* /*frame*/, std::uint8_t* /*view*/,
                                      std::size_t /*first*/) const {

@@ -446,16 +446,7 @@ __attribute__((target("avx2"))) std::size_t FloorTexture::ShadeRowAvx2(const Mot
   return i;
 }
 
-#define CYCLOPS_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2")))
-// GCC 12's AVX-512 intrinsics start from an undefined vector, which its flow analysis then
-// reports as (maybe) used uninitialised, in its own headers; and unoptimised, some are macros
-// that pass a 16-bit mask to a builtin taking a signed one.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#endif
+CYCLOPS_AVX512_BEGIN
 
 // SampleRotatedAvx2 sixteen lanes at a time: the same operations in the same order (this file
 // is built without contracting multiplies and adds into FMAs), so the same bits.
@@ -543,10 +534,7 @@ CYCLOPS_AVX512 inline bool FloorTexture::SampleSixteenAvx512(float gx0, float gy
   return true;
 }
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-#undef CYCLOPS_AVX512
+CYCLOPS_AVX512_END
 
 #else
 

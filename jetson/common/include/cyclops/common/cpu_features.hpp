@@ -42,6 +42,25 @@ inline VectorWidth AtMostCpus(VectorWidth wanted) {
 
 }  // namespace cyclops
 
+// On a function written with AVX-512 intrinsics, called only where CpuHasAvx512() (x86 only).
+#if defined(__x86_64__)
+#define CYCLOPS_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2")))
+
+// Around such functions. GCC 12's AVX-512 intrinsics start from an undefined vector, which its
+// flow analysis then reports as (maybe) used uninitialised, in its own headers; and
+// unoptimised, some are macros that pass a 16-bit mask to a builtin taking a signed one.
+#if defined(__GNUC__) && !defined(__clang__)
+#define CYCLOPS_AVX512_BEGIN                                                                 \
+  _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"") \
+      _Pragma("GCC diagnostic ignored \"-Wuninitialized\"")                                  \
+          _Pragma("GCC diagnostic ignored \"-Wsign-conversion\"")
+#define CYCLOPS_AVX512_END _Pragma("GCC diagnostic pop")
+#else
+#define CYCLOPS_AVX512_BEGIN
+#define CYCLOPS_AVX512_END
+#endif
+#endif
+
 // On a function whose loops the compiler vectorises (at -O3): built once for AVX2 and once for
 // the baseline, the CPU's picked when the program loads.
 #if defined(__x86_64__)
