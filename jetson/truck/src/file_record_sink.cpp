@@ -2,10 +2,12 @@
 
 namespace cyclops::truck {
 
-FileRecordSink::FileRecordSink(RecordingWriter writer, std::size_t max_queued_bytes)
+FileRecordSink::FileRecordSink(RecordingWriter writer, std::size_t max_queued_bytes,
+                               WhenBehind when_behind)
     : writer_(std::move(writer)),
       path_(writer_.path()),
       max_queued_bytes_(max_queued_bytes),
+      when_behind_(when_behind),
       thread_([this] { WriteLoop(); }) {}
 
 FileRecordSink::~FileRecordSink() {
@@ -27,11 +29,17 @@ void FileRecordSink::PutFrame(TimePoint at, std::span<const std::uint8_t> fields
 
 void FileRecordSink::Enqueue(Item item, std::size_t bytes) {
   {
-    const std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
+    if (when_behind_ == WhenBehind::kWait) {
+      // Until there is room, or the queue is empty (an item larger than the room goes alone).
+      room_.wait(lock, [&] {
+        return closing_ || queue_.empty() || queued_bytes_ + bytes <= max_queued_bytes_;
+      });
+    }
     if (closing_ || !overflow_.ok()) {
       return;
     }
-    if (queued_bytes_ + bytes > max_queued_bytes_) {
+    if (when_behind_ == WhenBehind::kStopRecording && queued_bytes_ + bytes > max_queued_bytes_) {
       // Dropping one record would make the rest unreplayable: the recording ends here.
       overflow_ = Status(StatusCode::kUnavailable,
                          path_ + ": the disk fell behind the truck; recording stopped after " +
@@ -65,6 +73,7 @@ void FileRecordSink::WriteLoop() {
     const std::uint64_t file_bytes = writer_.bytes();
     lock.lock();
     queued_bytes_ -= bytes;
+    room_.notify_all();
     write_error_ = written;
     records_ = records;
     bytes_ = file_bytes;

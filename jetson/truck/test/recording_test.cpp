@@ -184,6 +184,38 @@ TEST_F(RecordingTest, AFileSinkThatFallsBehindStopsRecordingAndSaysSo) {
   EXPECT_LT(sink.records(), 100u);
 }
 
+// A simulation's sink waits for the disk instead: every record is written, in order.
+TEST_F(RecordingTest, AFileSinkThatWaitsForTheDiskLosesNothing) {
+  Result<RecordingWriter> w = RecordingWriter::Create(Path("waits.cyrec"), {});
+  ASSERT_TRUE(w.ok());
+  const cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(7));
+  FileRecordSink sink(std::move(w).value(), std::size_t{2} * 640 * 480,
+                      FileRecordSink::WhenBehind::kWait);
+  for (int k = 0; k < 100; ++k) {
+    sink.PutFrame(TimePoint(Duration(k)), {}, frame);
+  }
+  // Larger than the whole queue: it goes alone.
+  const cv::Mat large(1200, 1600, CV_8UC1, cv::Scalar(9));
+  sink.PutFrame(TimePoint(Duration(100)), {}, large);
+  const Status closed = sink.Close();
+  ASSERT_TRUE(closed.ok()) << closed.message();
+  Result<RecordingReader> r = RecordingReader::Open(Path("waits.cyrec"));
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  int frames = 0;
+  while (true) {
+    Result<std::optional<Record>> rec = r->Next();
+    ASSERT_TRUE(rec.ok()) << rec.status().message();
+    if (!rec->has_value()) {
+      break;
+    }
+    if ((*rec)->kind == RecordKind::kFrame) {
+      EXPECT_EQ((*rec)->at, TimePoint(Duration(frames)));
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 101);
+}
+
 TEST(RecordPayloadsTest, MessagesRoundTripBitForBit) {
   PlatoonState s;
   s.truck_id = 2;

@@ -329,7 +329,10 @@ class Run {
       if (!w.ok()) {
         return w.status();
       }
-      sinks_.push_back(std::make_unique<truck::FileRecordSink>(std::move(w).value()));
+      // The run waits for the disk rather than lose the recording: it is not real time.
+      sinks_.push_back(std::make_unique<truck::FileRecordSink>(
+          std::move(w).value(), truck::FileRecordSink::kDefaultMaxQueuedBytes,
+          truck::FileRecordSink::WhenBehind::kWait));
     }
     return Status::Ok();
   }

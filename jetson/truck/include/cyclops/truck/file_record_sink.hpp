@@ -3,7 +3,8 @@
 // A program's records into a recording file, written (and camera frames compressed) on a
 // thread of its own, in the order they came, so that recording never stalls the control loop.
 // If the disk falls too far behind, the recording stops there and says so; the truck drives
-// on.
+// on. A simulation, which runs as fast as it can rather than in real time, waits for the disk
+// instead.
 
 #include <condition_variable>
 #include <cstddef>
@@ -25,8 +26,15 @@ class FileRecordSink final : public RecordSink {
   // About two seconds of a camera's uncompressed frames.
   static constexpr std::size_t kDefaultMaxQueuedBytes = 32u << 20;
 
+  // What a put does when the writer is max_queued_bytes behind.
+  enum class WhenBehind {
+    kStopRecording,  // a truck's control loop must not wait for a disk
+    kWait,           // a simulation may: it is not real time
+  };
+
   explicit FileRecordSink(RecordingWriter writer,
-                          std::size_t max_queued_bytes = kDefaultMaxQueuedBytes);
+                          std::size_t max_queued_bytes = kDefaultMaxQueuedBytes,
+                          WhenBehind when_behind = WhenBehind::kStopRecording);
   ~FileRecordSink() override;
   FileRecordSink(const FileRecordSink&) = delete;
   FileRecordSink& operator=(const FileRecordSink&) = delete;
@@ -56,9 +64,11 @@ class FileRecordSink final : public RecordSink {
   RecordingWriter writer_;
   std::string path_;
   std::size_t max_queued_bytes_;
+  WhenBehind when_behind_;
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable room_;  // the writer took an item off the queue
   std::deque<Item> queue_;
   std::size_t queued_bytes_ = 0;
   bool closing_ = false;
