@@ -48,14 +48,6 @@ CYCLOPS_VECTOR_CLONES ChunkSums SumChunk(const std::uint8_t* samples, const std:
   return {sum, sum_sq, saturated, abs_diff};
 }
 
-// Every 4th of n pixels of a grey row (the default grid): a stride the compiler knows
-// vectorises.
-CYCLOPS_VECTOR_CLONES void EveryFourth(const std::uint8_t* in, std::size_t n, std::uint8_t* out) {
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i] = in[4 * i];
-  }
-}
-
 }  // namespace
 
 void CameraHealth::Debounce::Step(bool condition, double now_s, double latency_s,
@@ -84,7 +76,8 @@ void CameraHealth::Debounce::Step(bool condition, double now_s, double latency_s
 }
 
 CameraHealth::CameraHealth(const CameraHealthParams& params) : params_(params) {
-  params_.grid_step_px = std::max(1, params_.grid_step_px);
+  params_.row_step_px = std::max(1, params_.row_step_px);
+  params_.column_step_px = std::max(1, params_.column_step_px);
 }
 
 bool CameraHealth::Sample(const cv::Mat& frame, CameraFrameStats& stats) {
@@ -93,21 +86,21 @@ bool CameraHealth::Sample(const cv::Mat& frame, CameraFrameStats& stats) {
       (channels != 1 && channels != 3 && channels != 4)) {
     return false;
   }
-  const int step = params_.grid_step_px;
+  const int row_step = params_.row_step_px;
+  const int column_step = params_.column_step_px;
   // Offset by half a step so the grid is centred rather than hugging the top-left border.
-  const int x0 = std::min(step / 2, frame.cols - 1);
-  const int y0 = std::min(step / 2, frame.rows - 1);
-  const auto per_row = static_cast<std::size_t>((frame.cols - 1 - x0) / step) + 1;
-  const auto rows = static_cast<std::size_t>((frame.rows - 1 - y0) / step) + 1;
+  const int x0 = std::min(column_step / 2, frame.cols - 1);
+  const int y0 = std::min(row_step / 2, frame.rows - 1);
+  const auto per_row = static_cast<std::size_t>((frame.cols - 1 - x0) / column_step) + 1;
+  const auto rows = static_cast<std::size_t>((frame.rows - 1 - y0) / row_step) + 1;
   samples_.resize(per_row * rows);
   std::uint8_t* out = samples_.data();
-  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(step) * channels;
-  for (int y = y0; y < frame.rows; y += step) {
+  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(column_step) * channels;
+  for (int y = y0; y < frame.rows; y += row_step) {
     const std::uint8_t* in =
         frame.ptr<std::uint8_t>(y) + static_cast<std::ptrdiff_t>(x0) * channels;
-    if (channels == 1 && step == 4) {
-      EveryFourth(in, per_row, out);
-      out += per_row;
+    if (channels == 1 && column_step == 1) {
+      out = std::copy_n(in, per_row, out);
     } else if (channels == 1) {
       for (std::size_t i = 0; i < per_row; ++i, in += stride) {
         *out++ = *in;
@@ -162,11 +155,12 @@ void CameraHealth::Advance(double now_s) {
 
 cv::Mat CameraHealth::PixelsRead(cv::Size size) const {
   cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
-  const int step = params_.grid_step_px;
-  const int x0 = std::min(step / 2, size.width - 1);
-  const int y0 = std::min(step / 2, size.height - 1);
-  for (int y = y0; y < size.height; y += step) {
-    for (int x = x0; x < size.width; x += step) {
+  const int row_step = params_.row_step_px;
+  const int column_step = params_.column_step_px;
+  const int x0 = std::min(column_step / 2, size.width - 1);
+  const int y0 = std::min(row_step / 2, size.height - 1);
+  for (int y = y0; y < size.height; y += row_step) {
+    for (int x = x0; x < size.width; x += column_step) {
       mask.at<std::uint8_t>(y, x) = 255;
     }
   }

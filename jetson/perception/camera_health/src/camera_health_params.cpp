@@ -7,11 +7,15 @@ namespace cyclops::perception {
 Result<CameraHealthParams> ParseCameraHealthParams(const ConfigNode& node) {
   ConfigReader r(node);
   CameraHealthParams p;
-  const double step = r.NumberOr("grid_step_px", p.grid_step_px, 1.0, 64.0);
-  if (r.ok() && step != std::floor(step)) {
-    r.Fail("grid_step_px", "expected a whole number of pixels");
-  }
-  p.grid_step_px = static_cast<int>(step);
+  const auto whole_px = [&r](const char* key, int fallback) {
+    const double px = r.NumberOr(key, fallback, 1.0, 64.0);
+    if (r.ok() && px != std::floor(px)) {
+      r.Fail(key, "expected a whole number of pixels");
+    }
+    return static_cast<int>(px);
+  };
+  p.row_step_px = whole_px("row_step_px", p.row_step_px);
+  p.column_step_px = whole_px("column_step_px", p.column_step_px);
   p.black_mean_max_dn = r.NumberOr("black_mean_max_dn", p.black_mean_max_dn, 0.0, 255.0);
   p.black_latency_s = r.NumberOr("black_latency_s", p.black_latency_s, 0.0, 10.0);
   p.saturated_level_dn = r.NumberOr("saturated_level_dn", p.saturated_level_dn, 1.0, 255.0);

@@ -292,13 +292,15 @@ TEST(CameraHealth, BgrStatisticsMatchGray) {
 }
 
 // Exact figures over a grid of every pixel of a large frame (more samples than one pass of
-// 32-bit sums can hold) and over the usual grid of every 4th, against OpenCV's.
+// 32-bit sums can hold), over the usual rows and over other grids, against OpenCV's.
 TEST(CameraHealth, GridStatisticsAreExactForLargeFramesAndEveryStep) {
-  for (const int step : {1, 3, 4}) {
+  for (const auto& [row_step, column_step] :
+       std::initializer_list<std::pair<int, int>>{{1, 1}, {3, 3}, {4, 4}, {16, 1}, {5, 2}}) {
     CameraHealthParams params;
-    params.grid_step_px = step;
+    params.row_step_px = row_step;
+    params.column_step_px = column_step;
     CameraHealth health(params);
-    cv::RNG rng(static_cast<std::uint64_t>(20 + step));
+    cv::RNG rng(static_cast<std::uint64_t>(20 + 100 * row_step + column_step));
     cv::Mat first(1024, 1100, CV_8UC1);
     rng.fill(first, cv::RNG::UNIFORM, 0, 256);
     cv::Mat second(first.size(), CV_8UC1);
@@ -306,13 +308,11 @@ TEST(CameraHealth, GridStatisticsAreExactForLargeFramesAndEveryStep) {
     health.Update(first, 0.0, kMoving_mps);
     const CameraFrameStats stats = health.Update(second, kFramePeriod_s, kMoving_mps).stats;
     // The grid as CameraHealth reads it: from half a step in, every step-th row and column.
-    const auto grid_of = [step](const cv::Mat& frame) {
-      cv::Mat grid((frame.rows - 1 - step / 2) / step + 1, (frame.cols - 1 - step / 2) / step + 1,
-                   CV_8UC1);
+    const auto grid_of = [rs = row_step, cs = column_step](const cv::Mat& frame) {
+      cv::Mat grid((frame.rows - 1 - rs / 2) / rs + 1, (frame.cols - 1 - cs / 2) / cs + 1, CV_8UC1);
       for (int r = 0; r < grid.rows; ++r) {
         for (int c = 0; c < grid.cols; ++c) {
-          grid.at<std::uint8_t>(r, c) =
-              frame.at<std::uint8_t>(step / 2 + r * step, step / 2 + c * step);
+          grid.at<std::uint8_t>(r, c) = frame.at<std::uint8_t>(rs / 2 + r * rs, cs / 2 + c * cs);
         }
       }
       return grid;
@@ -323,13 +323,43 @@ TEST(CameraHealth, GridStatisticsAreExactForLargeFramesAndEveryStep) {
     cv::Scalar stddev;
     cv::meanStdDev(grid, mean, stddev);
     const double n = static_cast<double>(grid.total());
-    EXPECT_NEAR(stats.mean_dn, mean[0], 1e-9) << step;
-    EXPECT_NEAR(stats.std_dn, stddev[0], 1e-6) << step;
+    EXPECT_NEAR(stats.mean_dn, mean[0], 1e-9) << row_step << "x" << column_step;
+    EXPECT_NEAR(stats.std_dn, stddev[0], 1e-6) << row_step << "x" << column_step;
     EXPECT_NEAR(stats.saturated_fraction, cv::countNonZero(grid >= params.saturated_level_dn) / n,
                 1e-12)
-        << step;
+        << row_step << "x" << column_step;
     ASSERT_TRUE(stats.mean_abs_diff_dn.has_value());
-    EXPECT_NEAR(*stats.mean_abs_diff_dn, cv::norm(grid, before, cv::NORM_L1) / n, 1e-9) << step;
+    EXPECT_NEAR(*stats.mean_abs_diff_dn, cv::norm(grid, before, cv::NORM_L1) / n, 1e-9)
+        << row_step << "x" << column_step;
+  }
+}
+
+// A renderer that draws only PixelsRead's pixels (the simulator's) must give the same figures
+// as a whole frame.
+TEST(CameraHealth, ReadsOnlyThePixelsItSaysItReads) {
+  for (const auto& [row_step, column_step] :
+       std::initializer_list<std::pair<int, int>>{{16, 1}, {4, 4}, {5, 2}, {1, 7}}) {
+    CameraHealthParams params;
+    params.row_step_px = row_step;
+    params.column_step_px = column_step;
+    cv::RNG rng(static_cast<std::uint64_t>(40 + 100 * row_step + column_step));
+    cv::Mat first(480, 640, CV_8UC1);
+    rng.fill(first, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat second(first.size(), CV_8UC1);
+    rng.fill(second, cv::RNG::UNIFORM, 0, 256);
+    CameraHealth whole(params);
+    CameraHealth masked(params);
+    const cv::Mat read = masked.PixelsRead(first.size());
+    EXPECT_EQ(cv::countNonZero(read), 640 / column_step * ((480 - 1 - row_step / 2) / row_step + 1))
+        << row_step << "x" << column_step;
+    whole.Update(first, 0.0, kMoving_mps);
+    masked.Update(first & read, 0.0, kMoving_mps);
+    const CameraFrameStats a = whole.Update(second, kFramePeriod_s, kMoving_mps).stats;
+    const CameraFrameStats b = masked.Update(second & read, kFramePeriod_s, kMoving_mps).stats;
+    EXPECT_EQ(a.mean_dn, b.mean_dn) << row_step << "x" << column_step;
+    EXPECT_EQ(a.std_dn, b.std_dn) << row_step << "x" << column_step;
+    EXPECT_EQ(a.saturated_fraction, b.saturated_fraction) << row_step << "x" << column_step;
+    EXPECT_EQ(a.mean_abs_diff_dn, b.mean_abs_diff_dn) << row_step << "x" << column_step;
   }
 }
 

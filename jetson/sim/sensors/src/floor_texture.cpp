@@ -476,9 +476,8 @@ CYCLOPS_AVX512 inline bool FloorTexture::SampleSixteenAvx512(float gx0, float gy
   const __m512 x = _mm512_mask_loadu_ps(nan, used, fx);
   const __m512 y = _mm512_mask_loadu_ps(nan, used, fy);
   const __mmask16 valid = _mm512_cmp_ps_mask(x, x, _CMP_ORD_Q);
-  const __m512 other = _mm512_mask_loadu_ps(nan, used, otherwise);
   if (valid == 0) {
-    _mm512_mask_storeu_ps(out, used, other);
+    _mm512_mask_storeu_ps(out, used, _mm512_mask_loadu_ps(nan, used, otherwise));
     return true;
   }
   const __m512 vc = _mm512_set1_ps(c);
@@ -530,7 +529,13 @@ CYCLOPS_AVX512 inline bool FloorTexture::SampleSixteenAvx512(float gx0, float gy
   const __m512 top = _mm512_add_ps(t00, _mm512_mul_ps(ax, _mm512_sub_ps(t10, t00)));
   const __m512 bottom = _mm512_add_ps(t01, _mm512_mul_ps(ax, _mm512_sub_ps(t11, t01)));
   const __m512 level = _mm512_add_ps(top, _mm512_mul_ps(ay, _mm512_sub_ps(bottom, top)));
-  _mm512_mask_storeu_ps(out, used, _mm512_mask_blend_ps(valid, other, level));
+  // Where every lane sees the floor, `otherwise` is not read: one stream of memory fewer.
+  if (valid == used) {
+    _mm512_mask_storeu_ps(out, used, level);
+  } else {
+    _mm512_mask_storeu_ps(
+        out, used, _mm512_mask_blend_ps(valid, _mm512_maskz_loadu_ps(used, otherwise), level));
+  }
   return true;
 }
 

@@ -9,14 +9,18 @@
 //   on each frame:  status = health.Update(frame, frame_stamp_s, speed_mps);
 //   on each cycle:  status = health.Check(now_s);   // the timeout, when no frame comes
 //
-// Statistics come from a regular grid of every grid_step_px-th pixel in both directions (1/16
-// of a 640 x 480 frame: 19200 samples). That is safe because every fault here is a property of
-// the whole frame: the grid's mean and standard deviation are within a fraction of a DN of the
-// full frame's for any natural image, and a frozen frame repeats exactly at every sample. A
-// live sensor's noise (>= 1-2 DN) gives a mean absolute difference of 1-3 DN over 19200
-// samples, tens of standard errors away from the 0.5 DN frozen threshold, while a repeated
-// buffer gives exactly 0. Only a change confined to less than the grid spacing could be missed,
-// and no fault here is that small.
+// Statistics come from a grid of samples: every column_step_px-th pixel of every
+// row_step_px-th row. The default, every pixel of every 16th row, is 1/16 of a 640 x 480 frame
+// (19200 samples, 30 whole rows from top to bottom). That is safe because every fault here is a
+// property of the whole frame: the samples' mean and standard deviation are within a fraction
+// of a DN of the full frame's for any natural image, and a frozen frame repeats exactly at
+// every sample. A live sensor's noise (>= 1-2 DN) gives a mean absolute difference of 1-3 DN
+// over 19200 samples, tens of standard errors away from the 0.5 DN frozen threshold, while a
+// repeated buffer gives exactly 0. Only a change confined to less than the grid's spacing could
+// be missed, and no fault here is that small.
+// Whole rows rather than a square grid of every 4th pixel (the same count): they are
+// contiguous, so a frame's samples touch a quarter of the cache lines, and a renderer that
+// draws only the pixels read (the simulator's) draws them as runs, not one by one.
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -38,8 +42,9 @@ enum CameraFault : std::uint32_t {
 };
 
 struct CameraHealthParams {
-  // Sample every n-th pixel of every n-th row.
-  int grid_step_px = 4;
+  // Sample every column_step_px-th pixel of every row_step_px-th row.
+  int row_step_px = 16;
+  int column_step_px = 1;
   // Black: mean below this (lens cap, dead sensor, exposure at minimum).
   double black_mean_max_dn = 15.0;
   double black_latency_s = 0.1;
