@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <opencv2/imgproc.hpp>
 
 #include "row_scan.hpp"
@@ -63,9 +64,6 @@ LaneDetector::LaneDetector(BirdsEyeView view, const LaneDetectorParams& params)
   }
   const auto w = static_cast<std::size_t>(view_.width_px());
   const auto h = static_cast<std::size_t>(view_.height_px());
-  stride_ = w + 1;
-  count_prefix_.assign(h * stride_, 0);
-  column_prefix_.assign(h * stride_, 0);
   histogram_.assign(w, 0);
   debug_.masked.assign(h, {0, 0});
 }
@@ -76,7 +74,6 @@ const LaneDetection& LaneDetector::Process(const cv::Mat& frame, double stamp_s,
   const bool prior_usable = previous.valid && stamp_s - previous.stamp_s <= params_.lost_after_s;
   Binarise(frame);
   MaskOccluder(occluder);
-  PrefixSums();
   debug_.windows.clear();
   debug_.from_prior = false;
   std::vector<Sample>* side_samples[2] = {&left_samples_, &right_samples_};
@@ -214,18 +211,7 @@ void LaneDetector::MaskOccluder(const std::optional<Occluder>& occluder) {
   }
 }
 
-void LaneDetector::PrefixSums() {
-  const int w = view_.width_px();
-  const int h = view_.height_px();
-  const std::size_t stride = stride_;
-  for (int v = 0; v < h; ++v) {
-    RunningCountsAndColumns(debug_.binary.ptr<std::uint8_t>(v), static_cast<std::size_t>(w),
-                            count_prefix_.data() + static_cast<std::size_t>(v) * stride,
-                            column_prefix_.data() + static_cast<std::size_t>(v) * stride);
-  }
-}
-
-std::optional<int> LaneDetector::FindBase(bool left) const {
+std::optional<int> LaneDetector::FindBase(bool left) {
   const int w = view_.width_px();
   const int h = view_.height_px();
   const int visible = h - debug_.first_row;
@@ -244,17 +230,17 @@ std::optional<int> LaneDetector::FindBase(bool left) const {
   if (u1 - u0 < line_px) {
     return std::nullopt;
   }
-  // Column counts over the histogram rows, from the prefix sums' neighbours: a window of a
-  // line's width summed, so a wide line and a thin one score alike.
-  const std::size_t stride = stride_;
+  // Column counts over the histogram rows, a window of a line's width summed, so a wide line and
+  // a thin one score alike.
+  std::fill(histogram_.begin(), histogram_.end(), 0);
+  for (int v = h - rows; v < h; ++v) {
+    AddToCounts(debug_.binary.ptr<std::uint8_t>(v), static_cast<std::size_t>(w), histogram_.data());
+  }
   std::int64_t best = -1;
   int best_u = u0;
   for (int u = u0; u + line_px <= u1; ++u) {
-    std::int64_t sum = 0;
-    for (int v = h - rows; v < h; ++v) {
-      const std::int32_t* count = count_prefix_.data() + static_cast<std::size_t>(v) * stride;
-      sum += count[u + line_px] - count[u];
-    }
+    const auto first = histogram_.begin() + u;
+    const std::int64_t sum = std::accumulate(first, first + line_px, std::int64_t{0});
     if (sum > best) {
       best = sum;
       best_u = u;
@@ -274,7 +260,6 @@ void LaneDetector::SlidingWindows(int base_column, std::vector<Sample>& samples)
   const int window_rows = visible / n;
   const int margin_px =
       std::max(1, static_cast<int>(std::lround(params_.window_margin_m * view_.column_px_per_m())));
-  const std::size_t stride = stride_;
   double centre = base_column;
   double momentum = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -288,14 +273,10 @@ void LaneDetector::SlidingWindows(int base_column, std::vector<Sample>& samples)
     std::int64_t total = 0;
     std::int64_t column_sum = 0;
     for (int v = v0; v < v1 && hi > lo; ++v) {
-      const std::size_t at = static_cast<std::size_t>(v) * stride;
-      const std::int32_t count = count_prefix_[at + static_cast<std::size_t>(hi)] -
-                                 count_prefix_[at + static_cast<std::size_t>(lo)];
+      const auto [count, columns] = SumSpan(debug_.binary.ptr<std::uint8_t>(v), lo, hi);
       if (count == 0) {
         continue;
       }
-      const std::int32_t columns = column_prefix_[at + static_cast<std::size_t>(hi)] -
-                                   column_prefix_[at + static_cast<std::size_t>(lo)];
       window.push_back({static_cast<float>(v),
                         static_cast<float>(columns) / static_cast<float>(count),
                         static_cast<float>(count)});
@@ -317,7 +298,6 @@ void LaneDetector::AroundPrior(const LanePolynomial& prior, std::vector<Sample>&
                                double margin_m) const {
   const int w = view_.width_px();
   const int h = view_.height_px();
-  const std::size_t stride = stride_;
   const double margin_px = margin_m * view_.column_px_per_m();
   for (int v = debug_.first_row; v < h; ++v) {
     const double u = view_.ColumnOfLeft(prior.At(view_.ForwardOfRow(v)));
@@ -326,12 +306,8 @@ void LaneDetector::AroundPrior(const LanePolynomial& prior, std::vector<Sample>&
     if (hi <= lo) {
       continue;
     }
-    const std::size_t at = static_cast<std::size_t>(v) * stride;
-    const std::int32_t count = count_prefix_[at + static_cast<std::size_t>(hi)] -
-                               count_prefix_[at + static_cast<std::size_t>(lo)];
+    const auto [count, columns] = SumSpan(debug_.binary.ptr<std::uint8_t>(v), lo, hi);
     if (count > 0) {
-      const std::int32_t columns = column_prefix_[at + static_cast<std::size_t>(hi)] -
-                                   column_prefix_[at + static_cast<std::size_t>(lo)];
       samples.push_back({static_cast<float>(v),
                          static_cast<float>(columns) / static_cast<float>(count),
                          static_cast<float>(count)});

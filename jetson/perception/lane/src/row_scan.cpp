@@ -1,5 +1,8 @@
 #include "row_scan.hpp"
 
+#include <bit>
+#include <cstring>
+
 #include "cyclops/common/cpu_features.hpp"
 
 #if defined(__x86_64__)
@@ -9,27 +12,11 @@
 namespace cyclops::perception {
 namespace {
 
-// Sixteen 16-bit columns: the vector path's sums stay exact while the column sum does, which
-// holds for rows up to this wide (361 * 362 / 2 < 65536).
-constexpr std::size_t kMaxExactColumnsRow = 362;
-
 void RunningSumsOneByOne(const std::uint8_t* in, std::size_t n, std::uint16_t sum,
                          std::uint16_t* out) {
   for (std::size_t i = 0; i < n; ++i) {
     sum = static_cast<std::uint16_t>(sum + in[i]);
     out[i] = sum;
-  }
-}
-
-void CountsAndColumnsOneByOne(const std::uint8_t* bits, std::size_t first, std::size_t n,
-                              std::int32_t* count, std::int32_t* column) {
-  std::int32_t count_sum = first == 0 ? 0 : count[first];
-  std::int32_t column_sum = first == 0 ? 0 : column[first];
-  for (std::size_t u = first; u < n; ++u) {
-    count_sum += bits[u];
-    column_sum += bits[u] * static_cast<std::int32_t>(u);
-    count[u + 1] = count_sum;
-    column[u + 1] = column_sum;
   }
 }
 
@@ -51,15 +38,6 @@ __attribute__((target("avx2"), always_inline)) inline __m256i LastInAll(__m256i 
   return _mm256_permute2x128_si256(last, last, 0x11);
 }
 
-// Sixteen 16-bit lanes widened to 32 bits.
-__attribute__((target("avx2"), always_inline)) inline void StoreWide(std::int32_t* at,
-                                                                     __m256i words) {
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(at),  // NOLINT: unaligned store
-                      _mm256_cvtepu16_epi32(_mm256_castsi256_si128(words)));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(at + 8),  // NOLINT: unaligned store
-                      _mm256_cvtepu16_epi32(_mm256_extracti128_si256(words, 1)));
-}
-
 __attribute__((target("avx2"))) std::size_t RunningSumsAvx2(const std::uint8_t* in, std::size_t n,
                                                             std::uint16_t* out) {
   __m256i carry = _mm256_setzero_si256();
@@ -74,27 +52,6 @@ __attribute__((target("avx2"))) std::size_t RunningSumsAvx2(const std::uint8_t* 
   return i;
 }
 
-__attribute__((target("avx2"))) std::size_t CountsAndColumnsAvx2(const std::uint8_t* bits,
-                                                                 std::size_t n, std::int32_t* count,
-                                                                 std::int32_t* column) {
-  __m256i count_carry = _mm256_setzero_si256();
-  __m256i column_carry = _mm256_setzero_si256();
-  __m256i columns = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m256i sixteen = _mm256_set1_epi16(16);
-  std::size_t u = 0;
-  for (; u + 16 <= n; u += 16) {
-    const __m256i b = _mm256_cvtepu8_epi16(
-        _mm_loadu_si128(reinterpret_cast<const __m128i*>(bits + u)));  // NOLINT: unaligned load
-    const __m256i counts = _mm256_add_epi16(SumWithin(b), count_carry);
-    const __m256i sums = _mm256_add_epi16(SumWithin(_mm256_mullo_epi16(b, columns)), column_carry);
-    StoreWide(count + u + 1, counts);
-    StoreWide(column + u + 1, sums);
-    count_carry = LastInAll(counts);
-    column_carry = LastInAll(sums);
-    columns = _mm256_add_epi16(columns, sixteen);
-  }
-  return u;
-}
 #endif
 
 }  // namespace
@@ -110,17 +67,35 @@ void RunningSums(const std::uint8_t* in, std::size_t n, std::uint16_t* out) {
                       out + done);
 }
 
-void RunningCountsAndColumns(const std::uint8_t* bits, std::size_t n, std::int32_t* count,
-                             std::int32_t* column) {
-  std::size_t done = 0;
-  count[0] = 0;
-  column[0] = 0;
-#if defined(__x86_64__)
-  if (CpuHasAvx2() && n <= kMaxExactColumnsRow) {
-    done = CountsAndColumnsAvx2(bits, n, count, column);
+SpanSums SumSpan(const std::uint8_t* bits, int lo, int hi) {
+  std::int32_t count = 0;
+  std::int32_t columns = 0;
+  int u = lo;
+  // Eight 0/1 bytes at a time in one 64-bit word: a multiply by bytes 1 1 ... 1 sums them into
+  // its top byte, one by 7 6 ... 0 (from the top) their offsets; no sum reaches 256, so no byte
+  // carries into the next.
+  constexpr std::uint64_t kOnes = 0x0101010101010101;
+  constexpr std::uint64_t kOffsets = 0x0001020304050607;
+  static_assert(std::endian::native == std::endian::little, "byte u + i is the word's byte i");
+  for (; u + 8 <= hi; u += 8) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, bits + u, sizeof word);
+    const auto n = static_cast<std::int32_t>((word * kOnes) >> 56U);
+    count += n;
+    columns += n * u + static_cast<std::int32_t>((word * kOffsets) >> 56U);
   }
-#endif
-  CountsAndColumnsOneByOne(bits, done, n, count, column);
+  for (; u < hi; ++u) {
+    count += bits[u];
+    columns += bits[u] * u;
+  }
+  return {count, columns};
+}
+
+CYCLOPS_VECTOR_CLONES void AddToCounts(const std::uint8_t* bits, std::size_t n,
+                                       std::int32_t* counts) {
+  for (std::size_t u = 0; u < n; ++u) {
+    counts[u] += bits[u];
+  }
 }
 
 }  // namespace cyclops::perception

@@ -1,8 +1,8 @@
 #pragma once
 
-// Running sums along one row of the bird's-eye view, the serial loops of the lane detector
-// that a compiler cannot vectorise: 16 at a time with AVX2 where the CPU has it (a running sum
-// within a vector in four shifted adds, then the sum so far carried in), one by one elsewhere.
+// Sums along the rows of the bird's-eye view. RunningSums is a serial loop that a compiler
+// cannot vectorise: 16 at a time with AVX2 where the CPU has it (a running sum within a vector
+// in four shifted adds, then the sum so far carried in), one by one elsewhere.
 
 #include <cstddef>
 #include <cstdint>
@@ -13,9 +13,16 @@ namespace cyclops::perception {
 // between them is below 65536.
 void RunningSums(const std::uint8_t* in, std::size_t n, std::uint16_t* out);
 
-// For a row of 0s and 1s: count[i + 1] = the 1s in [0, i], column[i + 1] = the sum of their
-// columns, and count[0] = column[0] = 0.
-void RunningCountsAndColumns(const std::uint8_t* bits, std::size_t n, std::int32_t* count,
-                             std::int32_t* column);
+// Of a row of 0s and 1s: the 1s in [lo, hi), and the sum of their columns. The lane detector
+// asks this of a few spans a row (its windows, the band around a prior fit), so a span is
+// summed when asked rather than every row's prefix sums made for it.
+struct SpanSums {
+  std::int32_t count = 0;
+  std::int32_t columns = 0;
+};
+SpanSums SumSpan(const std::uint8_t* bits, int lo, int hi);
+
+// counts[u] += bits[u] for u in [0, n): a column histogram, a row at a time.
+void AddToCounts(const std::uint8_t* bits, std::size_t n, std::int32_t* counts);
 
 }  // namespace cyclops::perception

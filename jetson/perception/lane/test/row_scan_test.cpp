@@ -27,26 +27,45 @@ TEST(RowScan, RunningSumsMatchTheNaiveOnesAtEveryLength) {
   }
 }
 
-TEST(RowScan, CountsAndColumnsMatchTheNaiveOnesAtEveryLength) {
+// Every span of rows up to past a vector's width, so that a vectorised loop's body and tail
+// both meet the naive sums.
+TEST(RowScan, SpanSumsMatchTheNaiveOnesForEverySpan) {
   std::mt19937 rng(4);
-  for (std::size_t n = 0; n <= 420; ++n) {
-    std::vector<std::uint8_t> bits(n);
+  for (int n = 0; n <= 70; ++n) {
+    std::vector<std::uint8_t> bits(static_cast<std::size_t>(n));
     for (auto& b : bits) {
       b = rng() % 3 == 0 ? 0 : 1;
     }
-    std::vector<std::int32_t> count(n + 1, -1);
-    std::vector<std::int32_t> column(n + 1, -1);
-    RunningCountsAndColumns(bits.data(), n, count.data(), column.data());
-    std::int32_t c = 0;
-    std::int32_t s = 0;
-    ASSERT_EQ(count[0], 0);
-    ASSERT_EQ(column[0], 0);
-    for (std::size_t u = 0; u < n; ++u) {
-      c += bits[u];
-      s += bits[u] * static_cast<std::int32_t>(u);
-      ASSERT_EQ(count[u + 1], c) << "n " << n << ", u " << u;
-      ASSERT_EQ(column[u + 1], s) << "n " << n << ", u " << u;
+    for (int lo = 0; lo <= n; ++lo) {
+      for (int hi = lo; hi <= n; ++hi) {
+        std::int32_t count = 0;
+        std::int32_t columns = 0;
+        for (int u = lo; u < hi; ++u) {
+          count += bits[static_cast<std::size_t>(u)];
+          columns += bits[static_cast<std::size_t>(u)] * u;
+        }
+        const SpanSums sums = SumSpan(bits.data(), lo, hi);
+        ASSERT_EQ(sums.count, count) << "n " << n << ", [" << lo << ", " << hi << ")";
+        ASSERT_EQ(sums.columns, columns) << "n " << n << ", [" << lo << ", " << hi << ")";
+      }
     }
+  }
+}
+
+TEST(RowScan, CountsAddUpRowByRow) {
+  std::mt19937 rng(5);
+  for (const std::size_t n : {0U, 1U, 31U, 64U, 193U, 420U}) {
+    std::vector<std::int32_t> counts(n, 7);
+    std::vector<std::int32_t> expected(n, 7);
+    for (int row = 0; row < 5; ++row) {
+      std::vector<std::uint8_t> bits(n);
+      for (std::size_t u = 0; u < n; ++u) {
+        bits[u] = rng() % 2 == 0 ? 0 : 1;
+        expected[u] += bits[u];
+      }
+      AddToCounts(bits.data(), n, counts.data());
+    }
+    EXPECT_EQ(counts, expected) << "n " << n;
   }
 }
 

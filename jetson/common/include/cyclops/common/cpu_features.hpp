@@ -61,10 +61,12 @@ inline VectorWidth AtMostCpus(VectorWidth wanted) {
 #endif
 #endif
 
-// On a function whose loops the compiler vectorises (at -O3): built once for AVX2 and once for
-// the baseline, the CPU's picked when the program loads.
+// On a function whose loops the compiler vectorises (at -O3): built for AVX-512 (x86-64-v4: F,
+// BW, CD, DQ, VL, in 512-bit vectors), for AVX2 and for the baseline, the CPU's best picked when
+// the program loads. Integer loops give the same results in each.
 #if defined(__x86_64__)
-#define CYCLOPS_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define CYCLOPS_VECTOR_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define CYCLOPS_VECTOR_CLONES
 #endif

@@ -12,7 +12,8 @@
 // seen from the camera (the wedge from the lens through the face's edges), so the lane lines
 // beside a close trailer still count. Both apply to the histogram search too.
 //
-// The cost does not depend on how many pixels are white: windows read per-row prefix sums.
+// The cost does not depend on how many pixels are white: the windows and the band around a
+// prior fit sum only their own spans of each row (a few dozen pixels), not the whole view.
 
 #include <array>
 #include <opencv2/core/mat.hpp>
@@ -172,8 +173,7 @@ class LaneDetector {
   };
   void Binarise(const cv::Mat& frame);
   void MaskOccluder(const std::optional<Occluder>& occluder);
-  void PrefixSums();
-  std::optional<int> FindBase(bool left) const;
+  std::optional<int> FindBase(bool left);
   void SlidingWindows(int base_column, std::vector<Sample>& samples);
   void AroundPrior(const LanePolynomial& prior, std::vector<Sample>& samples,
                    double margin_m) const;
@@ -189,17 +189,14 @@ class LaneDetector {
   BirdsEyeView view_;
   LaneDetectorParams params_;
   int box_px_ = 1;
-  std::size_t stride_ = 1;  // of the prefix sums: the view's width + 1
-  cv::Mat valid_inner_;     // 0/1: where the adaptive threshold's box sees only valid pixels
+  cv::Mat valid_inner_;  // 0/1: where the adaptive threshold's box sees only valid pixels
   cv::Mat colour_view_;
   // The fused binarisation where it reproduces the OpenCV one below; OpenCV's otherwise.
   std::optional<ViewBinariser> binariser_;
   cv::Mat blurred_;
   cv::Mat mean_;
   cv::Mat diff_;
-  std::vector<std::int32_t> count_prefix_;  // per row, width + 1 entries
-  std::vector<std::int32_t> column_prefix_;
-  std::vector<std::int32_t> histogram_;
+  std::vector<std::int32_t> histogram_;  // FindBase's column counts
   std::vector<Sample> left_samples_;
   std::vector<Sample> right_samples_;
   std::vector<Sample> window_;
