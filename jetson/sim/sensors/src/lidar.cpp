@@ -11,11 +11,22 @@ LidarSimulator::LidarSimulator(const LidarConfig& config, std::uint64_t seed)
       beams_(static_cast<std::size_t>(std::lround(360.0 / config.resolution_deg))),
       beam_period_s_(1.0 / (config.rate_hz * static_cast<double>(beams_))),
       rng_(seed),
-      noise_(config.range_bias_m, config.range_noise_m > 0.0 ? config.range_noise_m : 1e-12) {}
+      noise_(config.range_bias_m, config.range_noise_m > 0.0 ? config.range_noise_m : 1e-12) {
+  const double step_rad = 2.0 * std::numbers::pi / static_cast<double>(beams_);
+  beam_directions_.reserve(beams_);
+  for (std::size_t i = 0; i < beams_; ++i) {
+    beam_directions_.push_back(UnitVector(static_cast<double>(i) * step_rad));
+  }
+}
 
 double LidarSimulator::Cast(Vec2 origin, double heading_rad, std::span<const Segment2> world,
                             double* incidence_cos) {
-  const Vec2 d = UnitVector(heading_rad);
+  return CastAlong(origin, UnitVector(heading_rad), world, incidence_cos);
+}
+
+double LidarSimulator::CastAlong(Vec2 origin, Vec2 direction, std::span<const Segment2> world,
+                                 double* incidence_cos) {
+  const Vec2 d = direction;
   double best = std::numeric_limits<double>::infinity();
   for (const Segment2& s : world) {
     const Vec2 e = s.b - s.a;
@@ -84,6 +95,7 @@ std::vector<LidarScan> LidarSimulator::Step(double time_s, double dt_s, const Po
           : world;
   const double grazing_cos = std::cos(config_.grazing_limit_deg * std::numbers::pi / 180.0);
   const auto nan = std::numeric_limits<float>::quiet_NaN();
+  const Vec2 axis = UnitVector(sensor.heading_rad);
   // Beams fire at fixed times from t = 0: beam n at n * beam_period.
   while (next_beam_ < due) {
     const std::size_t index = next_beam_ % beams_;
@@ -95,9 +107,11 @@ std::vector<LidarScan> LidarSimulator::Step(double time_s, double dt_s, const Po
       current_.true_ranges_m.assign(beams_, nan);
     }
     double incidence = 1.0;
-    const double t =
-        Cast(sensor.position, sensor.heading_rad + static_cast<double>(index) * step_rad, seen,
-             &incidence);
+    const Vec2 beam = beam_directions_[index];
+    const double t = CastAlong(
+        sensor.position,
+        {axis.x_m * beam.x_m - axis.y_m * beam.y_m, axis.y_m * beam.x_m + axis.x_m * beam.y_m},
+        seen, &incidence);
     if (t >= config_.min_range_m && t <= config_.max_range_m) {
       current_.true_ranges_m[index] = static_cast<float>(t);
       const bool grazing = incidence < grazing_cos && uniform_(rng_) >= config_.grazing_return;

@@ -59,6 +59,9 @@ class LidarSimulator {
   // `origin`, and the cosine of the incidence angle; infinity if nothing is hit.
   static double Cast(Vec2 origin, double heading_rad, std::span<const Segment2> world,
                      double* incidence_cos = nullptr);
+  // The same along a unit vector.
+  static double CastAlong(Vec2 origin, Vec2 direction, std::span<const Segment2> world,
+                          double* incidence_cos = nullptr);
 
  private:
   // The segments of `world` that a beam between first_rad and last_rad (counter-clockwise) from
@@ -76,6 +79,9 @@ class LidarSimulator {
   std::uint64_t next_beam_ = 0;  // beams fired since start
   LidarScan current_;
   std::vector<Segment2> in_wedge_;  // scratch for InWedge
+  // Each beam's direction in the sensor frame: a step turns them by the sensor's heading, one
+  // sine and cosine a step instead of one a beam.
+  std::vector<Vec2> beam_directions_;
 };
 
 }  // namespace cyclops::sim
