@@ -20,7 +20,7 @@ namespace {
 // Small enough to stay in cache; a frame reads it from a random start. The table carries the
 // first samples again after the last, so that eight in a row are one load wherever they start.
 constexpr std::size_t kNoiseSamples = 1 << 16;
-constexpr std::size_t kNoiseWrap = 8;
+constexpr std::size_t kNoiseWrap = 16;
 
 std::uint64_t SplitMix(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -32,7 +32,8 @@ std::uint64_t SplitMix(std::uint64_t& state) {
 // A level that marks a pixel outside the lens's image circle, drawn black.
 constexpr float kOutsideLens = -1.0f;
 
-// Pixel i's noise is sample (start + i) of the run: the same whatever else is drawn.
+// Pixel i's noise is sample (start + i) of the run: the same whatever else is drawn. The table
+// is readable kNoiseWrap samples past any start, so that a vector of them is one load.
 struct NoiseWalk {
   const float* samples;
   std::size_t start;
@@ -123,13 +124,43 @@ __attribute__((target("avx2"))) int ExposeScatteredAvx2(const float* level, cons
   }
   return i;
 }
+
+CYCLOPS_AVX512_BEGIN
+// ExposeOne for a run, sixteen pixels at a time, operation for operation (this file is built
+// without contracting multiplies and adds into FMAs); the last few as a masked sixteen.
+CYCLOPS_AVX512 void ExposeRunAvx512(const float* level, const float* gain, const NoiseWalk& noise,
+                                    std::size_t pixel, int n, std::uint8_t* out) {
+  const __m512 outside = _mm512_set1_ps(kOutsideLens);
+  const __m512 top = _mm512_set1_ps(255.0f);
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 half = _mm512_set1_ps(0.5f);
+  const float* samples = noise.samples;
+  const std::size_t start = noise.start;
+  for (int i = 0; i < n; i += 16) {
+    const auto used = static_cast<__mmask16>(n - i >= 16 ? 0xFFFFu : (1u << (n - i)) - 1u);
+    const __m512 l = _mm512_maskz_loadu_ps(used, level + i);
+    const __m512 g = _mm512_maskz_loadu_ps(used, gain + i);
+    const __m512 e = _mm512_maskz_loadu_ps(
+        used, samples + ((start + pixel + static_cast<std::size_t>(i)) & (kNoiseSamples - 1)));
+    const __mmask16 seen = _mm512_cmp_ps_mask(l, outside, _CMP_NEQ_UQ);
+    const __m512 value = _mm512_maskz_mov_ps(seen, _mm512_add_ps(_mm512_mul_ps(l, g), e));
+    const __m512 clipped = _mm512_max_ps(_mm512_min_ps(value, top), zero);
+    _mm512_mask_cvtepi32_storeu_epi8(out + i, used,
+                                     _mm512_cvttps_epi32(_mm512_add_ps(clipped, half)));
+  }
+}
+CYCLOPS_AVX512_END
 #endif
 
 void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::size_t pixel, int n,
-            bool vectors, std::uint8_t* out) {
+            VectorWidth vectors, std::uint8_t* out) {
   int i = 0;
 #if defined(__x86_64__)
-  if (vectors) {
+  if (vectors == VectorWidth::kAvx512) {
+    ExposeRunAvx512(level, gain, noise, pixel, n, out);
+    return;
+  }
+  if (vectors == VectorWidth::kAvx2) {
     i = ExposeRunAvx2(level, gain, noise, pixel, n, out);
     if (i < n) {
       ExposeTailAvx2(level + i, gain + i, noise, pixel + static_cast<std::size_t>(i), n - i,
@@ -171,7 +202,7 @@ CameraRenderer::CameraRenderer(const CameraConfig& config, const FloorTexture& f
       floor_(floor),
       far_(far),
       rng_state_(seed),
-      vectors_(CpuHasAvx2()) {
+      vectors_(CpuVectorWidth()) {
   const CameraMount& m = config_.mount;
   // A level camera looking along the vehicle's x: camera x is the vehicle's -y, camera y its
   // -z, the optical axis its x. Then pitch about the vehicle's y, yaw about its z, and roll
@@ -260,7 +291,11 @@ CameraRenderer::CameraRenderer(const CameraRenderer& kind, std::uint64_t seed)
       vectors_(kind.vectors_) {}
 
 void CameraRenderer::AllowVectors(bool allow) {
-  vectors_ = allow && CpuHasAvx2();
+  AllowVectors(allow ? VectorWidth::kAvx512 : VectorWidth::kNone);
+}
+
+void CameraRenderer::AllowVectors(VectorWidth widest) {
+  vectors_ = AtMostCpus(widest);
 }
 
 CameraRenderer CameraRenderer::Twin(std::uint64_t seed) const {
@@ -713,7 +748,7 @@ void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
     std::uint32_t j = sc.row_first[row];
     const std::uint32_t end = sc.row_first[row + 1];
 #if defined(__x86_64__)
-    if (vectors_) {
+    if (vectors_ != VectorWidth::kNone) {
       j += static_cast<std::uint32_t>(ExposeScatteredAvx2(sc.levels.data() + j, sc.gain.data() + j,
                                                           frame.noise, base, sc.column.data() + j,
                                                           static_cast<int>(end - j), out));

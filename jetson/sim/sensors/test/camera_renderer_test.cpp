@@ -354,8 +354,8 @@ TEST(CameraRenderer, AFarFloorIsDrawnOnlyBeyondItsDistance) {
   EXPECT_LT(cv::mean(difference)[0], 2.0);
 }
 
-// The AVX2 path (where the CPU has it) and the one-pixel path draw the same bits, in whole
-// frames and on a sparse grid's lone pixels.
+// The AVX2 and AVX-512 paths (where the CPU has them) and the one-pixel path draw the same
+// bits, in whole frames, in runs and on a sparse grid's lone pixels.
 TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
   Scene scene;
   FloorTexture one_point_floor(scene.paint, {}, 1);
@@ -366,29 +366,45 @@ TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
       grid.at<std::uint8_t>(v, u) = 255;
     }
   }
-  for (const CameraIntrinsics& lens :
-       {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(1)}) {
-    for (const bool sparse : {false, true}) {
-      CameraConfig config;
-      config.intrinsics = lens;
-      CameraRenderer vectorised(config, scene.floor, 4);
-      CameraRenderer one_pixel(config, one_point_floor, 4);
-      one_pixel.AllowVectors(false);
-      if (sparse) {
-        ASSERT_TRUE(vectorised.SetRegion(grid).ok());
-        ASSERT_TRUE(one_pixel.SetRegion(grid).ok());
-      }
-      const std::vector<SceneBox> trailer = {
-          {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
-      for (const double x_m : {2.0, 5.5}) {
-        const Pose2 pose{{x_m, -0.175}, 0.03};
-        cv::Mat a;
-        cv::Mat b;
-        vectorised.Render(pose, trailer, a);
-        one_pixel.Render(pose, trailer, b);
-        EXPECT_EQ(cv::countNonZero(a != b), 0)
-            << "lens " << static_cast<int>(lens.model) << (sparse ? ", grid" : ", whole frame");
-        EXPECT_GT(cv::countNonZero(a), sparse ? 10000 : 200000);
+  // Every 4th row has a run too, of every length mod 16 and from several columns.
+  for (int v = 0; v < 480; v += 4) {
+    const int start = (v / 4) % 13;
+    const int length = 1 + (v / 4) * 5 % (640 - start);
+    grid.row(v).colRange(start, start + length) = 255;
+  }
+  std::vector<VectorWidth> widths;
+  for (const VectorWidth width : {VectorWidth::kAvx2, VectorWidth::kAvx512}) {
+    if (AtMostCpus(width) == width) {
+      widths.push_back(width);
+    }
+  }
+  for (const VectorWidth width : widths) {
+    for (const CameraIntrinsics& lens :
+         {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(1)}) {
+      for (const bool sparse : {false, true}) {
+        CameraConfig config;
+        config.intrinsics = lens;
+        CameraRenderer vectorised(config, scene.floor, 4);
+        vectorised.AllowVectors(width);
+        CameraRenderer one_pixel(config, one_point_floor, 4);
+        one_pixel.AllowVectors(false);
+        if (sparse) {
+          ASSERT_TRUE(vectorised.SetRegion(grid).ok());
+          ASSERT_TRUE(one_pixel.SetRegion(grid).ok());
+        }
+        const std::vector<SceneBox> trailer = {
+            {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
+        for (const double x_m : {2.0, 5.5}) {
+          const Pose2 pose{{x_m, -0.175}, 0.03};
+          cv::Mat a;
+          cv::Mat b;
+          vectorised.Render(pose, trailer, a);
+          one_pixel.Render(pose, trailer, b);
+          EXPECT_EQ(cv::countNonZero(a != b), 0)
+              << "lens " << static_cast<int>(lens.model) << (sparse ? ", grid" : ", whole frame")
+              << ", vectors " << static_cast<int>(width);
+          EXPECT_GT(cv::countNonZero(a), sparse ? 10000 : 200000);
+        }
       }
     }
   }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cyclops/common/camera_model.hpp"
+#include "cyclops/common/cpu_features.hpp"
 #include "cyclops/common/geometry.hpp"
 #include "cyclops/common/status.hpp"
 #include "cyclops/sim/floor_texture.hpp"
@@ -109,9 +110,10 @@ class CameraRenderer {
   // A mask of another size or type is refused (and the whole frame drawn).
   [[nodiscard]] Status SetRegion(const cv::Mat& mask);
 
-  // Whether Render may use AVX2 (on CPUs that have it; the frames are the same bits either way,
-  // which tests check with this).
+  // Whether Render may use AVX2 and AVX-512, or the widest it may use (on CPUs that have them;
+  // the frames are the same bits either way, which tests check with this).
   void AllowVectors(bool allow);
+  void AllowVectors(VectorWidth widest);
 
   // Where a world point (metres, z up from the floor) images, seen from `vehicle`: ground
   // truth for the perception tests.
@@ -203,7 +205,7 @@ class CameraRenderer {
   void Draw(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image, bool whole_frame,
             bool clear_outside_region);
   std::uint64_t rng_state_;
-  bool vectors_;
+  VectorWidth vectors_;
   // RenderFrame's frame, and whether it is 0 outside the region. A copy starts without one.
   struct OwnFrame {
     cv::Mat image;
