@@ -466,10 +466,9 @@ CYCLOPS_AVX512 void FloorTexture::SampleRotatedAvx512(float gx0, float gy0, floa
   }
 }
 
-CYCLOPS_AVX512 inline bool FloorTexture::SampleSixteenAvx512(float gx0, float gy0, float c, float s,
-                                                             const float* fx, const float* fy,
-                                                             const float* otherwise, float* out,
-                                                             int lanes) const {
+CYCLOPS_AVX512 __attribute__((always_inline)) inline bool FloorTexture::SampleSixteenAvx512(
+    float gx0, float gy0, float c, float s, const float* fx, const float* fy,
+    const float* otherwise, float* out, int lanes) const {
   // Lanes past `lanes` are read as NaN (nothing seen) and not written.
   const auto used = static_cast<__mmask16>(lanes >= 16 ? 0xFFFFu : (1u << lanes) - 1u);
   const __m512 nan = _mm512_set1_ps(std::numeric_limits<float>::quiet_NaN());
