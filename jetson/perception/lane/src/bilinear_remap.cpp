@@ -1,6 +1,8 @@
 #include "cyclops/perception/bilinear_remap.hpp"
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 
 #include "cyclops/common/cpu_features.hpp"
 
@@ -56,6 +58,50 @@ BilinearRemap::BilinearRemap(const cv::Mat& map_xy, const cv::Mat& map_frac, cv:
       }
     }
   }
+  if (CpuHasAvx512Vbmi()) {
+    FindWindows();
+  }
+}
+
+void BilinearRemap::FindWindows() {
+  const std::int32_t w = frame_size_.width;
+  const auto frame_bytes = static_cast<std::int64_t>(w) * frame_size_.height;
+  std::vector<char> edge(offsets_.size(), 0);
+  for (const EdgePixel& e : edges_) {
+    edge[static_cast<std::size_t>(e.index)] = 1;
+  }
+  windows_.assign(offsets_.size() / 16, Window{});
+  for (std::size_t group = 0; group < windows_.size(); ++group) {
+    const std::size_t first = 16 * group;
+    std::int32_t row_min = std::numeric_limits<std::int32_t>::max();
+    std::int32_t row_max = std::numeric_limits<std::int32_t>::min();
+    std::int32_t column_min = row_min;
+    std::int32_t column_max = row_max;
+    bool inside = true;
+    for (std::size_t k = first; k < first + 16; ++k) {
+      inside = inside && edge[k] == 0;
+      row_min = std::min(row_min, offsets_[k] / w);
+      row_max = std::max(row_max, offsets_[k] / w);
+      column_min = std::min(column_min, offsets_[k] % w);
+      column_max = std::max(column_max, offsets_[k] % w);
+    }
+    // Two rows of tops (the bottoms one lower), each pixel's pair of reads within 64 bytes, and
+    // the third row's 64 bytes inside the frame.
+    const std::int32_t base = row_min * w + column_min;
+    if (!inside || row_max - row_min > 1 || column_max + 1 - column_min > 63 ||
+        static_cast<std::int64_t>(base) + 2 * static_cast<std::int64_t>(w) + 64 > frame_bytes) {
+      continue;
+    }
+    Window& window = windows_[group];
+    window.base = base;
+    for (std::size_t k = 0; k < 16; ++k) {
+      const std::int32_t offset = offsets_[first + k];
+      const auto read =
+          static_cast<std::uint8_t>(64 * (offset / w - row_min) + offset % w - column_min);
+      window.index[4 * k] = read;
+      window.index[4 * k + 2] = static_cast<std::uint8_t>(read + 1);
+    }
+  }
 }
 
 void BilinearRemap::AllowVectors(VectorWidth widest) {
@@ -77,7 +123,7 @@ void BilinearRemap::Apply(const cv::Mat& frame, cv::Mat& view) const {
   std::uint8_t* out = view.ptr<std::uint8_t>();
   std::size_t done = 0;
   if (vectors_ == VectorWidth::kAvx512) {
-    done = ApplyAvx512(in, out);
+    done = windows_.empty() ? ApplyAvx512(in, out) : ApplyAvx512Windows(in, out);
   }
   if (vectors_ != VectorWidth::kNone) {
     done += ApplyAvx2(in, out, done);
@@ -161,36 +207,80 @@ CYCLOPS_AVX512 __attribute__((always_inline)) inline __m512i InBothHalves(__m512
   return _mm512_or_si512(v, _mm512_slli_epi32(v, 16));
 }
 
-// ApplyAvx2's arithmetic sixteen pixels at a time: the weights as 16-bit pairs in each 32-bit
-// lane, built by shifts instead of unpacking.
+// ApplyAvx2's arithmetic for sixteen pixels, from each one's two reads of its top row and two
+// of its bottom row as 16-bit pairs: the weights as 16-bit pairs in each 32-bit lane, built by
+// shifts instead of unpacking.
+CYCLOPS_AVX512 __attribute__((always_inline)) inline void BlendSixteen(__m512i top_pairs,
+                                                                       __m512i bottom_pairs,
+                                                                       const std::uint16_t* fracs,
+                                                                       std::uint8_t* view) {
+  const __m512i low_bits = _mm512_set1_epi32(kFractions - 1);
+  const __m512i whole = _mm512_set1_epi32(kFractions);
+  const __m512i frac = _mm512_cvtepu16_epi32(
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fracs)));  // NOLINT: unaligned load
+  const __m512i fx = _mm512_and_si512(frac, low_bits);
+  const __m512i fy = _mm512_srli_epi32(frac, kFractionBits);
+  const __m512i x_pairs = _mm512_or_si512(_mm512_sub_epi32(whole, fx), _mm512_slli_epi32(fx, 16));
+  const __m512i top_weights =
+      _mm512_mullo_epi16(x_pairs, InBothHalves(_mm512_sub_epi32(whole, fy)));
+  const __m512i bottom_weights = _mm512_mullo_epi16(x_pairs, InBothHalves(fy));
+  __m512i sum = _mm512_add_epi32(_mm512_madd_epi16(top_pairs, top_weights),
+                                 _mm512_madd_epi16(bottom_pairs, bottom_weights));
+  sum = _mm512_srli_epi32(_mm512_add_epi32(sum, _mm512_set1_epi32(1 << (kWeightBits - 1))),
+                          kWeightBits);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(view),  // NOLINT: unaligned 16 bytes
+                   _mm512_cvtusepi32_epi8(sum));
+}
+
+// Each lane's first two bytes (a row's two reads) widened to two 16-bit lanes.
+CYCLOPS_AVX512 __attribute__((always_inline)) inline __m512i PairBytes(__m512i gathered) {
+  return _mm512_shuffle_epi8(
+      gathered, _mm512_broadcast_i32x4(
+                    _mm_setr_epi8(0, -1, 1, -1, 4, -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1)));
+}
+
 CYCLOPS_AVX512 std::size_t BilinearRemap::ApplyAvx512(const std::uint8_t* frame,
                                                       std::uint8_t* view) const {
   const std::size_t n = offsets_.size();
   const __m512i row = _mm512_set1_epi32(frame_size_.width);
-  const __m512i pair_bytes = _mm512_broadcast_i32x4(
-      _mm_setr_epi8(0, -1, 1, -1, 4, -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1));
-  const __m512i half = _mm512_set1_epi32(1 << (kWeightBits - 1));
-  const __m512i low_bits = _mm512_set1_epi32(kFractions - 1);
-  const __m512i whole = _mm512_set1_epi32(kFractions);
   std::size_t i = 0;
   for (; i + 16 <= n; i += 16) {
     const __m512i offset = _mm512_loadu_si512(offsets_.data() + i);
-    const __m512i frac = _mm512_cvtepu16_epi32(
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fracs_.data() + i)));  // NOLINT
-    const __m512i top = _mm512_i32gather_epi32(offset, frame, 1);
-    const __m512i bottom = _mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1);
-    const __m512i fx = _mm512_and_si512(frac, low_bits);
-    const __m512i fy = _mm512_srli_epi32(frac, kFractionBits);
-    const __m512i x_pairs = _mm512_or_si512(_mm512_sub_epi32(whole, fx), _mm512_slli_epi32(fx, 16));
-    const __m512i top_weights =
-        _mm512_mullo_epi16(x_pairs, InBothHalves(_mm512_sub_epi32(whole, fy)));
-    const __m512i bottom_weights = _mm512_mullo_epi16(x_pairs, InBothHalves(fy));
-    __m512i sum = _mm512_add_epi32(
-        _mm512_madd_epi16(_mm512_shuffle_epi8(top, pair_bytes), top_weights),
-        _mm512_madd_epi16(_mm512_shuffle_epi8(bottom, pair_bytes), bottom_weights));
-    sum = _mm512_srli_epi32(_mm512_add_epi32(sum, half), kWeightBits);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(view + i),  // NOLINT: unaligned 16 bytes
-                     _mm512_cvtusepi32_epi8(sum));
+    BlendSixteen(PairBytes(_mm512_i32gather_epi32(offset, frame, 1)),
+                 PairBytes(_mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1)),
+                 fracs_.data() + i, view + i);
+  }
+  return i;
+}
+
+// ApplyAvx512, but where a sixteen's reads lie in a window of its frame (windows_), they are
+// three 64-byte loads, its rows r, r + 1 and r + 2, and two byte permutes of them instead of two
+// gathers: the same bytes.
+__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi,avx2"))) std::size_t
+BilinearRemap::ApplyAvx512Windows(const std::uint8_t* frame, std::uint8_t* view) const {
+  const std::size_t n = offsets_.size();
+  const __m512i row = _mm512_set1_epi32(frame_size_.width);
+  const std::ptrdiff_t w = frame_size_.width;
+  // The first and third byte of each lane: a row's two reads, each as a 16-bit lane.
+  constexpr __mmask64 kPairBytes = 0x5555555555555555ULL;
+  std::size_t i = 0;
+  for (std::size_t group = 0; i + 16 <= n; i += 16, ++group) {
+    const std::int32_t base = windows_[group].base;
+    if (base >= 0) {
+      const std::uint8_t* at = frame + base;
+      const __m512i first = _mm512_loadu_si512(at);
+      const __m512i second = _mm512_loadu_si512(at + w);
+      const __m512i third = _mm512_loadu_si512(at + 2 * w);
+      const __m512i index = _mm512_loadu_si512(windows_[group].index.data());
+      BlendSixteen(_mm512_maskz_permutex2var_epi8(kPairBytes, first, index, second),
+                   _mm512_maskz_permutex2var_epi8(kPairBytes, second, index, third),
+                   fracs_.data() + i, view + i);
+    } else {
+      const __m512i offset = _mm512_loadu_si512(offsets_.data() + i);
+      BlendSixteen(PairBytes(_mm512_i32gather_epi32(offset, frame, 1)),
+                   PairBytes(_mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1)),
+                   fracs_.data() + i, view + i);
+    }
   }
   return i;
 }
@@ -199,6 +289,10 @@ CYCLOPS_AVX512_END
 #else
 std::size_t BilinearRemap::ApplyAvx2(const std::uint8_t* /*frame*/, std::uint8_t* /*view*/,
                                      std::size_t /*first*/) const {
+  return 0;
+}
+std::size_t BilinearRemap::ApplyAvx512Windows(const std::uint8_t* /*frame*/,
+                                              std::uint8_t* /*view*/) const {
   return 0;
 }
 std::size_t BilinearRemap::ApplyAvx512(const std::uint8_t* /*frame*/,

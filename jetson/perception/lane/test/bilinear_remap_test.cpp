@@ -81,6 +81,43 @@ TEST(BilinearRemap, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
   }
 }
 
+// A smooth map, as a bird's-eye view's is: most sixteens' reads lie in a window of three rows
+// (read with byte permutes where the CPU has AVX-512 VBMI), some do not, at every width.
+TEST(BilinearRemap, EqualsCvRemapBitForBitOnSmoothMaps) {
+  const cv::Size frame_size(640, 480);
+  const cv::Size view_size(193, 120);
+  cv::Mat map_x(view_size, CV_32FC1);
+  cv::Mat map_y(view_size, CV_32FC1);
+  for (int v = 0; v < view_size.height; ++v) {
+    for (int u = 0; u < view_size.width; ++u) {
+      const float x = static_cast<float>(u);
+      const float y = static_cast<float>(v);
+      // Columns spread from 1.1 to 3.6 frame pixels a view pixel down the view; rows curve by
+      // up to a few pixels across it; the last rows reach the frame's bottom edge.
+      map_x.at<float>(v, u) = 320.0f + (x - 96.0f) * (1.1f + 0.021f * y);
+      map_y.at<float>(v, u) =
+          120.0f + 3.0f * y + 0.0004f * (x - 96.0f) * (x - 96.0f) * (1.0f + y / 40.0f);
+    }
+  }
+  cv::Mat map_xy;
+  cv::Mat map_frac;
+  cv::convertMaps(map_x, map_y, map_xy, map_frac, CV_16SC2);
+  BilinearRemap remap(map_xy, map_frac, frame_size);
+  for (const VectorWidth vectors : {VectorWidth::kAvx512, VectorWidth::kAvx2, VectorWidth::kNone}) {
+    remap.AllowVectors(vectors);
+    for (std::uint32_t seed = 4; seed <= 5; ++seed) {
+      const cv::Mat frame = RandomFrame(frame_size, CV_8UC1, seed);
+      cv::Mat expected;
+      cv::remap(frame, expected, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                cv::Scalar(0));
+      cv::Mat mine;
+      remap.Apply(frame, mine);
+      EXPECT_EQ(cv::countNonZero(mine != expected), 0)
+          << "vectors " << static_cast<int>(vectors) << ", seed " << seed;
+    }
+  }
+}
+
 TEST(BilinearRemap, RefusesFramesItWasNotMadeFor) {
   cv::Mat map_xy;
   cv::Mat map_frac;

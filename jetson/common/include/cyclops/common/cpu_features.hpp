@@ -25,6 +25,16 @@ inline bool CpuHasAvx512() {
 #endif
 }
 
+// AVX-512 with VBMI's byte permutes too (Ice Lake, Sapphire Rapids, Zen 4).
+inline bool CpuHasAvx512Vbmi() {
+#if defined(__x86_64__)
+  static const bool has = CpuHasAvx512() && __builtin_cpu_supports("avx512vbmi");
+  return has;
+#else
+  return false;
+#endif
+}
+
 // The widest vectors a path may use, narrowest first.
 enum class VectorWidth { kNone, kAvx2, kAvx512 };
 
@@ -65,8 +75,7 @@ inline VectorWidth AtMostCpus(VectorWidth wanted) {
 // BW, CD, DQ, VL, in 512-bit vectors), for AVX2 and for the baseline, the CPU's best picked when
 // the program loads. Integer loops give the same results in each.
 #if defined(__x86_64__)
-#define CYCLOPS_VECTOR_CLONES \
-  __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#define CYCLOPS_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define CYCLOPS_VECTOR_CLONES
 #endif

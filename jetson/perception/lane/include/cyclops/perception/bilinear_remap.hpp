@@ -1,16 +1,18 @@
 #pragma once
 
 // The bird's-eye warp of a grey frame, bit for bit what cv::remap gives for the same fixed-point
-// maps (cv::convertMaps' CV_16SC2 and CV_16UC1, INTER_LINEAR, a constant border of 0), in
-// 2.4 times less time on x86 (bench_lane_detector's BM_Stage_Warp: 120 -> 50 us for the
-// simulator's 192x272 view): the work cv::remap redoes on every frame (splitting the maps into
-// blocks, testing each pixel against the border) is done once here, and what is left is each
-// view pixel's four reads and their weights, sixteen pixels at a time where the CPU has
-// AVX-512, eight where it has AVX2.
+// maps (cv::convertMaps' CV_16SC2 and CV_16UC1, INTER_LINEAR, a constant border of 0), in a
+// fraction of its time on x86 (docs/perception.md has the figures): the work cv::remap redoes
+// on every frame (splitting the maps into blocks, testing each pixel against the border) is
+// done once here, and what is left is each view pixel's four reads and their weights, sixteen
+// pixels at a time where the CPU has AVX-512, eight where it has AVX2. Where it has AVX-512
+// VBMI, sixteen pixels whose reads lie in 64 bytes of three rows (most of a bird's-eye view)
+// read them with three loads and two byte permutes instead of two gathers.
 // The interpolation is exactly OpenCV's: 1/32-pixel fractions, weights (32 - fy)(32 - fx) and
 // so on, and the sum rounded to nearest. Elsewhere the same loop runs one pixel at a time (for
 // tests; the bird's-eye view then uses cv::remap).
 
+#include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -52,6 +54,8 @@ class BilinearRemap {
   // Return how many pixels, from the first, they wrote.
   std::size_t ApplyAvx2(const std::uint8_t* frame, std::uint8_t* view, std::size_t first) const;
   std::size_t ApplyAvx512(const std::uint8_t* frame, std::uint8_t* view) const;
+  std::size_t ApplyAvx512Windows(const std::uint8_t* frame, std::uint8_t* view) const;
+  void FindWindows();
 
   cv::Size frame_size_;
   cv::Size view_size_;
@@ -60,6 +64,15 @@ class BilinearRemap {
   std::vector<std::int32_t> offsets_;
   std::vector<std::uint16_t> fracs_;
   std::vector<EdgePixel> edges_;
+  // Per sixteen view pixels, where the CPU has AVX-512 VBMI: the frame index `base` of a window
+  // of 64 bytes by three rows that holds all their reads (-1 where none does), and the byte of
+  // each one's top-left read in its first two rows (bit 6: the second), at bytes 4k and 4k + 2
+  // for pixel k, the right-hand reads.
+  struct Window {
+    std::int32_t base = -1;
+    std::array<std::uint8_t, 64> index{};
+  };
+  std::vector<Window> windows_;
   VectorWidth vectors_ = VectorWidth::kNone;
 };
 
