@@ -239,16 +239,26 @@ CYCLOPS_AVX512 __attribute__((always_inline)) inline __m512i PairBytes(__m512i g
                     _mm_setr_epi8(0, -1, 1, -1, 4, -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1)));
 }
 
+// Sixteen pixels from their reads gathered: each top-left read at `offsets`, a frame row of
+// `row` bytes.
+CYCLOPS_AVX512 __attribute__((always_inline)) inline void BlendGathered(const std::uint8_t* frame,
+                                                                        const std::int32_t* offsets,
+                                                                        __m512i row,
+                                                                        const std::uint16_t* fracs,
+                                                                        std::uint8_t* view) {
+  const __m512i offset = _mm512_loadu_si512(offsets);
+  BlendSixteen(PairBytes(_mm512_i32gather_epi32(offset, frame, 1)),
+               PairBytes(_mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1)), fracs,
+               view);
+}
+
 CYCLOPS_AVX512 std::size_t BilinearRemap::ApplyAvx512(const std::uint8_t* frame,
                                                       std::uint8_t* view) const {
   const std::size_t n = offsets_.size();
   const __m512i row = _mm512_set1_epi32(frame_size_.width);
   std::size_t i = 0;
   for (; i + 16 <= n; i += 16) {
-    const __m512i offset = _mm512_loadu_si512(offsets_.data() + i);
-    BlendSixteen(PairBytes(_mm512_i32gather_epi32(offset, frame, 1)),
-                 PairBytes(_mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1)),
-                 fracs_.data() + i, view + i);
+    BlendGathered(frame, offsets_.data() + i, row, fracs_.data() + i, view + i);
   }
   return i;
 }
@@ -276,10 +286,7 @@ BilinearRemap::ApplyAvx512Windows(const std::uint8_t* frame, std::uint8_t* view)
                    _mm512_maskz_permutex2var_epi8(kPairBytes, second, index, third),
                    fracs_.data() + i, view + i);
     } else {
-      const __m512i offset = _mm512_loadu_si512(offsets_.data() + i);
-      BlendSixteen(PairBytes(_mm512_i32gather_epi32(offset, frame, 1)),
-                   PairBytes(_mm512_i32gather_epi32(_mm512_add_epi32(offset, row), frame, 1)),
-                   fracs_.data() + i, view + i);
+      BlendGathered(frame, offsets_.data() + i, row, fracs_.data() + i, view + i);
     }
   }
   return i;

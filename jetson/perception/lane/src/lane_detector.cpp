@@ -230,11 +230,12 @@ std::optional<int> LaneDetector::FindBase(bool left) {
   if (u1 - u0 < line_px) {
     return std::nullopt;
   }
-  // Column counts over the histogram rows, a window of a line's width summed, so a wide line and
-  // a thin one score alike.
-  std::fill(histogram_.begin(), histogram_.end(), 0);
+  // Column counts over the histogram rows, in this side's columns only, a window of a line's
+  // width summed, so a wide line and a thin one score alike.
+  const auto columns = static_cast<std::size_t>(u1 - u0);
+  std::fill_n(histogram_.begin() + u0, columns, 0);
   for (int v = h - rows; v < h; ++v) {
-    AddToCounts(debug_.binary.ptr<std::uint8_t>(v), static_cast<std::size_t>(w), histogram_.data());
+    AddToCounts(debug_.binary.ptr<std::uint8_t>(v) + u0, columns, histogram_.data() + u0);
   }
   std::int64_t best = -1;
   int best_u = u0;
