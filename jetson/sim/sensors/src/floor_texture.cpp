@@ -485,37 +485,64 @@ CYCLOPS_AVX512 __attribute__((always_inline)) inline bool FloorTexture::SampleSi
       _mm512_sub_ps(_mm512_add_ps(_mm512_set1_ps(gx0), _mm512_mul_ps(vc, x)), _mm512_mul_ps(vs, y));
   const __m512 gy =
       _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(gy0), _mm512_mul_ps(vs, x)), _mm512_mul_ps(vc, y));
+  // floor() as an integer, and the fraction above it: both exact, so the scalar path's values.
+  // (A fraction of zero may come out as -0, which the interpolation below turns into the same
+  // level.) A point too far for an int32 gets INT_MIN, and so a tile off the grid.
   constexpr int kFloor = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
-  const __m512 floor_x = _mm512_roundscale_ps(gx, kFloor);
-  const __m512 floor_y = _mm512_roundscale_ps(gy, kFloor);
-  const __m512i ix = _mm512_cvttps_epi32(floor_x);
-  const __m512i iy = _mm512_cvttps_epi32(floor_y);
-  const __m512i minus_one = _mm512_set1_epi32(-1);
-  const __m512i tx = _mm512_min_epi32(
-      _mm512_max_epi32(_mm512_srai_epi32(ix, kTileShift), minus_one), _mm512_set1_epi32(tiles_x_));
-  const __m512i ty = _mm512_min_epi32(
-      _mm512_max_epi32(_mm512_srai_epi32(iy, kTileShift), minus_one), _mm512_set1_epi32(tiles_y_));
-  const __m512i slot =
-      _mm512_add_epi32(_mm512_sll_epi32(ty, _mm_cvtsi32_si128(slot_row_shift_)), tx);
-  const std::int32_t* slots = tile_offsets_.data() + TileSlot(0, 0);
+  const __m512i ix = _mm512_cvt_roundps_epi32(gx, kFloor);
+  const __m512i iy = _mm512_cvt_roundps_epi32(gy, kFloor);
+  const __m512 ax = _mm512_reduce_ps(gx, kFloor);
+  const __m512 ay = _mm512_reduce_ps(gy, kFloor);
   const __m512i zero = _mm512_setzero_si512();
-  const __m512i first_slot = _mm512_broadcastd_epi32(_mm512_castsi512_si128(slot));
-  const __m512i offset =
-      _mm512_cmpeq_epi32_mask(slot, first_slot) == 0xFFFF
-          ? _mm512_set1_epi32(slots[_mm_cvtsi128_si32(_mm512_castsi512_si128(slot))])
-          : _mm512_mask_i32gather_epi32(zero, valid, slot, slots, 4);
-  if (_mm512_mask_cmplt_epi32_mask(valid, offset, zero) != 0) {
-    return false;  // off the grid, or a tile not baked yet
-  }
-  const __m512i mask = _mm512_set1_epi32(kTileMask);
-  const __m512i row = _mm512_and_si512(iy, mask);
-  const __m512i within = _mm512_add_epi32(_mm512_add_epi32(_mm512_slli_epi32(row, kTileShift), row),
-                                          _mm512_and_si512(ix, mask));
-  const __m512i address = _mm512_add_epi32(offset, within);
   const std::uint8_t* arena = arena_.data();
-  const __m512i top_pair = _mm512_mask_i32gather_epi32(zero, valid, address, arena, 1);
-  const __m512i bottom_pair = _mm512_mask_i32gather_epi32(
-      zero, valid, _mm512_add_epi32(address, _mm512_set1_epi32(kStride)), arena, 1);
+  __m512i top_pair;
+  __m512i bottom_pair;
+  // Sixteen points of a run mostly lie in one tile: the first point's. Then its offset is read
+  // once, and each point's texel is its offset from the tile's corner.
+  const __m512i ix0 = _mm512_broadcastd_epi32(_mm512_castsi512_si128(ix));
+  const __m512i iy0 = _mm512_broadcastd_epi32(_mm512_castsi512_si128(iy));
+  const __m512i apart = _mm512_or_si512(_mm512_xor_si512(ix, ix0), _mm512_xor_si512(iy, iy0));
+  if ((valid & 1u) != 0 &&
+      _mm512_mask_testn_epi32_mask(valid, apart, _mm512_set1_epi32(~kTileMask)) == valid) {
+    const std::int32_t tx = _mm_cvtsi128_si32(_mm512_castsi512_si128(ix)) >> kTileShift;
+    const std::int32_t ty = _mm_cvtsi128_si32(_mm512_castsi512_si128(iy)) >> kTileShift;
+    if (tx < 0 || ty < 0 || tx >= tiles_x_ || ty >= tiles_y_) {
+      return false;
+    }
+    const std::int32_t offset = tile_offsets_[TileSlot(tx, ty)];
+    if (offset < 0) {
+      return false;  // not baked yet
+    }
+    // texel = offset + (iy - 64 ty) * kStride + (ix - 64 tx), within the grid's int32 range.
+    const std::int32_t corner = offset - (ty * kTileTexels * kStride) - (tx * kTileTexels);
+    const __m512i texel = _mm512_add_epi32(_mm512_add_epi32(_mm512_slli_epi32(iy, kTileShift), iy),
+                                           _mm512_add_epi32(ix, _mm512_set1_epi32(corner)));
+    top_pair = _mm512_mask_i32gather_epi32(zero, valid, texel, arena, 1);
+    bottom_pair = _mm512_mask_i32gather_epi32(zero, valid, texel, arena + kStride, 1);
+  } else {
+    // Each point's tile, clamped into the grid's border as on the AVX2 path.
+    const __m512i minus_one = _mm512_set1_epi32(-1);
+    const __m512i tx =
+        _mm512_min_epi32(_mm512_max_epi32(_mm512_srai_epi32(ix, kTileShift), minus_one),
+                         _mm512_set1_epi32(tiles_x_));
+    const __m512i ty =
+        _mm512_min_epi32(_mm512_max_epi32(_mm512_srai_epi32(iy, kTileShift), minus_one),
+                         _mm512_set1_epi32(tiles_y_));
+    const __m512i slot =
+        _mm512_add_epi32(_mm512_sll_epi32(ty, _mm_cvtsi32_si128(slot_row_shift_)), tx);
+    const std::int32_t* slots = tile_offsets_.data() + TileSlot(0, 0);
+    const __m512i offset = _mm512_mask_i32gather_epi32(zero, valid, slot, slots, 4);
+    if (_mm512_mask_cmplt_epi32_mask(valid, offset, zero) != 0) {
+      return false;  // off the grid, or a tile not baked yet
+    }
+    const __m512i mask = _mm512_set1_epi32(kTileMask);
+    const __m512i row = _mm512_and_si512(iy, mask);
+    const __m512i within = _mm512_add_epi32(
+        _mm512_add_epi32(_mm512_slli_epi32(row, kTileShift), row), _mm512_and_si512(ix, mask));
+    const __m512i address = _mm512_add_epi32(offset, within);
+    top_pair = _mm512_mask_i32gather_epi32(zero, valid, address, arena, 1);
+    bottom_pair = _mm512_mask_i32gather_epi32(zero, valid, address, arena + kStride, 1);
+  }
   const __m512i low_byte = _mm512_set1_epi32(0xFF);
   const __m512i second_byte = _mm512_broadcast_i32x4(
       _mm_setr_epi8(1, -1, -1, -1, 5, -1, -1, -1, 9, -1, -1, -1, 13, -1, -1, -1));
@@ -523,8 +550,6 @@ CYCLOPS_AVX512 __attribute__((always_inline)) inline bool FloorTexture::SampleSi
   const __m512 t10 = _mm512_cvtepi32_ps(_mm512_shuffle_epi8(top_pair, second_byte));
   const __m512 t01 = _mm512_cvtepi32_ps(_mm512_and_si512(bottom_pair, low_byte));
   const __m512 t11 = _mm512_cvtepi32_ps(_mm512_shuffle_epi8(bottom_pair, second_byte));
-  const __m512 ax = _mm512_sub_ps(gx, floor_x);
-  const __m512 ay = _mm512_sub_ps(gy, floor_y);
   const __m512 top = _mm512_add_ps(t00, _mm512_mul_ps(ax, _mm512_sub_ps(t10, t00)));
   const __m512 bottom = _mm512_add_ps(t01, _mm512_mul_ps(ax, _mm512_sub_ps(t11, t01)));
   const __m512 level = _mm512_add_ps(top, _mm512_mul_ps(ay, _mm512_sub_ps(bottom, top)));
