@@ -23,6 +23,8 @@ constexpr double kMottleCoarseM = 0.08;
 constexpr double kMarginM = 3.0;
 // Bytes after the last tile, so that a 4-byte gather at its last texel stays in the arena.
 constexpr std::size_t kArenaPad = 4;
+// The most address space a floor reserves for its arena up front (it grows beyond if need be).
+constexpr std::size_t kArenaReserveCap = std::size_t{512} << 20;
 
 std::vector<float> ValueNoise(std::mt19937_64& rng) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -130,6 +132,12 @@ FloorTexture::FloorTexture(const PaintMap& paint, const FloorLook& look, std::ui
     ++slot_row_shift_;
   }
   tile_offsets_.assign(static_cast<std::size_t>(tiles_y_ + 2) << slot_row_shift_, -1);
+  // Room for every tile of the grid, up to a cap: address space, whose pages are touched only
+  // as tiles are baked. A run then pays no copies and no second page faults for the arena's
+  // growth (2-3% of paper Scenario 1's time when it grew by doubling).
+  const std::size_t grid_bytes =
+      static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_) * kTileBytes;
+  arena_.reserve(std::min(grid_bytes, kArenaReserveCap) + kArenaPad);
 }
 
 void FloorTexture::AllowVectors(VectorWidth widest) {
