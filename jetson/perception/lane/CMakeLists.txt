@@ -41,5 +41,5 @@ endif()
 
 # The fused per-pixel loops are written to be vectorised, which GCC does at -O3 (its -O2 only
 # vectorises loops whose trip count it knows). Not in Debug: sanitiser builds stay as they are.
-set_source_files_properties(src/view_binariser.cpp src/bilinear_remap.cpp
+set_source_files_properties(src/view_binariser.cpp src/bilinear_remap.cpp src/row_scan.cpp
   PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
