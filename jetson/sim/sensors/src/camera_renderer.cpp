@@ -18,7 +18,8 @@ namespace cyclops::sim {
 namespace {
 
 // Small enough to stay in cache; a frame reads it from a random start. The table carries the
-// first samples again after the last, so that eight in a row are one load wherever they start.
+// first kNoiseWrap samples again after the last, so that a vector of them (sixteen with AVX-512)
+// is one load wherever it starts.
 constexpr std::size_t kNoiseSamples = 1 << 16;
 constexpr std::size_t kNoiseWrap = 16;
 
@@ -85,7 +86,7 @@ __attribute__((target("avx2"))) int ExposeRunAvx2(const float* level, const floa
 __attribute__((target("avx2"))) void ExposeTailAvx2(const float* level, const float* gain,
                                                     const NoiseWalk& noise, std::size_t pixel,
                                                     int n, std::uint8_t* out) {
-  // The noise run is readable eight samples past any start (it repeats its first eight).
+  // The noise run is readable kNoiseWrap samples past any start (it repeats its first ones).
   const __m256i used =
       _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   alignas(16) std::array<std::uint8_t, 16> bytes{};
