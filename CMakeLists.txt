@@ -9,6 +9,13 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
+# A warm rebuild (CI's second run, a developer's edit loop) reuses objects where ccache is installed.
+find_program(CYCLOPS_CCACHE ccache)
+if(CYCLOPS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER "${CYCLOPS_CCACHE}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CYCLOPS_CCACHE}")
+endif()
+
 option(CYCLOPS_WERROR "Treat warnings as errors (CI)" OFF)
 set(CYCLOPS_SANITIZE "" CACHE STRING "Sanitizers for host builds, e.g. address,undefined")
 option(CYCLOPS_FUZZ "Build libFuzzer harnesses (clang only)" OFF)

@@ -38,11 +38,12 @@ class FirmwareInTheLoop : public ::testing::Test {
   }
 
   template <class Done>
-  static bool PollUntil(milliseconds timeout, Done&& done, bool drive = false, float speed = 0) {
+  static bool PollUntil(milliseconds timeout, Done&& done, bool drive = false, float speed = 0,
+                        float steering_rad = 0) {
     const TimePoint end = clock_.Now() + timeout;
     while (clock_.Now() < end) {
       if (drive) {
-        link_->SetDriveSetpoint(speed, 0.0f);
+        link_->SetDriveSetpoint(speed, steering_rad);
       }
       link_->Poll(milliseconds(2));
       if (done()) {
@@ -110,6 +111,87 @@ TEST_F(FirmwareInTheLoop, TheCommandWatchdogTripsWithin100MsOfEmulatedTime) {
     return link_->telemetry()->message.mode == cyclops_link_Mode_MODE_DISARMED;
   }));
   EXPECT_EQ(link_->telemetry()->message.esc_pulse_us, 1500u);
+}
+
+// A stop cuts propulsion, never steering: the coasting truck keeps its wheels' angle until the
+// firmware's encoder says it stands, and only then centres them.
+struct StopTrace {
+  bool steered_while_rolling = true;  // every report while rolling had the wheels turned
+  bool throttle_cut = true;           // every report after the stop had the ESC at neutral
+  int rolling_reports = 0;
+  float centred_at_mps = -1.0f;  // the speed of the first report with the wheels centred
+};
+
+TEST_F(FirmwareInTheLoop, AnEstopCoastsTheTruckOnTheHostsSteeringAndCentresItAtStandstill) {
+  ASSERT_TRUE(Connect());
+  ASSERT_TRUE(link_->Arm());
+  const float steering = 0.2f;
+  PollUntil(
+      milliseconds(2500), [] { return false; }, true, 1.0f, steering);
+  ASSERT_EQ(link_->telemetry()->message.mode, cyclops_link_Mode_MODE_ARMED);
+  ASSERT_GT(link_->telemetry()->message.speed_mps, 0.9f);
+  link_->EmergencyStop();
+  StopTrace trace;
+  link_->set_telemetry_handler([&](const comms::TelemetrySample& s) {
+    const cyclops_link_Telemetry& t = s.message;
+    if (t.mode != cyclops_link_Mode_MODE_ESTOP) {
+      return;
+    }
+    trace.throttle_cut = trace.throttle_cut && t.esc_pulse_us == 1500u;
+    if (t.speed_mps > 0.05f) {
+      ++trace.rolling_reports;
+      trace.steered_while_rolling =
+          trace.steered_while_rolling && std::fabs(t.steering_rad - steering) < 0.01f;
+    } else if (trace.centred_at_mps < 0.0f && std::fabs(t.steering_rad) < 1e-3f) {
+      trace.centred_at_mps = t.speed_mps;
+    }
+  });
+  // The host keeps steering the truck through the stop, as the truck stack does.
+  ASSERT_TRUE(PollUntil(
+      milliseconds(8000), [&] { return trace.centred_at_mps >= 0.0f; }, true, 0.0f, steering));
+  link_->set_telemetry_handler(nullptr);
+  EXPECT_TRUE(trace.throttle_cut);
+  EXPECT_TRUE(trace.steered_while_rolling);
+  EXPECT_GT(trace.rolling_reports, 20);  // a second of coasting, at 50 reports a second
+  EXPECT_LE(trace.centred_at_mps, 0.03f);
+  EXPECT_EQ(link_->telemetry()->message.mode, cyclops_link_Mode_MODE_ESTOP);
+  link_->ClearEmergencyStop();
+  ASSERT_TRUE(PollUntil(milliseconds(1000), [] {
+    return link_->telemetry()->message.mode == cyclops_link_Mode_MODE_DISARMED;
+  }));
+}
+
+TEST_F(FirmwareInTheLoop, AHostThatFallsSilentLeavesTheWheelsAtTheirAngleUntilTheTruckStands) {
+  ASSERT_TRUE(Connect());
+  ASSERT_TRUE(link_->Arm());
+  const float steering = -0.15f;
+  PollUntil(
+      milliseconds(2500), [] { return false; }, true, 1.0f, steering);
+  ASSERT_EQ(link_->telemetry()->message.mode, cyclops_link_Mode_MODE_ARMED);
+  link_->ReleaseDrive();
+  StopTrace trace;
+  bool disarmed_while_rolling = false;
+  link_->set_telemetry_handler([&](const comms::TelemetrySample& s) {
+    const cyclops_link_Telemetry& t = s.message;
+    if (t.mode == cyclops_link_Mode_MODE_ARMED) {
+      return;
+    }
+    trace.throttle_cut = trace.throttle_cut && t.esc_pulse_us == 1500u;
+    if (t.speed_mps > 0.05f) {
+      ++trace.rolling_reports;
+      trace.steered_while_rolling =
+          trace.steered_while_rolling && std::fabs(t.steering_rad - steering) < 0.01f;
+      disarmed_while_rolling |= t.mode == cyclops_link_Mode_MODE_DISARMED;
+    } else if (trace.centred_at_mps < 0.0f && std::fabs(t.steering_rad) < 1e-3f) {
+      trace.centred_at_mps = t.speed_mps;
+    }
+  });
+  ASSERT_TRUE(PollUntil(milliseconds(8000), [&] { return trace.centred_at_mps >= 0.0f; }));
+  link_->set_telemetry_handler(nullptr);
+  EXPECT_TRUE(trace.throttle_cut);
+  EXPECT_TRUE(trace.steered_while_rolling);
+  EXPECT_TRUE(disarmed_while_rolling);  // the disarm timeout comes long before standstill
+  EXPECT_LE(trace.centred_at_mps, 0.03f);
 }
 
 // 10,000 corrupted and hostile frames, in a session but never armed. The host runs the same

@@ -60,15 +60,17 @@ CommandVerdict CommandGate::OnCommand(const cyclops_link_DriveCommand& command,
       SetMode(cyclops_link_Mode_MODE_ESTOP, ModeCause::kEstopCommand);
     }
     speed_target_mps_ = 0.0f;
-    steering_target_rad_ = 0.0f;
+    SteerToStandstill(command);
     return CommandVerdict::kAccepted;
   }
   switch (mode_) {
     case cyclops_link_Mode_MODE_ESTOP:
       if (!command.clear_estop) {
+        SteerToStandstill(command);  // the throttle stays latched
         return CommandVerdict::kEstopLatched;
       }
       SetMode(cyclops_link_Mode_MODE_DISARMED, ModeCause::kEstopCleared);
+      SettleSteering();
       return CommandVerdict::kAccepted;
     case cyclops_link_Mode_MODE_BOOT:
     case cyclops_link_Mode_MODE_DISARMED:
@@ -91,10 +93,26 @@ CommandVerdict CommandGate::OnCommand(const cyclops_link_DriveCommand& command,
 void CommandGate::Apply(const cyclops_link_DriveCommand& command, std::uint64_t now_us) {
   last_accepted_us_ = now_us;
   speed_target_mps_ = std::clamp(command.speed_ref_mps, 0.0f, config_.max_speed_mps);
-  steering_target_rad_ = command.steering_rad;
+  if (!command.keep_steering) {
+    steering_target_rad_ = command.steering_rad;
+  }
 }
 
-void CommandGate::Update(std::uint64_t now_us, float dt_s) {
+void CommandGate::SteerToStandstill(const cyclops_link_DriveCommand& command) {
+  if (!command.keep_steering) {
+    steering_target_rad_ = command.steering_rad;
+  }
+  SettleSteering();
+}
+
+void CommandGate::SettleSteering() {
+  if (mode_ != cyclops_link_Mode_MODE_ARMED && !rolling_) {
+    steering_target_rad_ = 0.0f;
+  }
+}
+
+void CommandGate::Update(std::uint64_t now_us, float dt_s, bool rolling) {
+  rolling_ = rolling;
   const std::uint64_t silent_us = now_us > last_accepted_us_ ? now_us - last_accepted_us_ : 0;
   if (mode_ == cyclops_link_Mode_MODE_ARMED && silent_us >= config_.command_timeout_us) {
     SetMode(cyclops_link_Mode_MODE_FAILSAFE, ModeCause::kCommandTimeout);
@@ -105,13 +123,12 @@ void CommandGate::Update(std::uint64_t now_us, float dt_s) {
       SetMode(cyclops_link_Mode_MODE_DISARMED, ModeCause::kDisarmTimeout);
     } else {
       speed_target_mps_ = std::max(0.0f, speed_target_mps_ - config_.failsafe_decel_mps2 * dt_s);
-      steering_target_rad_ = 0.0f;
     }
   }
   if (!outputs_live()) {
     speed_target_mps_ = 0.0f;
-    steering_target_rad_ = 0.0f;
   }
+  SettleSteering();
 }
 
 void CommandGate::StartSession() {
@@ -121,8 +138,8 @@ void CommandGate::StartSession() {
   }
   if (mode_ != cyclops_link_Mode_MODE_ESTOP) {
     speed_target_mps_ = 0.0f;
-    steering_target_rad_ = 0.0f;
   }
+  SettleSteering();
 }
 
 void CommandGate::SetMode(cyclops_link_Mode mode, ModeCause cause) {

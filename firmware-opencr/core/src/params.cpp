@@ -51,6 +51,7 @@ constexpr ParamSpec kSpecs[] = {
     CYCLOPS_PARAM(TRUCK_ID, truck_id, 0.0f, 15.0f, true, true),
     CYCLOPS_PARAM(ESC_BRAKE_US, esc_brake_us, 0.0f, 2000.0f, true, true),
     CYCLOPS_PARAM(ESTOP_BRAKE_MS, estop_brake_ms, 0.0f, 5000.0f, true, true),
+    CYCLOPS_PARAM(STANDSTILL_MPS, standstill_mps, 0.005f, 0.5f, false, false),
 };
 
 #undef CYCLOPS_PARAM

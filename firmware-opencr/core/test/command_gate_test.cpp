@@ -8,6 +8,9 @@ namespace cyclops::fw {
 namespace {
 
 constexpr CommandGate::Config kConfig{100'000, 500'000, 2.0f, 2.0f};
+// The encoder's verdict, as Update takes it.
+constexpr bool kRolling = true;
+constexpr bool kStanding = false;
 
 cyclops_link_DriveCommand Command(std::uint32_t sequence, float speed, bool arm = false) {
   cyclops_link_DriveCommand c = cyclops_link_DriveCommand_init_zero;
@@ -66,18 +69,17 @@ TEST(CommandGate, ClampsSpeedToTheForwardRange) {
 TEST(CommandGate, FailsSafeAfterTheCommandTimeoutAndRampsDown) {
   CommandGate gate(kConfig);
   gate.OnCommand(Command(1, 1.0f, true), 0);
-  gate.Update(90'000, 0.01f);
+  gate.Update(90'000, 0.01f, kRolling);
   EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ARMED);
-  gate.Update(100'000, 0.01f);
+  gate.Update(100'000, 0.01f, kRolling);
   EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
   EXPECT_EQ(gate.mode_cause(), ModeCause::kCommandTimeout);
   EXPECT_FLOAT_EQ(gate.speed_target_mps(), 1.0f - 2.0f * 0.01f);
-  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.0f);
   for (std::uint64_t t = 110'000; t < 500'000; t += 10'000) {
-    gate.Update(t, 0.01f);
+    gate.Update(t, 0.01f, kRolling);
   }
   EXPECT_NEAR(gate.speed_target_mps(), 1.0f - 2.0f * 0.40f, 1e-5f);  // 40 ramp steps so far
-  gate.Update(500'000, 0.01f);
+  gate.Update(500'000, 0.01f, kStanding);
   EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
   EXPECT_EQ(gate.speed_target_mps(), 0.0f);
   EXPECT_TRUE(gate.timed_out_since_arm());
@@ -86,7 +88,7 @@ TEST(CommandGate, FailsSafeAfterTheCommandTimeoutAndRampsDown) {
 TEST(CommandGate, AFreshCommandBeforeTheDisarmTimeoutResumes) {
   CommandGate gate(kConfig);
   gate.OnCommand(Command(1, 1.0f, true), 0);
-  gate.Update(150'000, 0.01f);
+  gate.Update(150'000, 0.01f, kStanding);
   ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
   EXPECT_EQ(gate.OnCommand(Command(1, 1.0f), 160'000), CommandVerdict::kStale);  // never stale
   EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
@@ -98,8 +100,8 @@ TEST(CommandGate, AFreshCommandBeforeTheDisarmTimeoutResumes) {
 TEST(CommandGate, AfterDisarmOnlyAnExplicitArmRaisesTheThrottle) {
   CommandGate gate(kConfig);
   gate.OnCommand(Command(1, 1.0f, true), 0);
-  gate.Update(100'000, 0.01f);
-  gate.Update(500'000, 0.01f);
+  gate.Update(100'000, 0.01f, kStanding);
+  gate.Update(500'000, 0.01f, kStanding);
   ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
   EXPECT_EQ(gate.OnCommand(Command(2, 1.0f), 510'000), CommandVerdict::kNotArmed);
   EXPECT_EQ(gate.speed_target_mps(), 0.0f);
@@ -133,6 +135,84 @@ TEST(CommandGate, ANewSessionDisarmsAndForgetsTheSequence) {
   EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
   EXPECT_EQ(gate.mode_cause(), ModeCause::kNewSession);
   EXPECT_EQ(gate.OnCommand(Command(1, 0.5f, true), 10'000), CommandVerdict::kAccepted);
+}
+
+TEST(CommandGate, FailingSafeHoldsTheLastSteeringUntilTheTruckStands) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(100'000, 0.01f, kRolling);
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_TRUE(gate.steering_held());
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  // Past the disarm timeout the truck may still roll: the wheels keep their angle.
+  gate.Update(600'000, 0.01f, kRolling);
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  gate.Update(610'000, 0.01f, kStanding);
+  EXPECT_FALSE(gate.steering_held());
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);
+  // Standing and disarmed, it stays centred however it is later rolled.
+  gate.Update(620'000, 0.01f, kRolling);
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);
+}
+
+TEST(CommandGate, AnEstopCutsPropulsionButKeepsTheHostsSteeringWhileRolling) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(10'000, 0.01f, kRolling);
+  auto stop = Command(2, 1.0f);
+  stop.estop = true;
+  stop.steering_rad = 0.2f;
+  ASSERT_EQ(gate.OnCommand(stop, 20'000), CommandVerdict::kAccepted);
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.2f);
+  stop.sequence = 3;
+  stop.steering_rad = -0.15f;
+  gate.OnCommand(stop, 40'000);
+  gate.Update(40'000, 0.01f, kRolling);
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), -0.15f);
+  // A command that does not repeat the e-stop steers too; its speed stays latched off.
+  EXPECT_EQ(gate.OnCommand(Command(4, 1.0f, true), 50'000), CommandVerdict::kEstopLatched);
+  gate.Update(50'000, 0.01f, kRolling);
+  EXPECT_EQ(gate.speed_target_mps(), 0.0f);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  // The host falls silent: the last steering holds, with no timeout to straighten it.
+  gate.Update(2'000'000, 0.01f, kRolling);
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  // Standing: the wheels centre, and the host's steering no longer moves them.
+  gate.Update(2'010'000, 0.01f, kStanding);
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);
+  stop.sequence = 5;
+  gate.OnCommand(stop, 2'020'000);
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);
+}
+
+TEST(CommandGate, KeepSteeringLeavesTheWheelsAngle) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(10'000, 0.01f, kRolling);
+  auto stop = Command(2, 0.0f);
+  stop.estop = true;
+  stop.steering_rad = 0.0f;
+  stop.keep_steering = true;
+  gate.OnCommand(stop, 20'000);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+}
+
+TEST(CommandGate, ANewSessionOfARollingTruckHoldsItsSteering) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  gate.Update(10'000, 0.01f, kRolling);
+  gate.StartSession();
+  EXPECT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  EXPECT_EQ(gate.OnCommand(Command(1, 0.5f), 20'000), CommandVerdict::kNotArmed);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  gate.Update(30'000, 0.01f, kStanding);
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);
 }
 
 }  // namespace

@@ -244,9 +244,15 @@ void OpencrLink::SendDriveCommand(TimePoint now) {
   command.sequence = ++command_sequence_;
   command.estop = estop_latched_;
   command.clear_estop = clear_estop_pending_ && !estop_latched_;
-  if (!estop_latched_ && !setpoint_stale()) {
-    command.speed_ref_mps = setpoint_speed_mps_;
+  // An e-stop cuts propulsion but keeps steering the rolling truck; without a fresh setpoint
+  // there is no steering to send, and the firmware keeps the wheels' angle.
+  const bool fresh = !setpoint_stale();
+  command.keep_steering = !fresh;
+  if (fresh) {
     command.steering_rad = setpoint_steering_rad_;
+  }
+  if (!estop_latched_ && fresh) {
+    command.speed_ref_mps = setpoint_speed_mps_;
     command.arm = arm_pending_;
   }
   last_command_sent_ = now;

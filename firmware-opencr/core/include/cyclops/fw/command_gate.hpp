@@ -35,10 +35,14 @@ const char* ToString(ModeCause cause);
 //  - DISARMED: neutral. A finite command with `arm` and a fresh sequence arms.
 //  - ARMED: the command's speed (clamped to [0, V^max]) and steering are the targets.
 //  - FAILSAFE: no valid command for the command timeout (the firmware cuts the throttle). The
-//    speed target ramps to zero at the
-//    fail-safe deceleration and steering to centre; a fresh command before the disarm timeout
-//    resumes, after it the gate disarms.
+//    speed target ramps to zero at the fail-safe deceleration; a fresh command before the
+//    disarm timeout resumes, after it the gate disarms.
 //  - ESTOP: latched by `estop` until a command with `clear_estop` (then DISARMED).
+// Stopping cuts propulsion, never steering: the ESCs cannot brake, so a truck coasts about a
+// metre from top speed, and with its wheels straight in a curve it would leave its lane. While
+// the truck rolls, ESTOP keeps applying the steering of every fresh, finite command (the host
+// steers it to a stop; the latch holds the throttle), and FAILSAFE and DISARMED hold the last
+// accepted steering. Only once the encoder says the truck stands do the wheels centre.
 class CommandGate {
  public:
   struct Config {
@@ -51,8 +55,10 @@ class CommandGate {
   explicit CommandGate(const Config& config) : config_(config) {}
 
   CommandVerdict OnCommand(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
-  // Advances the timeouts and the fail-safe ramp by one control period.
-  void Update(std::uint64_t now_us, float dt_s);
+  // Advances the timeouts and the fail-safe ramp by one control period; `rolling` is the
+  // encoder's verdict (faster than the standstill speed), which decides whether a stop may
+  // centre the wheels yet.
+  void Update(std::uint64_t now_us, float dt_s, bool rolling);
   // The host started a new session (its Hello): disarm unless e-stopped, forget the sequence.
   void StartSession();
   void set_config(const Config& config) { config_ = config; }
@@ -70,10 +76,17 @@ class CommandGate {
   std::uint32_t last_sequence() const { return last_sequence_; }
   std::uint64_t last_accepted_us() const { return last_accepted_us_; }
   bool timed_out_since_arm() const { return timed_out_since_arm_; }
+  // Steering is held (or, in ESTOP, taken from the host) rather than centred: the outputs are
+  // not live and the truck still rolls.
+  bool steering_held() const { return mode_ != cyclops_link_Mode_MODE_ARMED && rolling_; }
 
  private:
   void SetMode(cyclops_link_Mode mode, ModeCause cause);
   void Apply(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
+  // ESTOP: the host's steering, while the truck rolls.
+  void SteerToStandstill(const cyclops_link_DriveCommand& command);
+  // Outside ARMED: the wheels of a truck that stands centre; a rolling one's keep their angle.
+  void SettleSteering();
 
   Config config_;
   cyclops_link_Mode mode_ = cyclops_link_Mode_MODE_DISARMED;
@@ -83,6 +96,7 @@ class CommandGate {
   std::uint32_t last_sequence_ = 0;
   std::uint64_t last_accepted_us_ = 0;
   bool timed_out_since_arm_ = false;
+  bool rolling_ = false;
   float speed_target_mps_ = 0.0f;
   float steering_target_rad_ = 0.0f;
 };

@@ -44,6 +44,10 @@ struct Params {
   // No brake by default: an e-stop leaves the ESC at neutral.
   float esc_brake_us = 0.0f;
   float estop_brake_ms = 0.0f;
+  // A stop keeps the wheels' angle until the encoder reads less than this (a stop never
+  // straightens the wheels of a rolling truck); the encoder resolves about 0.02 m/s (one edge in
+  // its 250 ms zero-speed timeout).
+  float standstill_mps = 0.03f;
 
   // The defaults for one truck: its Table II motor map. Trucks beyond 2 get truck 0's.
   static Params ForTruck(std::uint32_t truck_id);

@@ -86,7 +86,8 @@ struct LinkStatistics {
 // Safety contract: DriveCommands go out only while the link is connected to a compatible
 // firmware and the caller keeps its setpoint fresh; arming is explicit (Arm) and never
 // repeated by the link after the firmware disarms; an e-stop is sent on every command until
-// cleared. Everything else falls to the firmware's own watchdog.
+// cleared, carrying the setpoint's steering while it is fresh (a stop cuts propulsion, never
+// steering). Everything else falls to the firmware's own watchdog.
 class OpencrLink {
  public:
   using TelemetryHandler = std::function<void(const TelemetrySample&)>;
@@ -116,7 +117,8 @@ class OpencrLink {
   // (and nothing sent) unless connected.
   bool Arm();
   bool arm_pending() const { return arm_pending_; }
-  // Latches an e-stop: sent at once and on every command period until ClearEmergencyStop.
+  // Latches an e-stop: sent at once and on every command period until ClearEmergencyStop; the
+  // setpoint's steering still steers the rolling truck.
   void EmergencyStop();
   void ClearEmergencyStop();
   bool setpoint_stale() const;
