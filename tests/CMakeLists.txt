@@ -101,14 +101,15 @@ if(CYCLOPS_BENCHMARKS)
   add_test(NAME fw_drive_command_frame_budget
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/cost.sh" "$<TARGET_FILE:bench_fw_frame_cost>"
             fw_drive_command_frame 1000 frame 5000)
-  # Per 10 ms: the control tick with command handling (budget 2,000 = 0.1 % of the 216 MHz
-  # core), and the same with 50 Hz telemetry, whose nanopb encoding costs more than all the rest.
+  # Per 10 ms: the control tick with command handling (budget 3,000 = 0.14 % of the 216 MHz
+  # core; each command carries its stop path, eight angles), and the same with 50 Hz telemetry,
+  # whose nanopb encoding costs more than all the rest.
   add_test(NAME fw_tick_control_budget
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/cost.sh" "$<TARGET_FILE:bench_fw_tick_cost>"
-            fw_tick_control_and_commands_host 1000 tick 2000 commands)
+            fw_tick_control_and_commands_host 1000 tick 3000 commands)
   add_test(NAME fw_tick_budget
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/cost.sh" "$<TARGET_FILE:bench_fw_tick_cost>"
-            fw_tick_with_telemetry_host 1000 tick 6000)
+            fw_tick_with_telemetry_host 1000 tick 7000)
   set_tests_properties(fw_drive_command_frame_budget fw_tick_control_budget fw_tick_budget
     PROPERTIES LABELS "bench;protocol")
 endif()
@@ -208,7 +209,7 @@ set_tests_properties(fil_selftest PROPERTIES LABELS "fil" TIMEOUT 60
 # Instructions per 10 ms tick on the target build (Cortex-M7 code under QEMU -icount).
 add_test(NAME fil_tick_cost
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fil/tick_cost.sh" "${CYCLOPS_QEMU_SYSTEM_ARM}"
-          "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-tick-cost.elf" 2000 6500)
+          "${CYCLOPS_QEMU_IMAGES}/cyclops-fw-qemu-tick-cost.elf" 3500 8000)
 set_tests_properties(fil_tick_cost PROPERTIES LABELS "fil;bench" TIMEOUT 60)
 
 # The tests that run programs against each other in real time (ptys, DDS, a browser, QEMU)

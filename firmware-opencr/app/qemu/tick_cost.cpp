@@ -66,6 +66,12 @@ unsigned long long Measure(const fw::Params& params, int ticks) {
       c.speed_ref_mps = 1.2f;
       c.steering_rad = -0.0873f;
       c.arm = sequence == 1;
+      // A whole stop path, as the truck stack sends with every command.
+      c.stop_path_step_m = 0.2f;
+      c.stop_path_rad_count = 8;
+      for (pb_size_t k = 0; k < c.stop_path_rad_count; ++k) {
+        c.stop_path_rad[k] = -0.0873f + 0.01f * static_cast<float>(k);
+      }
       channel.to_firmware.Push(host.Encode(c));
     }
     if (!command_due && clock.now_us < firmware.next_deadline_us()) {

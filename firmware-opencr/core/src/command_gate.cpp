@@ -93,26 +93,69 @@ CommandVerdict CommandGate::OnCommand(const cyclops_link_DriveCommand& command,
 void CommandGate::Apply(const cyclops_link_DriveCommand& command, std::uint64_t now_us) {
   last_accepted_us_ = now_us;
   speed_target_mps_ = std::clamp(command.speed_ref_mps, 0.0f, config_.max_speed_mps);
-  if (!command.keep_steering) {
-    steering_target_rad_ = command.steering_rad;
+  TakeSteering(command);
+  steering_target_rad_ = commanded_steering_rad_;
+  stop_finished_ = false;  // driving: the next stop steers until the truck stands
+}
+
+void CommandGate::TakeSteering(const cyclops_link_DriveCommand& command) {
+  if (command.keep_steering) {
+    return;  // the angle and the path in force, from where they began
   }
+  commanded_steering_rad_ = command.steering_rad;
+  // A path needs a positive step and finite angles; anything else is no path (hold).
+  bool valid = command.stop_path_step_m > 0.0f && std::isfinite(command.stop_path_step_m);
+  for (pb_size_t k = 0; k < command.stop_path_rad_count && valid; ++k) {
+    valid = std::isfinite(command.stop_path_rad[k]);
+  }
+  stop_path_count_ = valid ? command.stop_path_rad_count : 0;
+  for (std::size_t k = 0; k < stop_path_count_; ++k) {
+    stop_path_rad_[k] = command.stop_path_rad[k];
+  }
+  stop_path_step_m_ = command.stop_path_step_m;
+  stop_path_origin_count_ = motion_.wheel_count;
 }
 
 void CommandGate::SteerToStandstill(const cyclops_link_DriveCommand& command) {
-  if (!command.keep_steering) {
-    steering_target_rad_ = command.steering_rad;
-  }
+  TakeSteering(command);
   SettleSteering();
 }
 
-void CommandGate::SettleSteering() {
-  if (mode_ != cyclops_link_Mode_MODE_ARMED && !rolling_) {
-    steering_target_rad_ = 0.0f;
+float CommandGate::StopPathAt(float distance_m) const {
+  if (stop_path_count_ == 0) {
+    return commanded_steering_rad_;
   }
+  // Point 0 is the command's own steering, point k its path's element k - 1.
+  const float u = std::max(0.0f, distance_m / stop_path_step_m_);
+  const auto k = static_cast<std::size_t>(u);
+  if (k >= stop_path_count_) {
+    return stop_path_rad_[stop_path_count_ - 1];
+  }
+  const float from = k == 0 ? commanded_steering_rad_ : stop_path_rad_[k - 1];
+  return from + (u - static_cast<float>(k)) * (stop_path_rad_[k] - from);
 }
 
-void CommandGate::Update(std::uint64_t now_us, float dt_s, bool rolling) {
-  rolling_ = rolling;
+void CommandGate::SettleSteering() {
+  if (mode_ == cyclops_link_Mode_MODE_ARMED) {
+    stop_finished_ = false;
+    return;
+  }
+  // A stop ends at standstill: the wheels centre, and a truck rolled afterwards (pushed, or
+  // on a slope) is no stop to steer.
+  if (!motion_.rolling || stop_finished_) {
+    stop_finished_ = true;
+    steering_target_rad_ = 0.0f;
+    return;
+  }
+  // Signed difference, so the path survives the count's wrap.
+  const auto counts =
+      static_cast<std::int32_t>(static_cast<std::uint32_t>(motion_.wheel_count) -
+                                static_cast<std::uint32_t>(stop_path_origin_count_));
+  steering_target_rad_ = StopPathAt(static_cast<float>(counts) * motion_.metres_per_count);
+}
+
+void CommandGate::Update(std::uint64_t now_us, float dt_s, const Motion& motion) {
+  motion_ = motion;
   const std::uint64_t silent_us = now_us > last_accepted_us_ ? now_us - last_accepted_us_ : 0;
   if (mode_ == cyclops_link_Mode_MODE_ARMED && silent_us >= config_.command_timeout_us) {
     SetMode(cyclops_link_Mode_MODE_FAILSAFE, ModeCause::kCommandTimeout);

@@ -286,7 +286,9 @@ void Firmware::SendParamValue(std::uint32_t request_id, cyclops_link_ParamId id,
 void Firmware::ControlTick(std::uint64_t now_us) {
   const float dt_s = static_cast<float>(period_us_) * 1e-6f;
   const float speed_mps = encoder_speed_.Update(board_.encoder.Read(), now_us, dt_s);
-  gate_.Update(now_us, dt_s, speed_mps > params_.standstill_mps);
+  gate_.Update(now_us, dt_s,
+               {speed_mps > params_.standstill_mps, encoder_speed_.count(),
+                encoder_speed_.metres_per_count()});
   OnModeChange(now_us);
 
   const float target_mps = gate_.speed_target_mps();

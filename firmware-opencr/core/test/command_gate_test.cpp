@@ -8,9 +8,14 @@ namespace cyclops::fw {
 namespace {
 
 constexpr CommandGate::Config kConfig{100'000, 500'000, 2.0f, 2.0f};
-// The encoder's verdict, as Update takes it.
-constexpr bool kRolling = true;
-constexpr bool kStanding = false;
+// The encoder's verdict, as Update takes it: 1 cm a count.
+constexpr float kMetresPerCount = 0.01f;
+constexpr CommandGate::Motion kStanding{false, 0, kMetresPerCount};
+constexpr CommandGate::Motion kRolling{true, 0, kMetresPerCount};
+CommandGate::Motion RolledTo(float distance_m) {
+  return {true, static_cast<std::int32_t>(std::lround(distance_m / kMetresPerCount)),
+          kMetresPerCount};
+}
 
 cyclops_link_DriveCommand Command(std::uint32_t sequence, float speed, bool arm = false) {
   cyclops_link_DriveCommand c = cyclops_link_DriveCommand_init_zero;
@@ -213,6 +218,72 @@ TEST(CommandGate, ANewSessionOfARollingTruckHoldsItsSteering) {
   EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
   gate.Update(30'000, 0.01f, kStanding);
   EXPECT_EQ(gate.steering_target_rad(), 0.0f);
+}
+
+TEST(CommandGate, WithoutTheHostTheWheelsFollowTheLastStopPathByDistance) {
+  CommandGate gate(kConfig);
+  gate.Update(0, 0.01f, RolledTo(1.00f));
+  auto c = Command(1, 1.0f, true);
+  c.steering_rad = 0.10f;  // the bend now; it ends 0.4 m on, the path says
+  c.stop_path_step_m = 0.2f;
+  c.stop_path_rad_count = 4;
+  c.stop_path_rad[0] = 0.10f;
+  c.stop_path_rad[1] = 0.04f;
+  c.stop_path_rad[2] = -0.02f;
+  c.stop_path_rad[3] = 0.0f;
+  gate.OnCommand(c, 0);
+  gate.Update(150'000, 0.01f, RolledTo(1.10f));
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_NEAR(gate.steering_target_rad(), 0.10f, 1e-6f);  // between 0 and the first point
+  gate.Update(160'000, 0.01f, RolledTo(1.30f));
+  EXPECT_NEAR(gate.steering_target_rad(), 0.07f, 1e-5f);  // half way from 0.10 to 0.04
+  gate.Update(170'000, 0.01f, RolledTo(1.50f));
+  EXPECT_NEAR(gate.steering_target_rad(), 0.01f, 1e-5f);
+  gate.Update(700'000, 0.01f, RolledTo(2.50f));  // disarmed by now, still rolling
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_DISARMED);
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);  // past the path's end its last angle holds
+  gate.Update(710'000, 0.01f, {false, 250, kMetresPerCount});
+  EXPECT_EQ(gate.steering_target_rad(), 0.0f);
+}
+
+TEST(CommandGate, ASilentHostInEstopLeavesTheStopPathToSteer) {
+  CommandGate gate(kConfig);
+  gate.OnCommand(Command(1, 1.0f, true), 0);
+  auto stop = Command(2, 0.0f);
+  stop.estop = true;
+  stop.steering_rad = 0.2f;
+  stop.stop_path_step_m = 0.5f;
+  stop.stop_path_rad_count = 1;
+  stop.stop_path_rad[0] = 0.0f;
+  gate.Update(10'000, 0.01f, RolledTo(0.0f));
+  gate.OnCommand(stop, 10'000);
+  gate.Update(20'000, 0.01f, RolledTo(0.25f));
+  EXPECT_NEAR(gate.steering_target_rad(), 0.1f, 1e-5f);
+  // A fresh e-stop command moves the path's origin to where the wheel is now.
+  stop.sequence = 3;
+  gate.OnCommand(stop, 30'000);
+  gate.Update(30'000, 0.01f, RolledTo(0.25f));
+  EXPECT_NEAR(gate.steering_target_rad(), 0.2f, 1e-5f);
+}
+
+TEST(CommandGate, ABadStopPathIsNoPathAndTheSteeringHolds) {
+  CommandGate gate(kConfig);
+  auto c = Command(1, 1.0f, true);
+  c.stop_path_step_m = 0.2f;
+  c.stop_path_rad_count = 2;
+  c.stop_path_rad[0] = 0.3f;
+  c.stop_path_rad[1] = std::nanf("");
+  gate.OnCommand(c, 0);
+  gate.Update(150'000, 0.01f, RolledTo(0.3f));
+  ASSERT_EQ(gate.mode(), cyclops_link_Mode_MODE_FAILSAFE);
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
+  auto d = Command(2, 1.0f);
+  d.stop_path_step_m = -1.0f;
+  d.stop_path_rad_count = 1;
+  d.stop_path_rad[0] = 0.3f;
+  gate.OnCommand(d, 160'000);
+  gate.Update(300'000, 0.01f, RolledTo(0.6f));
+  EXPECT_FLOAT_EQ(gate.steering_target_rad(), 0.1f);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "cyclops/comms/opencr_link.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 
@@ -250,6 +251,9 @@ void OpencrLink::SendDriveCommand(TimePoint now) {
   command.keep_steering = !fresh;
   if (fresh) {
     command.steering_rad = setpoint_steering_rad_;
+    command.stop_path_rad_count = static_cast<pb_size_t>(stop_path_count_);
+    std::copy_n(stop_path_rad_.begin(), stop_path_count_, command.stop_path_rad);
+    command.stop_path_step_m = stop_path_step_m_;
   }
   if (!estop_latched_ && fresh) {
     command.speed_ref_mps = setpoint_speed_mps_;
@@ -299,6 +303,14 @@ bool OpencrLink::Arm() {
   }
   arm_pending_ = true;
   return true;
+}
+
+void OpencrLink::SetStopPath(std::span<const double> steering_rad, double step_m) {
+  stop_path_count_ = std::min(steering_rad.size(), kMaxStopPath);
+  for (std::size_t k = 0; k < stop_path_count_; ++k) {
+    stop_path_rad_[k] = static_cast<float>(steering_rad[k]);
+  }
+  stop_path_step_m_ = static_cast<float>(step_m);
 }
 
 void OpencrLink::EmergencyStop() {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "link.pb.h"
@@ -41,8 +43,12 @@ const char* ToString(ModeCause cause);
 // Stopping cuts propulsion, never steering: the ESCs cannot brake, so a truck coasts about a
 // metre from top speed, and with its wheels straight in a curve it would leave its lane. While
 // the truck rolls, ESTOP keeps applying the steering of every fresh, finite command (the host
-// steers it to a stop; the latch holds the throttle), and FAILSAFE and DISARMED hold the last
-// accepted steering. Only once the encoder says the truck stands do the wheels centre.
+// steers it to a stop; the latch holds the throttle). Without a fresh command (FAILSAFE,
+// DISARMED, or a host silent in ESTOP) the wheels follow the last accepted command's stop path
+// by the encoder's distance since it came, the last angle holding past its end, or hold the
+// last steering if it had none: one angle held from a curve into the straight after it (or
+// from a straight into a curve) takes a coasting truck across the lane's edge. Only once the
+// encoder says the truck stands do the wheels centre.
 class CommandGate {
  public:
   struct Config {
@@ -55,10 +61,15 @@ class CommandGate {
   explicit CommandGate(const Config& config) : config_(config) {}
 
   CommandVerdict OnCommand(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
-  // Advances the timeouts and the fail-safe ramp by one control period; `rolling` is the
-  // encoder's verdict (faster than the standstill speed), which decides whether a stop may
-  // centre the wheels yet.
-  void Update(std::uint64_t now_us, float dt_s, bool rolling);
+  // What the encoder says of the truck, each control period.
+  struct Motion {
+    bool rolling = false;  // faster than the standstill speed: a stop may not centre the wheels
+    std::int32_t wheel_count = 0;
+    float metres_per_count = 0.0f;
+  };
+
+  // Advances the timeouts, the fail-safe ramp and a stop's steering by one control period.
+  void Update(std::uint64_t now_us, float dt_s, const Motion& motion);
   // The host started a new session (its Hello): disarm unless e-stopped, forget the sequence.
   void StartSession();
   void set_config(const Config& config) { config_ = config; }
@@ -78,15 +89,19 @@ class CommandGate {
   bool timed_out_since_arm() const { return timed_out_since_arm_; }
   // Steering is held (or, in ESTOP, taken from the host) rather than centred: the outputs are
   // not live and the truck still rolls.
-  bool steering_held() const { return mode_ != cyclops_link_Mode_MODE_ARMED && rolling_; }
+  bool steering_held() const { return mode_ != cyclops_link_Mode_MODE_ARMED && motion_.rolling; }
 
  private:
   void SetMode(cyclops_link_Mode mode, ModeCause cause);
   void Apply(const cyclops_link_DriveCommand& command, std::uint64_t now_us);
   // ESTOP: the host's steering, while the truck rolls.
   void SteerToStandstill(const cyclops_link_DriveCommand& command);
-  // Outside ARMED: the wheels of a truck that stands centre; a rolling one's keep their angle.
+  // A fresh command's steering, and its stop path from where the wheel is now.
+  void TakeSteering(const cyclops_link_DriveCommand& command);
+  // Outside ARMED: the wheels of a truck that stands centre; a rolling one's follow the stop
+  // path (or keep their angle).
   void SettleSteering();
+  float StopPathAt(float distance_m) const;
 
   Config config_;
   cyclops_link_Mode mode_ = cyclops_link_Mode_MODE_DISARMED;
@@ -96,7 +111,15 @@ class CommandGate {
   std::uint32_t last_sequence_ = 0;
   std::uint64_t last_accepted_us_ = 0;
   bool timed_out_since_arm_ = false;
-  bool rolling_ = false;
+  Motion motion_;
+  bool stop_finished_ = true;  // a truck boots standing
+  // The last accepted command's steering and stop path, and the wheel count it came at.
+  float commanded_steering_rad_ = 0.0f;
+  std::array<float, sizeof(cyclops_link_DriveCommand::stop_path_rad) / sizeof(float)>
+      stop_path_rad_{};
+  std::size_t stop_path_count_ = 0;
+  float stop_path_step_m_ = 0.0f;
+  std::int32_t stop_path_origin_count_ = 0;
   float speed_target_mps_ = 0.0f;
   float steering_target_rad_ = 0.0f;
 };

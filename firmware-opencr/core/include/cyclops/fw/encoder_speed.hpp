@@ -24,6 +24,7 @@ class EncoderSpeed {
 
   float speed_mps() const { return filtered_mps_; }
   std::int32_t count() const { return last_count_; }
+  float metres_per_count() const { return metres_per_count_; }
 
  private:
   float metres_per_count_ = 0.0f;

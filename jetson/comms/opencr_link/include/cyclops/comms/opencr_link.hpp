@@ -6,6 +6,7 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -111,6 +112,12 @@ class OpencrLink {
 
   // The speed and steering to command, stamped now; resent each command period while fresh.
   void SetDriveSetpoint(float speed_mps, float steering_rad);
+  // Where the truck would steer as it rolls on, should this end fall silent (DriveCommand
+  // stop_path_rad: at each `step_m` of wheel distance, at most kMaxStopPath angles); sent with
+  // the setpoint while it is fresh. Empty: the firmware holds the last angle.
+  void SetStopPath(std::span<const double> steering_rad, double step_m);
+  static constexpr std::size_t kMaxStopPath =
+      sizeof(cyclops_link_DriveCommand::stop_path_rad) / sizeof(float);
   // Stops sending DriveCommands at once; the firmware ramps down and disarms on its own.
   void ReleaseDrive();
   // Asks the firmware to arm with the next commands; cleared once it reports ARMED. False
@@ -173,6 +180,9 @@ class OpencrLink {
   std::optional<TimePoint> setpoint_time_;
   float setpoint_speed_mps_ = 0.0f;
   float setpoint_steering_rad_ = 0.0f;
+  std::array<float, kMaxStopPath> stop_path_rad_{};
+  std::size_t stop_path_count_ = 0;
+  float stop_path_step_m_ = 0.0f;
   bool arm_pending_ = false;
   bool estop_latched_ = false;
   bool clear_estop_pending_ = false;
