@@ -7,6 +7,7 @@ add_library(cyclops_control STATIC
   src/longitudinal/emergency_braking.cpp
   src/lateral/gain_schedule.cpp
   src/lateral/lane_keeping.cpp
+  src/lateral/path_memory.cpp
   src/lateral/trailer_follow.cpp
   src/supervisor/link_quality.cpp
   src/supervisor/modes.cpp
@@ -23,6 +24,7 @@ if(BUILD_TESTING)
       test/longitudinal/emergency_braking_test.cpp
       test/lateral/gain_schedule_test.cpp
       test/lateral/lane_keeping_test.cpp
+      test/lateral/path_memory_test.cpp
       test/lateral/trailer_follow_test.cpp
       test/supervisor/link_quality_test.cpp
       test/supervisor/supervisor_test.cpp

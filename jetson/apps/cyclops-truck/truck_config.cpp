@@ -137,6 +137,12 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
     return Status(s.code(), path + ": perception: " + s.message());
   }
   c.stack.trailer_follow.lidar_forward_m = c.perception.lidar_forward_m;
+  if (id == 0) {
+    // The leader brakes for whatever stands in the path it sweeps.
+    perception::SweptPathParams swept;
+    swept.lidar_forward_m = c.perception.lidar_forward_m;
+    c.perception.obstacle_path = swept;
+  }
   c.files = {path, perception_file};
   return c;
 }

@@ -9,6 +9,7 @@ add_library(cyclops_perception_lidar STATIC
   src/lidar_tracker.cpp
   src/line_fit.cpp
   src/scan_segmenter.cpp
+  src/swept_path.cpp
   src/track_filter.cpp)
 target_include_directories(cyclops_perception_lidar PUBLIC include)
 target_link_libraries(cyclops_perception_lidar PUBLIC cyclops_common Eigen3::Eigen)
@@ -19,7 +20,7 @@ if(BUILD_TESTING)
   cyclops_add_gtest(perception_lidar_test
     SOURCES test/geometry_test.cpp test/segmenter_test.cpp test/tracker_test.cpp
       test/sim_accuracy_test.cpp test/real_data_test.cpp test/params_test.cpp
-      test/allocation_test.cpp
+      test/allocation_test.cpp test/swept_path_test.cpp
     LIBS cyclops_perception_lidar cyclops_sim_sensors
     LABELS unit)
   target_compile_definitions(perception_lidar_test PRIVATE

@@ -92,6 +92,7 @@ std::string PayloadReader::String() {
 }
 
 void Put(PayloadWriter& w, const LaneEstimate& v) {
+  w.F64(v.preview_m);
   w.F64(v.preview_error_m);
   w.F64(v.heading_error_rad);
   w.F64(v.curvature_per_m);
@@ -149,6 +150,7 @@ void Put(PayloadWriter& w, const CenterCommand& v) {
 
 LaneEstimate GetLane(PayloadReader& r) {
   LaneEstimate v;
+  v.preview_m = r.F64();
   v.preview_error_m = r.F64();
   v.heading_error_rad = r.F64();
   v.curvature_per_m = r.F64();

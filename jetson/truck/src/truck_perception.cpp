@@ -25,7 +25,9 @@ TruckPerception::TruckPerception(const TruckPerceptionConfig& config)
       min_range_m_(config.lidar_min_range_m),
       max_range_m_(config.lidar_max_range_m),
       lidar_forward_m_(config.lidar_forward_m),
-      health_gates_lane_(config.health_gates_lane) {}
+      preview_m_(config.lane.preview_m),
+      health_gates_lane_(config.health_gates_lane),
+      obstacle_path_(config.obstacle_path) {}
 
 CameraReport TruckPerception::Camera(TimePoint stamp) const {
   // Unchecked (the original trucks), every frame is taken for a good one.
@@ -56,6 +58,7 @@ std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, doubl
     return std::nullopt;
   }
   LaneEstimate lane;
+  lane.preview_m = preview_m_;
   lane.preview_error_m = d.preview_error_m;
   lane.heading_error_rad = d.heading_error_rad;
   lane.curvature_per_m = d.curvature_per_m;
@@ -67,12 +70,28 @@ std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, doubl
 std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_min_rad,
                                                        double angle_increment_rad,
                                                        std::span<const float> ranges_m,
-                                                       TimePoint stamp) {
+                                                       TimePoint stamp,
+                                                       double path_curvature_per_m) {
   const perception::ScanView view{t_s,      angle_min_rad, angle_increment_rad,
                                   ranges_m, min_range_m_,  max_range_m_};
   // The lane's curvature bends the tracker's lane gate round the curve.
   const double curvature = lane().valid ? lane().curvature_per_m : 0.0;
   const Result<perception::TrailerTrack> track = lidar_.Update(view, curvature);
+  if (obstacle_path_) {
+    if (!track.ok()) {
+      return std::nullopt;  // a malformed scan: counted by the tracker, nothing seen
+    }
+    const std::optional<perception::PathObstacle> obstacle =
+        perception::NearestInSweptPath(lidar_.points(), path_curvature_per_m, *obstacle_path_);
+    if (!obstacle) {
+      return std::nullopt;
+    }
+    TrailerEstimate est;
+    est.gap_m = obstacle->distance_m;
+    est.lateral_m = obstacle->offset_m;
+    est.stamp = stamp;
+    return est;
+  }
   if (!track.ok() || !track->valid || track->state != perception::TargetState::kTracking) {
     return std::nullopt;  // measured in this scan, or not published
   }

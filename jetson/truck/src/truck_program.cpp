@@ -154,7 +154,8 @@ std::optional<TrailerEstimate> TruckProgram::OnScan(double t_s, double angle_min
     return std::nullopt;
   }
   std::optional<TrailerEstimate> ahead =
-      perception_->OnScan(t_s, angle_min_rad, angle_increment_rad, ranges_m, stamp);
+      perception_->OnScan(t_s, angle_min_rad, angle_increment_rad, ranges_m, stamp,
+                          stack_->state().path_curvature_per_m);
   stack_->OnLidar({stamp, ahead});
   if (sink_ != nullptr) {
     PayloadWriter w;

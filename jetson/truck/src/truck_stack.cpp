@@ -41,6 +41,7 @@ TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& c
       link_(link, clock, config_.link),
       lane_keeping_(config_.lane_keeping),
       trailer_follow_(config_.trailer_follow),
+      path_(config_.path_memory),
       gap_(config_.gap),
       profile_(config_.profile),
       braking_(config_.braking),
@@ -155,7 +156,7 @@ control::SupervisorInputs TruckStack::Monitor(TimePoint now, double speed_mps) {
   return in;
 }
 
-double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap_m) {
+double TruckStack::Longitudinal(TimePoint now, double dt_s, double speed_mps, double target_gap_m) {
   const control::SupervisorDecision& d = decision_;
   // The gap reference, moved towards its target at a bounded rate.
   const double gap_target = target_gap_m > 0.0
@@ -168,7 +169,7 @@ double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap
     gap_reference_m_ += std::clamp(gap_target - gap_reference_m_, -step, step);
   }
   if (ahead_pending_ && !config_.leader()) {
-    gap_.OnGap(ahead_->gap_m, gap_reference_m_, Seconds(ahead_->stamp));
+    gap_.OnGap(ahead_->gap_m, gap_reference_m_, Seconds(ahead_->stamp), speed_mps);
   }
   ahead_pending_ = false;
 
@@ -188,13 +189,23 @@ double TruckStack::Longitudinal(double dt_s, double speed_mps, double target_gap
   } else if ((d.faults & kFaultTrailerLost) != 0) {
     reference = 0.0;
   } else {
-    // Without V2V the predecessor's speed is what the lidar shows: this truck's speed less the
-    // rate at which the gap closes. Planning on 0 instead brakes the follower towards a stop
-    // and opens a gap wider than the one it means to keep, which in a curve takes the trailer
-    // out of the tracker's lane gate.
-    const double feed_forward = d.feed_forward
-                                    ? predecessor_->reference_mps
-                                    : std::max(0.0, speed_mps - gap_.gap_error_rate_mps());
+    // Without V2V the predecessor's reference is what the lidar shows (its speed, and how fast
+    // it slows). Planning on 0 instead brakes the follower towards a stop and opens a gap wider
+    // than the one it means to keep, which in a curve takes the trailer out of the tracker's
+    // lane gate.
+    const double sensed = gap_.SensedPredecessorReference(config_.predecessor_stop_lag_s);
+    double feed_forward = d.feed_forward ? predecessor_->reference_mps : sensed;
+    const double silent_s = std::chrono::duration<double>(now - *predecessor_received_).count();
+    const double late_s = std::chrono::duration<double>(config_.predecessor_late).count();
+    if (d.feed_forward && silent_s > late_s) {
+      // Its states have stopped coming: the first sign of a crashed Jetson or a cut cable,
+      // whose firmware cuts the throttle, and a truck that coasts slows faster than one that
+      // follows it on its speed. Plan on its throttle being cut too, so that the follower
+      // coasts with it, until the lidar has had the scans to tell; then on what the lidar
+      // shows. A link that is only lossy costs a moment's coasting.
+      const double confirm_s = std::chrono::duration<double>(config_.predecessor_confirm).count();
+      feed_forward = silent_s <= late_s + confirm_s ? 0.0 : std::min(feed_forward, sensed);
+    }
     reference = gap_.Reference(feed_forward);
   }
   if (d.stop == control::StopKind::kControlled) {
@@ -227,10 +238,14 @@ void TruckStack::Lateral(double dt_s, double speed_mps) {
       lane_keeping_.Reset(steer_rad_);
       return;
     }
-    case control::LateralSource::kHoldStraight:
-      // Nothing to steer by: ease the wheels straight.
+    case control::LateralSource::kLastPath:
       lane_keeping_.Reset(steer_rad_);
-      steer_rad_ = lane_keeping_.Update(0.0, 0.0, speed_mps, dt_s).steer_rad;
+      if (path_.known()) {
+        steer_rad_ = path_.Steer();
+      } else {
+        // Nothing to steer by: ease the wheels straight.
+        steer_rad_ = lane_keeping_.Update(0.0, 0.0, speed_mps, dt_s).steer_rad;
+      }
       trailer_follow_.Reset(steer_rad_);
       return;
   }
@@ -271,11 +286,33 @@ void TruckStack::Actuate(double reference_mps) {
     }
   }
   link_.SetDriveSetpoint(static_cast<float>(reference_mps), static_cast<float>(steer_rad_));
+  // Should this program fall silent now, the firmware steers the rest of the way by this.
+  link_.SetStopPath(path_.StopPath(), config_.path_memory.plan_step_m);
+}
+
+void TruckStack::Remember(TimePoint now, double dt_s, double speed_mps) {
+  const auto& t = link_.telemetry();
+  // The servo's own angle where the firmware reports it, else what was commanded.
+  const double wheel_rad = t ? static_cast<double>(t->message.steering_rad) : steer_rad_;
+  path_.Advance(speed_mps * dt_s, wheel_rad);
+  const bool camera_healthy = !camera_ || camera_->healthy;
+  if (camera_was_healthy_ && !camera_healthy) {
+    path_.ForgetSince(Seconds(now - config_.camera_fault_latency));
+  }
+  camera_was_healthy_ = camera_healthy;
+  if (lane_ && camera_healthy && lane_->confidence >= config_.min_lane_confidence &&
+      lane_->stamp != remembered_lane_) {
+    const double age_s = std::max(0.0, std::chrono::duration<double>(now - lane_->stamp).count());
+    path_.OnLane(lane_->preview_m, lane_->preview_error_m, lane_->heading_error_rad,
+                 lane_->curvature_per_m, Seconds(lane_->stamp), speed_mps * age_s);
+    remembered_lane_ = lane_->stamp;
+  }
 }
 
 void TruckStack::ControlStep(double dt_s) {
   const TimePoint now = clock_.Now();
   const double speed = measured_speed_mps();
+  Remember(now, dt_s, speed);
 
   // The targets: the leader's from the centre, a follower's relayed by its predecessor.
   // Until they reach it, a truck publishes no targets (a zero gap), and the truck behind does
@@ -303,7 +340,7 @@ void TruckStack::ControlStep(double dt_s) {
     }
     transitions_.push_back(*decision_.transition);
   }
-  const double reference = Longitudinal(dt_s, speed, target_gap);
+  const double reference = Longitudinal(now, dt_s, speed, target_gap);
   reference_mps_ = reference;
   Lateral(dt_s, speed);
   Actuate(reference);

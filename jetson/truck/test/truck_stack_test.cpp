@@ -52,7 +52,8 @@ struct Rig {
   void FeedLane() {
     const auto& s = world.truck(0).state();
     LaneEstimate lane;
-    lane.preview_error_m = s.rear_axle.y_m + 0.175 + 1.34 * std::tan(s.tractor_heading_rad);
+    lane.preview_error_m =
+        s.rear_axle.y_m + 0.175 + 1.34 * std::tan(s.tractor_heading_rad) + lane_bias_m;
     lane.heading_error_rad = s.tractor_heading_rad;
     lane.stamp = world.clock().Now();
     stack.OnLane(lane);
@@ -92,6 +93,7 @@ struct Rig {
   sim::World world;
   TruckStack stack;
   bool camera_healthy = true;
+  double lane_bias_m = 0.0;  // added to every lane estimate's offset
   bool leader_lidar = true;
   std::optional<TrailerEstimate> obstacle;  // what the leader's lidar reports ahead
   double face_lateral_m = 0.0;
@@ -121,18 +123,25 @@ TEST(TruckStack, WithoutTheCentreTheLeaderStaysStopped) {
   EXPECT_LT(rig.speed(), 0.01);
 }
 
-TEST(TruckStack, ALostLaneBringsAControlledStopAndAsksThePlatoonToStop) {
+// Blind, the leader stops as short as it can (an e-stop: the firmware coasts it) and steers by
+// the lane it last saw; standing, it waits in a safe stop and keeps asking the platoon to.
+TEST(TruckStack, ALostLaneWhileMovingIsAHardStopSteeredAlongTheLastPath) {
   Rig rig;
   rig.Run(7.0, [&] {
     rig.FeedLane();
     rig.Command(1.0);
   });
   ASSERT_NEAR(rig.speed(), 1.0, 0.03);
-  rig.Run(5.0, [&] { rig.Command(1.0); });  // lane estimates stop
+  rig.Run(0.5, [&] { rig.Command(1.0); });  // lane estimates stop
+  EXPECT_EQ(rig.stack.mode(), Mode::kEmergencyStop);
+  EXPECT_EQ(rig.firmware_mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_EQ(rig.stack.decision().lateral, control::LateralSource::kLastPath);
+  rig.Run(4.5, [&] { rig.Command(1.0); });
   EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
   EXPECT_NE(rig.stack.state().faults & kFaultLaneLost, 0u);
   EXPECT_TRUE(rig.stack.state().stop_platoon);
   EXPECT_LT(rig.speed(), 0.02);
+  EXPECT_NEAR(rig.world.truck(0).state().rear_axle.y_m, -0.175, 0.01);
 }
 
 TEST(TruckStack, TheSafeStopDeceleratesAtItsRate) {
@@ -141,11 +150,44 @@ TEST(TruckStack, TheSafeStopDeceleratesAtItsRate) {
     rig.FeedLane();
     rig.Command(1.0);
   });
-  // Stopping from 1 m/s at 0.5 m/s^2 takes 2 s (plus the speed loop's lag): 1 s in, the
-  // reference is at 0.5 m/s.
-  rig.Run(0.25 + 1.0, [&] { rig.Command(1.0); });
+  // The centre falls silent: after its 1.5 s timeout, a stop from 1 m/s at 0.5 m/s^2 takes 2 s
+  // (plus the speed loop's lag): 1 s in, the reference is at 0.5 m/s.
+  rig.Run(1.5 + 1.0);
+  EXPECT_NE(rig.stack.state().faults & kFaultCenterLost, 0u);
+  EXPECT_EQ(rig.stack.mode(), Mode::kSafeStop);
   EXPECT_NEAR(rig.stack.state().reference_mps, 0.5, 0.05);
   EXPECT_GT(rig.speed(), 0.35);
+}
+
+// An e-stop cuts the throttle, not the steering: a truck knocked off its line as the stop
+// begins is steered back into its lane while it coasts, on the latched firmware.
+TEST(TruckStack, AnEmergencyStopKeepsSteeringTheTruckInItsLane) {
+  Rig rig;
+  rig.Run(6.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  // A lane estimate 5 cm off has put the truck 5 cm right of its lane's centre.
+  rig.lane_bias_m = 0.05;
+  rig.Run(4.0, [&] {
+    rig.FeedLane();
+    rig.Command(1.0);
+  });
+  ASSERT_NEAR(rig.world.truck(0).state().rear_axle.y_m, -0.175 - 0.05, 0.01);
+  rig.lane_bias_m = 0.0;
+  rig.Command(1.0, 1.2, true);
+  double steered_rad = 0.0;
+  double servo_rad = 0.0;
+  rig.Run(4.0, [&] {
+    rig.FeedLane();
+    steered_rad = std::max(steered_rad, rig.stack.steer_rad());
+    servo_rad = std::max(servo_rad, static_cast<double>(rig.world.truck(0).plant().steering_rad()));
+  });
+  EXPECT_EQ(rig.firmware_mode(), cyclops_link_Mode_MODE_ESTOP);
+  EXPECT_GT(steered_rad, 0.02);  // left, back to the lane's centre
+  EXPECT_GT(servo_rad, 0.02);    // and the latched firmware steered so
+  EXPECT_LT(rig.speed(), 0.02);
+  EXPECT_NEAR(rig.world.truck(0).state().rear_axle.y_m, -0.175, 0.02);
 }
 
 TEST(TruckStack, TheCentresEmergencyStopLatchesInTheFirmwareUntilCleared) {

@@ -14,7 +14,16 @@ double GapController::GapReference(double commanded_gap_m, double speed_mps) con
   return commanded_gap_m + params_.time_gap_s * std::max(speed_mps, 0.0);
 }
 
-void GapController::OnGap(double gap_m, double gap_reference_m, double t_s) {
+namespace {
+
+// Exact discretisation of a first-order low-pass at `cutoff_hz` for an interval of `dt_s`.
+double LowPassGain(double cutoff_hz, double dt_s) {
+  return 1.0 - std::exp(-2.0 * std::numbers::pi * cutoff_hz * dt_s);
+}
+
+}  // namespace
+
+void GapController::OnGap(double gap_m, double gap_reference_m, double t_s, double speed_mps) {
   const double error = gap_reference_m - gap_m;
   if (error_m_ && t_s > last_t_s_) {
     const double dt = t_s - last_t_s_;
@@ -22,10 +31,15 @@ void GapController::OnGap(double gap_m, double gap_reference_m, double t_s) {
     // gap) must not kick the speed. For the ramps the centre sends, the difference from
     // eq. (6) is K_GD times the ramp's rate (0.003 m/s for paper Scenario 2).
     const double raw_rate = -(gap_m - last_gap_m_) / dt;
-    // Exact discretisation of a first-order low-pass for this interval.
-    const double alpha =
-        1.0 - std::exp(-2.0 * std::numbers::pi * params_.derivative_cutoff_hz * dt);
-    error_rate_mps_ += alpha * (raw_rate - error_rate_mps_);
+    error_rate_mps_ += LowPassGain(params_.derivative_cutoff_hz, dt) * (raw_rate - error_rate_mps_);
+    const double predecessor = std::max(0.0, speed_mps - error_rate_mps_);
+    if (have_predecessor_) {
+      const double raw_accel = (predecessor - predecessor_mps_) / dt;
+      predecessor_accel_mps2_ +=
+          LowPassGain(params_.accel_cutoff_hz, dt) * (raw_accel - predecessor_accel_mps2_);
+    }
+    predecessor_mps_ = predecessor;
+    have_predecessor_ = true;
   }
   error_m_ = error;
   last_gap_m_ = gap_m;
@@ -41,9 +55,19 @@ double GapController::Reference(double predecessor_reference_mps) const {
   return SaturateReference(v, params_.max_reference_mps);
 }
 
+double GapController::SensedPredecessorReference(double lag_s) const {
+  // Only a clear deceleration counts: the lidar's noise, differentiated twice, is no reason to
+  // move a follower that drives behind a steady predecessor.
+  const double slowing = std::min(predecessor_accel_mps2_ + params_.accel_deadband_mps2, 0.0);
+  return std::max(0.0, predecessor_mps_ + lag_s * slowing);
+}
+
 void GapController::Reset() {
   error_m_.reset();
   error_rate_mps_ = 0.0;
+  have_predecessor_ = false;
+  predecessor_mps_ = 0.0;
+  predecessor_accel_mps2_ = 0.0;
 }
 
 }  // namespace cyclops::control

@@ -82,6 +82,10 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
   if (!in.leader && moving && (faults & kFaultTrailerLost) != 0) {
     emergency |= kFaultTrailerLost | (faults & kFaultLidarLost);
   }
+  const bool blind = camera_lost != 0 && (in.leader || !in.trailer_fresh);
+  if (moving && blind) {
+    emergency |= camera_lost;
+  }
   emergency_latch_ |= emergency;
   if (emergency == kFaultNone && !moving) {
     emergency_latch_ = kFaultNone;
@@ -149,7 +153,7 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
   } else if (!in.leader && in.trailer_fresh) {
     d.lateral = LateralSource::kTrailerFollow;
   } else {
-    d.lateral = LateralSource::kHoldStraight;
+    d.lateral = LateralSource::kLastPath;
   }
 
   // Only its own causes: the V2V-degraded follower drives on and asks nothing. While it moves,

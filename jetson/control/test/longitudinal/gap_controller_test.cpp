@@ -15,26 +15,26 @@ TEST(GapController, NothingBeforeTheFirstGap) {
 
 TEST(GapController, FeedsThePredecessorForwardAtTheReferenceGap) {
   GapController gap;
-  gap.OnGap(1.2, 1.2, 0.0);
-  gap.OnGap(1.2, 1.2, 0.1);
+  gap.OnGap(1.2, 1.2, 0.0, 0.0);
+  gap.OnGap(1.2, 1.2, 0.1, 0.0);
   EXPECT_DOUBLE_EQ(gap.Reference(0.8), 0.8);
 }
 
 TEST(GapController, SlowsWhenTooCloseAndSpeedsUpWhenTooFar) {
-  GapController gap;         // K_GP 0.5
-  gap.OnGap(1.0, 1.2, 0.0);  // 0.2 m too close
+  GapController gap;              // K_GP 0.5
+  gap.OnGap(1.0, 1.2, 0.0, 0.0);  // 0.2 m too close
   EXPECT_NEAR(gap.Reference(1.0), 0.9, 1e-12);
   gap.Reset();
-  gap.OnGap(1.6, 1.2, 0.0);  // 0.4 m too far
+  gap.OnGap(1.6, 1.2, 0.0, 0.0);  // 0.4 m too far
   EXPECT_NEAR(gap.Reference(1.0), 1.2, 1e-12);
 }
 
 TEST(GapController, SaturatesToZeroAndTheLaneLimit) {
   GapController gap;
-  gap.OnGap(0.2, 1.2, 0.0);
+  gap.OnGap(0.2, 1.2, 0.0, 0.0);
   EXPECT_EQ(gap.Reference(0.3), 0.0);
   gap.Reset();
-  gap.OnGap(3.0, 1.2, 0.0);
+  gap.OnGap(3.0, 1.2, 0.0, 0.0);
   EXPECT_EQ(gap.Reference(1.3), 1.4);
 }
 
@@ -45,7 +45,7 @@ TEST(GapController, TheDerivativeBrakesAClosingGapThroughItsFilter) {
   // Closing at 0.5 m/s, measured at 10 Hz: d̃ grows at 0.5 m/s.
   double gap_m = 1.2;
   for (int k = 0; k <= 30; ++k) {
-    gap.OnGap(gap_m, 1.2, 0.1 * k);
+    gap.OnGap(gap_m, 1.2, 0.1 * k, 0.0);
     gap_m -= 0.05;
   }
   // After 3 s, nearly 19 time constants of the 1 Hz filter, the rate has settled.
@@ -56,8 +56,8 @@ TEST(GapController, TheDerivativeBrakesAClosingGapThroughItsFilter) {
 
 TEST(GapController, AStepInTheReferenceDoesNotKick) {
   GapController gap;
-  gap.OnGap(1.2, 1.2, 0.0);
-  gap.OnGap(1.2, 1.8, 0.1);  // the reference widens at once; the gap has not moved
+  gap.OnGap(1.2, 1.2, 0.0, 0.0);
+  gap.OnGap(1.2, 1.8, 0.1, 0.0);  // the reference widens at once; the gap has not moved
   EXPECT_EQ(gap.gap_error_rate_mps(), 0.0);
   EXPECT_NEAR(gap.Reference(1.0), 1.0 - 0.5 * 0.6, 1e-12);
 }
@@ -83,7 +83,7 @@ TEST(GapController, ClosedLoopSettlesOnTheReferenceGap) {
   for (int k = 0; k < 3000; ++k) {
     const double t = k * dt;
     if (k % 10 == 0) {  // the lidar's 10 Hz
-      gap.OnGap(leader_x - x, 1.2, t);
+      gap.OnGap(leader_x - x, 1.2, t, 0.0);
     }
     const double ref = gap.Reference(1.0);
     v += dt / 0.3 * (ref - v);

@@ -106,7 +106,7 @@ TEST(Supervisor, CameraAndLidarLostTogetherIsAnEmergency) {
   const SupervisorDecision d = s.Step(in, 1.0, kDt);
   EXPECT_EQ(d.mode, Mode::kEmergencyStop);
   EXPECT_EQ(d.stop, StopKind::kEmergency);
-  EXPECT_EQ(d.lateral, LateralSource::kHoldStraight);
+  EXPECT_EQ(d.lateral, LateralSource::kLastPath);
   EXPECT_NE(d.cause & kFaultTrailerLost, 0u);
   EXPECT_TRUE(d.request_platoon_stop);
 }
@@ -247,13 +247,35 @@ TEST(Supervisor, TheLeaderStopsForItsOwnFaultsAndAsksThePlatoonToo) {
            {"link", [](SupervisorInputs& in) { in.link_connected = false; }},
            {"centre", [](SupervisorInputs& in) { in.center_fresh = false; }},
            {"lidar", [](SupervisorInputs& in) { in.lidar_fresh = false; }},
-           {"camera", [](SupervisorInputs& in) { in.camera_healthy = false; }},
        }) {
     Supervisor s = Booted(HealthyLeader());
     SupervisorInputs in = HealthyLeader();
     breaker(in);
     const SupervisorDecision d = s.Step(in, 1.0, kDt);
     EXPECT_EQ(d.mode, Mode::kSafeStop) << name;
+    EXPECT_TRUE(d.request_platoon_stop) << name;
+  }
+}
+
+// A truck with nothing to steer by but the lane it last saw (1.3 m of it) stops as short as it
+// can; standing, a lost camera is an ordinary stop.
+TEST(Supervisor, ALeaderThatGoesBlindWhileMovingStopsHardOnItsLastPath) {
+  for (const auto& [name, breaker] :
+       std::initializer_list<std::pair<const char*, void (*)(SupervisorInputs&)>>{
+           {"camera", [](SupervisorInputs& in) { in.camera_healthy = false; }},
+           {"lane", [](SupervisorInputs& in) { in.lane_fresh = false; }},
+       }) {
+    Supervisor s = Booted(HealthyLeader());
+    SupervisorInputs in = HealthyLeader();
+    breaker(in);
+    SupervisorDecision d = s.Step(in, 1.0, kDt);
+    EXPECT_EQ(d.mode, Mode::kEmergencyStop) << name;
+    EXPECT_EQ(d.stop, StopKind::kEmergency) << name;
+    EXPECT_EQ(d.lateral, LateralSource::kLastPath) << name;
+    EXPECT_TRUE(d.request_platoon_stop) << name;
+    in.speed_mps = in.commanded_mps = 0.0;
+    d = s.Step(in, 4.0, kDt);
+    EXPECT_EQ(d.mode, Mode::kSafeStop) << name;  // standing and still blind: it waits
     EXPECT_TRUE(d.request_platoon_stop) << name;
   }
 }

@@ -21,6 +21,7 @@ using control::ToString;
 using enum control::Fault;
 
 struct LaneEstimate {
+  double preview_m = 1.34;         // where the preview point is, ahead of the rear axle
   double preview_error_m = 0.0;    // e_L: the truck's offset from the lane's centre path
   double heading_error_rad = 0.0;  // θ: the truck's heading relative to the path
   double curvature_per_m = 0.0;

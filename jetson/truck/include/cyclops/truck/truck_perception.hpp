@@ -15,6 +15,7 @@
 #include "cyclops/perception/camera_health.hpp"
 #include "cyclops/perception/lane_detector.hpp"
 #include "cyclops/perception/lidar_tracker.hpp"
+#include "cyclops/perception/swept_path.hpp"
 #include "cyclops/truck/messages.hpp"
 
 namespace cyclops::truck {
@@ -32,6 +33,9 @@ struct TruckPerceptionConfig {
   // The original implementation's lane detector instead of ours (for the paper's comparisons):
   // its row cut when lane.roi_mode is kRows, its static ROI otherwise.
   bool original_detector = false;
+  // The leader: what is ahead is the nearest obstacle in the path it is about to sweep, for its
+  // emergency braking, rather than a tracked trailer in the lane gate.
+  std::optional<perception::SweptPathParams> obstacle_path;
 };
 
 class TruckPerception {
@@ -40,10 +44,12 @@ class TruckPerception {
 
   std::optional<LaneEstimate> OnFrame(const cv::Mat& frame, double t_s, TimePoint stamp,
                                       double speed_mps);
-  // One revolution: beam i at angle_min + i * increment (sensor frame), taken from t_s.
+  // One revolution: beam i at angle_min + i * increment (sensor frame), taken from t_s;
+  // `path_curvature_per_m` is what the truck drives (its lane's, or its steering's), which
+  // the leader's swept path follows.
   std::optional<TrailerEstimate> OnScan(double t_s, double angle_min_rad,
                                         double angle_increment_rad, std::span<const float> ranges_m,
-                                        TimePoint stamp);
+                                        TimePoint stamp, double path_curvature_per_m = 0.0);
 
   // The frame's pixels that camera health and the lane detector read.
   cv::Mat PixelsRead() const;
@@ -69,7 +75,9 @@ class TruckPerception {
   double min_range_m_;
   double max_range_m_;
   double lidar_forward_m_;
+  double preview_m_;
   bool health_gates_lane_;
+  std::optional<perception::SweptPathParams> obstacle_path_;
 };
 
 }  // namespace cyclops::truck

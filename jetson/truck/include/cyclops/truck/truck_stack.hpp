@@ -16,6 +16,7 @@
 
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/control/lateral/lane_keeping.hpp"
+#include "cyclops/control/lateral/path_memory.hpp"
 #include "cyclops/control/lateral/trailer_follow.hpp"
 #include "cyclops/control/longitudinal/emergency_braking.hpp"
 #include "cyclops/control/longitudinal/gap_controller.hpp"
@@ -31,6 +32,7 @@ struct TruckStackConfig {
   std::uint32_t predecessor_id = 0;  // followers: whose V2V feeds the gap control
   control::LaneKeepingParams lane_keeping;
   control::TrailerFollowParams trailer_follow;
+  control::PathMemoryParams path_memory;
   control::GapControllerParams gap;
   control::SpeedProfileParams profile;
   control::EmergencyBrakingParams braking;
@@ -39,9 +41,25 @@ struct TruckStackConfig {
 
   Duration lane_timeout = std::chrono::milliseconds(250);
   Duration camera_timeout = std::chrono::milliseconds(250);
+  // How long camera health takes to call a fault (its longest latency, the freeze's): the lane
+  // seen in that time is forgotten when it does, for a frozen camera's repeats show a lane
+  // that moves with the truck.
+  Duration camera_fault_latency = std::chrono::milliseconds(350);
   Duration lidar_timeout = std::chrono::milliseconds(350);
   Duration trailer_timeout = std::chrono::milliseconds(350);
   Duration predecessor_timeout = std::chrono::milliseconds(500);
+  // A predecessor heard from at 30 Hz and silent for longer than this may have stopped on its
+  // own (its V2V is the first to go when its Jetson crashes): the follower plans on its throttle
+  // being cut. Four states in a row must go missing, which a link losing 20% of them does
+  // about once in 20 s.
+  Duration predecessor_late = std::chrono::milliseconds(150);
+  // For this long after that the follower coasts on the assumption; then the lidar (its view of
+  // the predecessor's speed and deceleration, SensedPredecessorReference) says: two scans.
+  Duration predecessor_confirm = std::chrono::milliseconds(200);
+  // How a truck's speed follows its reference when it slows: coasting, with this time constant
+  // (the ESCs cannot brake; the plant's coast lag). The lidar's view of a slowing predecessor
+  // is turned into the reference it drives on with it.
+  double predecessor_stop_lag_s = 0.8;
   // The predecessor's V2V loss rate, from its sequence numbers; a silence beyond
   // predecessor_timeout is an outage, not loss.
   control::LinkQualityParams predecessor_link;
@@ -107,8 +125,10 @@ class TruckStack {
   };
 
   bool Fresh(const std::optional<TimePoint>& stamp, Duration timeout, TimePoint now) const;
+  // Odometry into the path memory, and the lane it has seen since the last cycle.
+  void Remember(TimePoint now, double dt_s, double speed_mps);
   control::SupervisorInputs Monitor(TimePoint now, double speed_mps);
-  double Longitudinal(double dt_s, double speed_mps, double target_gap_m);
+  double Longitudinal(TimePoint now, double dt_s, double speed_mps, double target_gap_m);
   void Lateral(double dt_s, double speed_mps);
   void Actuate(double reference_mps);
 
@@ -117,6 +137,9 @@ class TruckStack {
   comms::OpencrLink link_;
   control::LaneKeeping lane_keeping_;
   control::TrailerFollow trailer_follow_;
+  control::PathMemory path_;
+  std::optional<TimePoint> remembered_lane_;  // the stamp of the last lane put in path_
+  bool camera_was_healthy_ = true;
   control::GapController gap_;
   control::SpeedProfile profile_;
   control::EmergencyBraking braking_;

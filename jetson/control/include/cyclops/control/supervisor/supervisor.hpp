@@ -8,12 +8,14 @@
 //
 // Priorities, highest first:
 //   EMERGENCY_STOP  the centre's e-stop, the predecessor's e-stop, the leader's emergency
-//                   braking, or a follower moving without a gap measurement (lidar lost);
+//                   braking, a follower moving without a gap measurement (lidar lost), or a
+//                   truck moving blind (no lane, and no trailer to follow): it steers by the
+//                   lane as it last saw it, which reaches 1.3 m ahead, so it stops as short as
+//                   it can;
 //   DEGRADED        camera lost (unhealthy, or no confident lane) on a follower that still
 //                   tracks its predecessor's trailer: follow the trailer and slow to a stop;
 //   SAFE_STOP       firmware link, centre (leader), leader's lidar, speed mismatch, another
-//                   truck's stop request, a shutdown, or a lane lost with no trailer to
-//                   follow;
+//                   truck's stop request, a shutdown, or a lane lost at standstill;
 //   DEGRADED        V2V from the predecessor lost: sensor-only gap control on a wider gap;
 //                   or lossy (fresh, but many states missing): the same wider gap, with the
 //                   feed-forward kept, since a link that drops states may soon drop out;
@@ -65,7 +67,10 @@ struct SupervisorInputs {
   double commanded_mps = 0.0;   // the reference last sent to the firmware
 };
 
-enum class LateralSource : std::uint8_t { kLaneKeeping, kTrailerFollow, kHoldStraight };
+// Who steers: lane keeping on a fresh lane; a follower without one, its predecessor's
+// trailer; a truck with neither, the lane as it last saw it (PathMemory), straight ahead
+// once that runs out.
+enum class LateralSource : std::uint8_t { kLaneKeeping, kTrailerFollow, kLastPath };
 enum class StopKind : std::uint8_t { kNone, kControlled, kEmergency };
 
 struct ModeTransition {
@@ -79,7 +84,7 @@ struct SupervisorDecision {
   Mode mode = Mode::kSafeStop;
   std::uint32_t faults = kFaultNone;  // every fault active now
   std::uint32_t cause = kFaultNone;   // the ones behind the mode
-  LateralSource lateral = LateralSource::kHoldStraight;
+  LateralSource lateral = LateralSource::kLastPath;
   StopKind stop = StopKind::kControlled;
   double stop_decel_mps2 = 0.0;
   bool feed_forward = false;  // the predecessor's reference as feed-forward
