@@ -10,8 +10,8 @@ repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 deps_dir="${CYCLOPS_DEPS_DIR:-$repo_root/build/deps}"
 
 packages=(
-  # host toolchain and build
-  g++ cmake ninja-build pkg-config git
+  # host toolchain and build (ccache: a warm rebuild reuses objects; CMake uses it when present)
+  g++ cmake ninja-build pkg-config git ccache
   # fuzzing (libFuzzer, sanitizers) and formatting / static analysis
   clang libclang-rt-14-dev clang-format clang-tidy
   # OpenCR cross toolchain (Cortex-M7, newlib-nano)

@@ -240,6 +240,13 @@ if(NOT CYCLOPS_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "Rel")
               --gtest_filter=PerceptionScenarios.${scenario})
     set_tests_properties(perception_scenario_${scenario} PROPERTIES LABELS scenario TIMEOUT 280)
   endforeach()
+  # A fixed sample of the fault campaign (docs/safety-campaign.md): 70 runs over every fault
+  # kind on every truck, the centre's e-stop and the obstacles, every speed, gap and stretch of
+  # the lap; every run must pass the campaign's checks (the report lands in the build tree).
+  add_test(NAME fault_campaign_sample
+    COMMAND cyclops-sim sweep "${PROJECT_SOURCE_DIR}/config/sweeps/fault_campaign.yaml"
+            --sample 70 --jobs 2 --out "${CMAKE_CURRENT_BINARY_DIR}/fault_campaign_sample")
+  set_tests_properties(fault_campaign_sample PROPERTIES LABELS scenario TIMEOUT 600)
 endif()
 
 cyclops_add_gtest(closed_loop_test

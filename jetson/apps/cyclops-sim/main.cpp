@@ -375,6 +375,10 @@ int Main(int argc, char** argv) {
   sweep->add_option("--jobs", sweep_options.jobs, "Parallel runs (default: every core)");
   auto* only_option =
       sweep->add_option("--only", only, "Run this one point (a cluster job) and stop");
+  std::size_t sample = 0;
+  auto* sample_option = sweep->add_option(
+      "--sample", sample,
+      "Run (or merge) only this many points, spread over every case and grid value");
   sweep->add_flag("--merge", sweep_options.merge, "Merge the finished points into sweep.csv");
   sweep
       ->add_option("--emit", sweep_options.emit,
@@ -394,6 +398,9 @@ int Main(int argc, char** argv) {
   if (sweep->parsed()) {
     if (only_option->count() > 0) {
       sweep_options.only = only;
+    }
+    if (sample_option->count() > 0) {
+      sweep_options.sample = sample;
     }
     return cyclops::tools::SweepCommand(sweep_options);
   }

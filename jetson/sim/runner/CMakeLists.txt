@@ -1,9 +1,9 @@
 # Scenarios, the platoon network model, the lock-step runner and its reports.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(cyclops_sim_runner STATIC src/scenario.cpp src/obstacle_footprint.cpp
+add_library(cyclops_sim_runner STATIC src/scenario.cpp src/fault_schedule.cpp src/obstacle_footprint.cpp
   src/platoon_network.cpp src/runner.cpp src/replay_recording.cpp
-  src/sweep.cpp
+  src/sweep.cpp src/campaign_report.cpp
   src/report.cpp src/figures.cpp)
 target_include_directories(cyclops_sim_runner PUBLIC include)
 target_link_libraries(cyclops_sim_runner
@@ -15,7 +15,8 @@ cyclops_set_warnings(cyclops_sim_runner)
 
 if(BUILD_TESTING)
   cyclops_add_gtest(sim_runner_test
-    SOURCES test/scenario_test.cpp test/obstacle_footprint_test.cpp test/platoon_network_test.cpp
+    SOURCES test/scenario_test.cpp test/fault_schedule_test.cpp test/obstacle_footprint_test.cpp
+      test/platoon_network_test.cpp
       test/runner_test.cpp test/sweep_test.cpp
     LIBS cyclops_sim_runner
     LABELS unit)

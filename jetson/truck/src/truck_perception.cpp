@@ -74,8 +74,10 @@ std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_
                                                        double path_curvature_per_m) {
   const perception::ScanView view{t_s,      angle_min_rad, angle_increment_rad,
                                   ranges_m, min_range_m_,  max_range_m_};
-  // The lane's curvature bends the tracker's lane gate round the curve.
-  const double curvature = lane().valid ? lane().curvature_per_m : 0.0;
+  // The lane's curvature bends the tracker's lane gate round the curve; without a lane (a
+  // follower on its trailer alone), the curvature it steers: in a bend a straight gate loses
+  // a trailer 1.5 m ahead, which sits 0.3 m to the side of it.
+  const double curvature = lane().valid ? lane().curvature_per_m : path_curvature_per_m;
   const Result<perception::TrailerTrack> track = lidar_.Update(view, curvature);
   if (obstacle_path_) {
     if (!track.ok()) {

@@ -91,6 +91,9 @@ std::string SummaryJson(const RunRecord& record) {
         {"gap_error_rms_m", follower ? json(m.gap_error_rms_m) : json(nullptr)},
         {"gap_error_max_m", follower ? json(m.gap_error_max_m) : json(nullptr)},
         {"min_gap_m", follower ? json(m.min_gap_m) : json(nullptr)},
+        {"min_gap_fraction", follower ? json(m.min_gap_fraction) : json(nullptr)},
+        {"final_speed_mps", m.final_speed_mps},
+        {"final_lane_use", m.final_lane_use},
         {"lane_departures", m.lane_departures_s.size()},
         {"lane_departure_times_s", m.lane_departures_s},
         {"collisions", m.collisions_s.size()},
@@ -114,6 +117,15 @@ std::string SummaryJson(const RunRecord& record) {
       };
     }
   }
+  json onsets = json::array();
+  for (const FaultOnset& o : record.onsets) {
+    onsets.push_back({{"kind", o.kind},
+                      {"truck", o.truck},
+                      {"t_s", o.t_s},
+                      {"s_m", o.s_m},
+                      {"x_m", o.x_m},
+                      {"y_m", o.y_m}});
+  }
   const json summary = {
       {"scenario", record.scenario},
       {"seed", record.seed},
@@ -124,6 +136,7 @@ std::string SummaryJson(const RunRecord& record) {
       {"string_stability_ratios", record.string_stability_ratios},
       {"peak_gap_error_ratios", record.peak_gap_error_ratios},
       {"v2v", {{"sent", record.v2v_sent}, {"lost", record.v2v_lost}}},
+      {"onsets", onsets},
       {"trucks", trucks},
   };
   return summary.dump(2) + "\n";

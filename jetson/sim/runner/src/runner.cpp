@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "cyclops/sim/camera_renderer.hpp"
+#include "cyclops/sim/fault_schedule.hpp"
 #include "cyclops/sim/obstacle_footprint.hpp"
 #include "cyclops/sim/platoon_network.hpp"
 #include "cyclops/sim/world.hpp"
@@ -29,8 +30,6 @@ constexpr double kMetricsPeriodS = 0.01;
 // A leader's manoeuvre (a change of target speed or gap) is followed for this long after it
 // ends when string stability is judged.
 constexpr double kManoeuvreSettleS = 8.0;
-// How far ahead the ground-truth obstacle check looks (the tracker's lane gate reaches as far).
-constexpr double kObstacleRangeM = 4.0;
 
 perception::RoiMode RoiModeOf(const std::string& name) {
   return name == "static" ? perception::RoiMode::kStatic
@@ -52,10 +51,20 @@ CameraConfig CameraConfigFor(const Scenario& scenario, std::size_t i) {
   return config;
 }
 
+// The leader's emergency braking corridor: its tractor's half width, its trailer's
+// off-tracking, its lidar's place.
+perception::SweptPathParams LeaderSweptPath(const TruckSpec& spec) {
+  perception::SweptPathParams p;
+  p.half_width_m = 0.5 * spec.geometry.tractor_width_m;
+  p.trailer_length_m = spec.geometry.trailer_length_m;
+  p.lidar_forward_m = spec.lidar_forward_m;
+  return p;
+}
+
 // The truck's perception for its simulated camera (perfectly calibrated: the detector's
 // calibration is the renderer's) and lidar.
 truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const CameraConfig& camera,
-                                          const TruckSpec& spec) {
+                                          const TruckSpec& spec, bool leader) {
   truck::TruckPerceptionConfig c;
   c.camera.kind = perception::BirdsEyeCalibration::Kind::kMount;
   c.camera.intrinsics = camera.intrinsics;
@@ -69,7 +78,45 @@ truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const Camera
   c.lidar_max_range_m = spec.lidar.max_range_m;
   c.health_gates_lane = scenario.perception.camera_health;
   c.original_detector = scenario.perception.detector == "original";
+  if (leader) {
+    c.obstacle_path = LeaderSweptPath(spec);
+  }
   return c;
+}
+
+// Each truck's rear axle at t 0, as arc length along the road: the leader at start_s_m, each
+// follower behind its predecessor by that one's rear axle to its trailer's rear face, the
+// gap, and this truck's lidar ahead of its rear axle (straight-line lengths along the lane).
+std::vector<double> StartArcLengths(const Scenario& sc) {
+  std::vector<double> starts;
+  double s = sc.start_s_m;
+  for (std::size_t i = 0; i < sc.trucks.size(); ++i) {
+    if (i > 0) {
+      const TractorTrailerGeometry g =
+          TruckSpec::ForTruck(sc.trucks[i - 1].id, sc.trucks[i - 1].name).geometry;
+      const double rear_overhang = g.trailer_length_m + g.hitch_offset_m + g.trailer_rear_m;
+      s -= rear_overhang + sc.initial_gap_m +
+           TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name).lidar_forward_m;
+    }
+    starts.push_back(s);
+  }
+  return starts;
+}
+
+std::vector<Vec2> ObstaclePlaces(const Scenario& scenario, const Road& road, const Lane& lane) {
+  std::vector<Vec2> places;
+  for (const ObstacleSpec& o : scenario.obstacles) {
+    places.push_back(ObstacleFootprint(o, road, lane).centre);
+  }
+  return places;
+}
+
+std::vector<ArcLengthUnwrapper> Unwrappers(const Scenario& scenario, const Road& road) {
+  std::vector<ArcLengthUnwrapper> out;
+  for (const double s : StartArcLengths(scenario)) {
+    out.emplace_back(s, road.closed() ? road.length_m() : 0.0);
+  }
+  return out;
 }
 
 // The scene as the lock-step loop sees it.
@@ -82,7 +129,11 @@ class Run {
         lane_(lane),
         world_(std::move(track), Specs(scenario, road, lane), scenario.seed),
         network_(scenario.network, scenario.trucks.size(), scenario.seed),
-        host_(options.host) {
+        host_(options.host),
+        schedule_(scenario, TruckSpec::ForTruck(0, "").lidar_forward_m,
+                  road.closed() ? road.length_m() : 0.0, ObstaclePlaces(scenario, road, lane)),
+        progress_(scenario.trucks.size()),
+        unwrappers_(Unwrappers(scenario, road)) {
     const std::size_t n = scenario.trucks.size();
     if (host_ != nullptr) {
       status_ = CheckServable(scenario);
@@ -133,7 +184,7 @@ class Run {
           const TruckSpec spec =
               TruckSpec::ForTruck(scenario.trucks[i].id, scenario.trucks[i].name);
           Result<truck::TruckPerception> reads =
-              truck::TruckPerception::Create(PerceptionOf(scenario, config, spec));
+              truck::TruckPerception::Create(PerceptionOf(scenario, config, spec, i == 0));
           if (!reads.ok()) {
             status_ = reads.status();
             return;
@@ -161,6 +212,7 @@ class Run {
       record_.trucks[i].name = scenario.trucks[i].name;
       record_.trucks[i].id = scenario.trucks[i].id;
       record_.trucks[i].min_gap_m = std::numeric_limits<double>::infinity();
+      record_.trucks[i].min_gap_fraction = std::numeric_limits<double>::infinity();
       if (sensing_) {
         record_.trucks[i].perception.emplace();
       }
@@ -181,9 +233,14 @@ class Run {
     const auto sample_period_ms =
         std::max<std::int64_t>(1, std::llround(1000.0 / scenario_.sample_rate_hz));
     const auto metrics_period_ms = std::llround(kMetricsPeriodS * 1000.0);
-    for (std::int64_t ms = 0; ms < steps; ++ms) {
+    std::int64_t ms = 0;
+    for (; ms < steps; ++ms) {
       const double t = static_cast<double>(ms) * 1e-3;
       ApplyFaults(t);
+      if (const std::optional<double> begun = schedule_.all_begun_s();
+          scenario_.end_after_onsets_s && begun && t >= *begun + *scenario_.end_after_onsets_s) {
+        break;
+      }
       if (options.live != nullptr) {
         options.live->Pace(t);
       }
@@ -227,7 +284,7 @@ class Run {
       world_.Step();
       FeedTrailers();
       if (host_ != nullptr) {
-        host_->OnWorld(world_, lidar_out_);
+        host_->OnWorld(world_, faults().lidar_out);
       }
       if (ms % metrics_period_ms == 0) {
         Measure(world_.time_s() - kStartS);
@@ -245,7 +302,8 @@ class Run {
         status_ = closed;
       }
     }
-    record_.sim_time_s = static_cast<double>(steps) * 1e-3;
+    record_.sim_time_s = static_cast<double>(ms) * 1e-3;
+    record_.onsets = schedule_.onsets();
     record_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     record_.v2v_sent = network_.counters().sent;
@@ -259,16 +317,10 @@ class Run {
 
   static std::vector<TruckSpec> Specs(const Scenario& sc, const Road& road, const Lane& lane) {
     std::vector<TruckSpec> specs;
-    double s = sc.start_s_m;
+    const std::vector<double> starts = StartArcLengths(sc);
     for (std::size_t i = 0; i < sc.trucks.size(); ++i) {
       TruckSpec spec = TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name);
-      if (i > 0) {
-        // Behind the predecessor: its rear axle to its trailer's rear face, the gap, and this
-        // truck's lidar ahead of its rear axle (straight-line lengths along the lane).
-        const TractorTrailerGeometry& g = specs.back().geometry;
-        const double rear_overhang = g.trailer_length_m + g.hitch_offset_m + g.trailer_rear_m;
-        s -= rear_overhang + sc.initial_gap_m + spec.lidar_forward_m;
-      }
+      const double s = starts[i];
       const Pose2 centre = road.PoseAt(s);
       spec.start.rear_axle = road.PointAt(s, lane.offset_m);
       spec.start.tractor_heading_rad = centre.heading_rad;
@@ -362,76 +414,41 @@ class Run {
     return 0;  // the loader checked the name
   }
 
+  // Each truck's arc length along the road, for faults and obstacles placed by position.
+  void TrackProgress() {
+    for (std::size_t i = 0; i < progress_.size(); ++i) {
+      const Vec2 rear = world_.truck(i).state().rear_axle;
+      progress_[i].rear_axle = rear;
+      if (schedule_.needs_progress()) {
+        progress_[i].s_m = unwrappers_[i].Update(road_.Locate(rear).s_m);
+      }
+    }
+  }
+
   void ApplyFaults(double t) {
-    const std::size_t n = scenario_.trucks.size();
-    std::vector<bool> isolated(n, false);
-    std::vector<double> delay(n, 0.0);
-    std::vector<bool> link_cut(n, false);
-    std::vector<bool> crashed(n, false);
-    lidar_out_.assign(n, false);
-    lane_out_.assign(n, false);
-    camera_freeze_.assign(n, false);
-    camera_black_.assign(n, false);
-    camera_noise_dn_.assign(n, 0.0);
-    lidar_noise_m_.assign(n, 0.0);
-    for (const FaultSpec& f : scenario_.faults) {
-      if (!Active(f, t)) {
-        continue;
-      }
-      const std::size_t i = IndexOf(f.truck);
-      switch (f.kind) {
-        case FaultKind::kV2vLoss:
-          isolated[i] = true;
-          break;
-        case FaultKind::kV2vDelay:
-          delay[i] += f.value;
-          break;
-        case FaultKind::kLinkLoss:
-          link_cut[i] = true;
-          break;
-        case FaultKind::kJetsonCrash:
-          crashed[i] = true;
-          break;
-        case FaultKind::kLidarDropout:
-          lidar_out_[i] = true;
-          break;
-        case FaultKind::kLaneLoss:
-          lane_out_[i] = true;
-          break;
-        case FaultKind::kCameraFreeze:
-          camera_freeze_[i] = true;
-          break;
-        case FaultKind::kCameraBlack:
-          camera_black_[i] = true;
-          break;
-        case FaultKind::kCameraNoise:
-          camera_noise_dn_[i] = std::max(camera_noise_dn_[i], f.value);
-          break;
-        case FaultKind::kLidarNoise:
-          lidar_noise_m_[i] = std::max(lidar_noise_m_[i], f.value);
-          break;
-      }
-    }
+    TrackProgress();
+    const FaultState& f = schedule_.Update(t, progress_);
     for (std::size_t k = 0; k < scenario_.obstacles.size(); ++k) {
-      const ObstacleSpec& o = scenario_.obstacles[k];
-      world_.SetObstacleActive(k, t >= o.t_s && (o.duration_s <= 0.0 || t < o.t_s + o.duration_s));
+      world_.SetObstacleActive(k, f.obstacle_active[k]);
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      network_.SetIsolated(i, isolated[i]);
-      network_.SetExtraDelay(i, delay[i]);
-      world_.truck(i).pipe().set_connected(!link_cut[i]);
-      if (crashed[i] && !crashed_[i]) {
+    for (std::size_t i = 0; i < programs_.size(); ++i) {
+      network_.SetIsolated(i, f.isolated[i]);
+      network_.SetExtraDelay(i, f.extra_delay_s[i]);
+      world_.truck(i).pipe().set_connected(!f.link_cut[i]);
+      if (f.crashed[i] && !crashed_[i]) {
         programs_[i].reset();  // the process is gone, with everything it knew
-      } else if (!crashed[i] && crashed_[i]) {
+      } else if (!f.crashed[i] && crashed_[i]) {
         // Restarted: a fresh process, handshaking with the firmware again. It started once
         // with the same configuration, so it starts again; should it not, the run says so.
         if (Status started = StartStack(i); !started.ok() && status_.ok()) {
           status_ = std::move(started);
         }
       }
-      crashed_[i] = crashed[i];
+      crashed_[i] = f.crashed[i];
     }
   }
+
+  const FaultState& faults() const { return schedule_.state(); }
 
   void SendCenterCommand(double t) {
     truck::CenterCommand c;
@@ -447,9 +464,9 @@ class Run {
     c.stamp = world_.clock().Now();
     c.target_speed_mps = targets.speed_mps;
     c.target_gap_m = targets.gap_m;
-    c.emergency_stop = targets.emergency_stop;
-    ever_stopped_ = ever_stopped_ || targets.emergency_stop;
-    c.clear_emergency_stop = ever_stopped_ && !targets.emergency_stop;
+    c.emergency_stop = targets.emergency_stop || faults().center_estop;
+    ever_stopped_ = ever_stopped_ || c.emergency_stop;
+    c.clear_emergency_stop = ever_stopped_ && !c.emergency_stop;
     if (host_ != nullptr) {
       host_->OnCenter(c);
       return;
@@ -499,22 +516,22 @@ class Run {
                     [&](double at) { return at <= t && at > t - period_s; });
     // frames_[i] shares the pixels of the renderer's own frame (or of the frozen one): a fault
     // that changes them writes a frame of its own instead.
-    if (camera_freeze_[i] && !frozen_[i].empty()) {
+    if (faults().camera_freeze[i] && !frozen_[i].empty()) {
       frames_[i] = frozen_[i];  // the driver hands out the last frame again
     } else {
       frames_[i] = cameras_[i]->RenderFrame({s.rear_axle, s.tractor_heading_rad}, boxes_, snapshot);
     }
-    if (camera_freeze_[i] && frozen_[i].empty()) {
+    if (faults().camera_freeze[i] && frozen_[i].empty()) {
       frozen_[i] = frames_[i].clone();
-    } else if (!camera_freeze_[i]) {
+    } else if (!faults().camera_freeze[i]) {
       frozen_[i].release();
     }
-    if (camera_black_[i]) {
+    if (faults().camera_black[i]) {
       frames_[i] = cv::Mat::zeros(frames_[i].size(), CV_8UC1);
     }
-    if (camera_noise_dn_[i] > 0.0) {
+    if (faults().camera_noise_dn[i] > 0.0) {
       cv::Mat noise(frames_[i].size(), CV_16SC1);
-      sensor_noise_->fill(noise, cv::RNG::NORMAL, 0.0, camera_noise_dn_[i]);
+      sensor_noise_->fill(noise, cv::RNG::NORMAL, 0.0, faults().camera_noise_dn[i]);
       cv::Mat level;
       frames_[i].convertTo(level, CV_16SC1);
       level += noise;
@@ -537,11 +554,12 @@ class Run {
     }
     // Without rendered frames there is no camera to fail: a lane loss is perception's.
     programs_[i]->OnCamera({world_.clock().Now(), true});
-    if (lane_out_[i]) {
+    if (faults().lane_out[i]) {
       return;
     }
     const LanePoint p = road_.LocateInLane(PreviewPoint(i), lane_);
     truck::LaneEstimate lane;
+    lane.preview_m = world_.truck(i).spec().lidar_forward_m + kPreviewAheadOfLidarM;
     lane.preview_error_m = p.lateral_error_m;
     lane.heading_error_rad = p.heading_error_rad;
     lane.curvature_per_m = p.curvature_per_m;
@@ -552,8 +570,8 @@ class Run {
   void FeedPerceivedLane(std::size_t i, double t) {
     const double speed = static_cast<double>(world_.truck(i).plant().speed_mps());
     truck::TruckProgram& program = *programs_[i];
-    const std::optional<truck::LaneEstimate> lane =
-        program.OnFrame(frames_[i], world_.time_s(), world_.clock().Now(), speed, !lane_out_[i]);
+    const std::optional<truck::LaneEstimate> lane = program.OnFrame(
+        frames_[i], world_.time_s(), world_.clock().Now(), speed, !faults().lane_out[i]);
     PerceptionMetrics& m = *record_.trucks[i].perception;
     PerceptionSums& sum = perception_sums_[i];
     ++m.frames;
@@ -572,10 +590,10 @@ class Run {
   }
 
   void FeedPerceivedTrailer(std::size_t i, LidarScan& scan) {
-    if (lidar_noise_m_[i] > 0.0) {
+    if (faults().lidar_noise_m[i] > 0.0) {
       for (float& r : scan.ranges_m) {
         if (!std::isnan(r)) {
-          r += static_cast<float>(sensor_noise_->gaussian(lidar_noise_m_[i]));
+          r += static_cast<float>(sensor_noise_->gaussian(faults().lidar_noise_m[i]));
         }
       }
     }
@@ -615,36 +633,36 @@ class Run {
     return est;
   }
 
-  // A perfect tracker's verdict on the leader's path: the nearest obstacle corner inside the
-  // lane corridor ahead of its lidar, if any.
+  // A perfect lidar's verdict on the leader's path: every obstacle's outline, seen whole, in
+  // the swept path its perception would search (the curvature it drives, from its stack).
   std::optional<truck::TrailerEstimate> TrueObstacleAhead(std::size_t i) const {
     const Pose2 lidar = world_.truck(i).LidarPose();
-    std::optional<truck::TrailerEstimate> nearest;
-    constexpr int kPointsPerEdge = 16;
+    constexpr int kPointsPerEdge = 32;
+    outline_.clear();
     for (const Box2& box : world_.ActiveObstacles()) {
       const auto corners = box.Corners();
       for (int k = 0; k < 4 * kPointsPerEdge; ++k) {
-        // Along the outline: a box wider than the corridor has no corner inside it.
         const Vec2 a = corners[static_cast<std::size_t>(k / kPointsPerEdge)];
         const Vec2 b = corners[static_cast<std::size_t>((k / kPointsPerEdge + 1) % 4)];
         const double f = static_cast<double>(k % kPointsPerEdge) / kPointsPerEdge;
         const Vec2 r = a + f * (b - a) - lidar.position;
-        const double ahead_m = r.Dot(UnitVector(lidar.heading_rad));
-        const double lateral_m = r.Dot(LeftNormal(lidar.heading_rad));
-        if (ahead_m <= 0.0 || ahead_m > kObstacleRangeM ||
-            std::fabs(lateral_m) > 0.5 * lane_.width_m) {
-          continue;
-        }
-        if (!nearest || ahead_m < nearest->gap_m) {
-          truck::TrailerEstimate est;
-          est.gap_m = ahead_m;
-          est.lateral_m = lateral_m;
-          est.stamp = world_.clock().Now();
-          nearest = est;
-        }
+        perception::ScanPoint p;
+        p.position = {r.Dot(UnitVector(lidar.heading_rad)), r.Dot(LeftNormal(lidar.heading_rad))};
+        outline_.push_back(p);
       }
     }
-    return nearest;
+    const double curvature =
+        programs_[i] != nullptr ? programs_[i]->stack().state().path_curvature_per_m : 0.0;
+    const std::optional<perception::PathObstacle> found = perception::NearestInSweptPath(
+        outline_, curvature, LeaderSweptPath(world_.truck(i).spec()));
+    if (!found) {
+      return std::nullopt;
+    }
+    truck::TrailerEstimate est;
+    est.gap_m = found->distance_m;
+    est.lateral_m = found->offset_m;
+    est.stamp = world_.clock().Now();
+    return est;
   }
 
   void FeedTrailers() {
@@ -652,14 +670,14 @@ class Run {
       // Every truck's scans are drained, so that a dropout discards rather than delays them.
       auto taken = world_.truck(i).TakeScans();
       if (sensing_) {
-        if (!lidar_out_[i] && programs_[i] != nullptr) {
+        if (!faults().lidar_out[i] && programs_[i] != nullptr) {
           for (LidarScan& scan : taken) {
             FeedPerceivedTrailer(i, scan);
           }
         }
         continue;
       }
-      if (taken.empty() || lidar_out_[i] || programs_[i] == nullptr) {
+      if (taken.empty() || faults().lidar_out[i] || programs_[i] == nullptr) {
         continue;
       }
       truck::LidarReport report;
@@ -709,7 +727,10 @@ class Run {
           LateralError(tr.state().rear_axle +
                        tr.spec().geometry.wheelbase_m * UnitVector(tr.state().tractor_heading_rad));
       const double margin = 0.5 * (lane_.width_m - tr.spec().geometry.tractor_width_m);
-      const bool departed = std::max(std::fabs(lateral), std::fabs(front)) > margin;
+      const double lane_use = std::max(std::fabs(lateral), std::fabs(front)) / margin;
+      m.final_lane_use = lane_use;
+      m.final_speed_mps = static_cast<double>(tr.plant().speed_mps());
+      const bool departed = lane_use > 1.0;
       if (departed && !departed_[i]) {
         m.lane_departures_s.push_back(t);
       }
@@ -728,6 +749,12 @@ class Run {
       if (i > 0) {
         const double gap = TrueGap(i);
         m.min_gap_m = std::min(m.min_gap_m, gap);
+        if (view && view->gap_reference_m > 0.0) {
+          last_gap_reference_m_[i] = view->gap_reference_m;
+        }
+        if (last_gap_reference_m_[i] > 0.0) {
+          m.min_gap_fraction = std::min(m.min_gap_fraction, gap / last_gap_reference_m_[i]);
+        }
         if (ready_ && view) {
           const double error = gap - view->gap_reference_m;
           sum.gap_sq += error * error;
@@ -779,6 +806,9 @@ class Run {
       const Sums& sum = sums_[i];
       m.lateral_error_rms_m = sum.lateral_n > 0 ? std::sqrt(sum.lateral_sq / sum.lateral_n) : 0.0;
       m.gap_error_rms_m = sum.gap_n > 0 ? std::sqrt(sum.gap_sq / sum.gap_n) : 0.0;
+      if (i == 0 || !std::isfinite(m.min_gap_fraction)) {
+        m.min_gap_fraction = 0.0;
+      }
       if (i == 0) {
         m.min_gap_m = 0.0;
       }
@@ -865,13 +895,11 @@ class Run {
   std::vector<std::unique_ptr<CameraRenderer>> cameras_;
   std::vector<cv::Mat> frames_;
   std::vector<SceneBox> boxes_;
+  mutable std::vector<perception::ScanPoint> outline_;  // TrueObstacleAhead's scratch
   std::vector<bool> crashed_;
-  std::vector<bool> lidar_out_;
-  std::vector<bool> lane_out_;
-  std::vector<bool> camera_freeze_;
-  std::vector<bool> camera_black_;
-  std::vector<double> camera_noise_dn_;
-  std::vector<double> lidar_noise_m_;
+  FaultSchedule schedule_;
+  std::vector<TruckProgress> progress_;
+  std::vector<ArcLengthUnwrapper> unwrappers_;
   std::vector<PerceptionSums> perception_sums_;
   std::vector<bool> camera_healthy_;
   std::vector<cv::Mat> frozen_;
@@ -885,6 +913,7 @@ class Run {
   std::vector<truck::Mode> last_mode_;
   std::vector<bool> colliding_;
   std::vector<bool> departed_;
+  std::vector<double> last_gap_reference_m_ = std::vector<double>(scenario_.trucks.size(), 0.0);
   std::vector<Sums> sums_;
 };
 
@@ -910,10 +939,11 @@ TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   // The truck ahead in the scenario, whatever the ids.
   spec.stack.predecessor_id = index > 0 ? scenario.trucks[index - 1].id : spec.stack.truck_id;
   spec.stack.LimitSpeed(scenario.max_speed_mps);
+  spec.stack.gap.time_gap_s = scenario.time_gap_s;
   if (scenario.camera.render && scenario.perception.mode == PerceptionMode::kSensors) {
     const TruckSpec truck =
         TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);
-    spec.perception = PerceptionOf(scenario, CameraConfigFor(scenario, index), truck);
+    spec.perception = PerceptionOf(scenario, CameraConfigFor(scenario, index), truck, index == 0);
   }
   return spec;
 }
@@ -926,14 +956,16 @@ void KeepImageWorkOnTheCallingThread() {
   cv::setNumThreads(0);
 }
 
-Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& options) {
-  Result<Track> track = Track::Load(scenario.track_file);
-  if (!track.ok()) {
-    return track.status();
-  }
-  // The road and lane live in the world's copy of the track; find them there once it exists.
-  const std::string road_id = scenario.road.empty() ? track->roads().front().id() : scenario.road;
-  const Road* road = track->FindRoad(road_id);
+namespace {
+
+struct RoadAndLane {
+  const Road* road = nullptr;
+  const Lane* lane = nullptr;
+};
+
+Result<RoadAndLane> FindRoadAndLane(const Scenario& scenario, const Track& track) {
+  const std::string road_id = scenario.road.empty() ? track.roads().front().id() : scenario.road;
+  const Road* road = track.FindRoad(road_id);
   if (road == nullptr) {
     return Status(StatusCode::kInvalidArgument,
                   scenario.file + ": road: the track has no road '" + road_id + "'");
@@ -942,6 +974,77 @@ Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& option
   if (lane == nullptr) {
     return Status(StatusCode::kInvalidArgument, scenario.file + ": lane: road '" + road_id +
                                                     "' has no lane '" + scenario.lane + "'");
+  }
+  return RoadAndLane{road, lane};
+}
+
+std::string Metres(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f m", v);
+  return buffer;
+}
+
+Status CheckFits(const Scenario& scenario, const Road& road) {
+  const std::vector<double> starts = StartArcLengths(scenario);
+  const TractorTrailerGeometry lead =
+      TruckSpec::ForTruck(scenario.trucks.front().id, scenario.trucks.front().name).geometry;
+  const TractorTrailerGeometry tail =
+      TruckSpec::ForTruck(scenario.trucks.back().id, scenario.trucks.back().name).geometry;
+  const double nose_m = starts.front() + lead.wheelbase_m + lead.tractor_front_m;
+  const double tail_m =
+      starts.back() - (tail.trailer_length_m + tail.hitch_offset_m + tail.trailer_rear_m);
+  const double length_m = nose_m - tail_m;
+  const std::string platoon = std::to_string(scenario.trucks.size()) + " trucks at a " +
+                              Metres(scenario.initial_gap_m) + " gap are " + Metres(length_m) +
+                              " long";
+  if (road.closed()) {
+    if (length_m + scenario.initial_gap_m > road.length_m()) {
+      return Status(StatusCode::kInvalidArgument, scenario.file + ": trucks: " + platoon +
+                                                      ", and with the gap to the leader " +
+                                                      "do not fit the " + Metres(road.length_m()) +
+                                                      " lap of road '" + road.id() + "'");
+    }
+  } else if (tail_m < 0.0 || nose_m > road.length_m()) {
+    return Status(StatusCode::kInvalidArgument,
+                  scenario.file + ": start_s_m: " + platoon + " and reach from " + Metres(tail_m) +
+                      " to " + Metres(nose_m) + " along road '" + road.id() +
+                      "', which runs from 0 to " + Metres(road.length_m()));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status PlatoonFit::Check(const Scenario& scenario) {
+  auto it = tracks_.find(scenario.track_file);
+  if (it == tracks_.end()) {
+    Result<Track> track = Track::Load(scenario.track_file);
+    if (!track.ok()) {
+      return track.status();
+    }
+    it = tracks_.emplace(scenario.track_file, std::move(track).value()).first;
+  }
+  Result<RoadAndLane> found = FindRoadAndLane(scenario, it->second);
+  if (!found.ok()) {
+    return found.status();
+  }
+  return CheckFits(scenario, *found->road);
+}
+
+Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& options) {
+  Result<Track> track = Track::Load(scenario.track_file);
+  if (!track.ok()) {
+    return track.status();
+  }
+  // The road and lane live in the world's copy of the track; find them there once it exists.
+  Result<RoadAndLane> found = FindRoadAndLane(scenario, *track);
+  if (!found.ok()) {
+    return found.status();
+  }
+  const Road* road = found->road;
+  const Lane* lane = found->lane;
+  if (Status fits = CheckFits(scenario, *road); !fits.ok()) {
+    return fits;
   }
   // Copies: the world takes the track by value.
   const Road road_copy = *road;

@@ -12,7 +12,7 @@
 namespace cyclops::sim {
 namespace {
 
-constexpr std::array<std::pair<FaultKind, const char*>, 10> kFaultNames = {{
+constexpr std::array<std::pair<FaultKind, const char*>, 11> kFaultNames = {{
     {FaultKind::kV2vLoss, "v2v_loss"},
     {FaultKind::kV2vDelay, "v2v_delay"},
     {FaultKind::kLinkLoss, "link_loss"},
@@ -23,6 +23,7 @@ constexpr std::array<std::pair<FaultKind, const char*>, 10> kFaultNames = {{
     {FaultKind::kCameraBlack, "camera_black"},
     {FaultKind::kCameraNoise, "camera_noise"},
     {FaultKind::kLidarNoise, "lidar_noise"},
+    {FaultKind::kCenterEstop, "center_estop"},
 }};
 
 bool ActsOnSensors(FaultKind kind) {
@@ -44,7 +45,8 @@ ScheduleStep ReadStep(ConfigReader& r) {
   return s;
 }
 
-FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks) {
+FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks,
+                    const std::string& leader) {
   FaultSpec f;
   const std::string kind = r.String("kind");
   const auto it = std::find_if(kFaultNames.begin(), kFaultNames.end(),
@@ -58,11 +60,14 @@ FaultSpec ReadFault(ConfigReader& r, const std::set<std::string>& trucks) {
     }
     r.Fail("kind", "unknown fault '" + kind + "' (known: " + known + ")");
   }
-  f.truck = r.String("truck");
+  // The centre's e-stop is the platoon's; its truck, the leader unless named, only places it.
+  f.truck = f.kind == FaultKind::kCenterEstop ? r.OptionalString("truck").value_or(leader)
+                                              : r.String("truck");
   if (r.ok() && trucks.count(f.truck) == 0) {
     r.Fail("truck", "no truck named '" + f.truck + "' in this scenario");
   }
-  f.t_s = r.Number("t_s", 0.0, 1e6);
+  f.at_s_m = r.OptionalNumber("at_s_m", -1e5, 1e5);
+  f.t_s = f.at_s_m ? r.NumberOr("t_s", 0.0, 0.0, 1e6) : r.Number("t_s", 0.0, 1e6);
   f.duration_s = r.NumberOr("duration_s", 0.0, 0.0, 1e6);
   if (f.kind == FaultKind::kV2vDelay) {
     f.value = r.Number("delay_s", 0.0, 10.0);
@@ -92,11 +97,23 @@ ObstacleSpec ReadObstacle(ConfigReader& r) {
   o.width_m = ReadSize(r, "width_m", 0.2);
   o.height_m = ReadSize(r, "height_m", 0.2);
   o.t_s = r.NumberOr("t_s", 0.0, 0.0, 1e6);
+  o.appear_at_m = r.OptionalNumber("appear_at_m", 0.0, 100.0);
   o.duration_s = r.NumberOr("duration_s", 0.0, 0.0, 1e6);
   return o;
 }
 
 }  // namespace
+
+const std::vector<FaultKind>& FaultKinds() {
+  static const std::vector<FaultKind> kKinds = [] {
+    std::vector<FaultKind> kinds;
+    for (const auto& [kind, name] : kFaultNames) {
+      kinds.push_back(kind);
+    }
+    return kinds;
+  }();
+  return kKinds;
+}
 
 const char* ToString(FaultKind kind) {
   for (const auto& [k, name] : kFaultNames) {
@@ -107,9 +124,7 @@ const char* ToString(FaultKind kind) {
   return "?";
 }
 
-namespace {
-
-Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory) {
+Result<Scenario> Scenario::FromConfig(const ConfigNode& root, const std::string& directory) {
   Scenario sc;
   sc.file = root.file();
   ConfigReader r(root);
@@ -117,6 +132,7 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
   sc.description = r.OptionalString("description").value_or("");
   sc.seed = static_cast<std::uint64_t>(r.NumberOr("seed", 1.0, 0.0, 4294967295.0));
   sc.duration_s = r.Number("duration_s", 0.1, 86400.0);
+  sc.end_after_onsets_s = r.OptionalNumber("end_after_onsets_s", 0.1, 86400.0);
   const std::string track = r.String("track");
   sc.track_file = std::filesystem::path(track).is_absolute()
                       ? track
@@ -129,6 +145,7 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
   sc.max_speed_mps =
       r.NumberOr("max_speed_mps", sc.max_speed_mps, truck::TruckStackConfig::kLowestSpeedLimitMps,
                  truck::TruckStackConfig::kHighestSpeedLimitMps);
+  sc.time_gap_s = r.NumberOr("time_gap_s", 0.0, 0.0, 5.0);
 
   std::set<std::string> names;
   std::set<std::uint32_t> ids;
@@ -184,7 +201,7 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
 
   for (const ConfigNode& node : r.Sequence("faults", false)) {
     ConfigReader f(node);
-    sc.faults.push_back(ReadFault(f, names));
+    sc.faults.push_back(ReadFault(f, names, sc.trucks.empty() ? "" : sc.trucks.front().name));
     r.Absorb(f.Finish());
   }
 
@@ -261,8 +278,6 @@ Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory
   }
   return sc;
 }
-
-}  // namespace
 
 Result<Scenario> Scenario::Load(const std::string& path) {
   Result<ConfigNode> root = ConfigNode::Load(path);

@@ -165,6 +165,56 @@ TEST(Runner, AJetsonCrashLeavesTheFirmwareToStopTheTruck) {
   }
 }
 
+// The campaign's mechanics: an onset placed on the lap rather than in time, the run ending a
+// set time after it, and the onset's place in the record.
+TEST(Runner, AnEstopPlacedOnTheLapStartsThereAndTheRunEndsAfterIt) {
+  const Result<RunRecord> run = RunScenario(
+      Short(60.0, "end_after_onsets_s: 5\nfaults: [{kind: center_estop, at_s_m: 12}]\n"));
+  ASSERT_TRUE(run.ok()) << run.status().message();
+  ASSERT_EQ(run->onsets.size(), 1u);
+  const FaultOnset& o = run->onsets[0];
+  EXPECT_EQ(o.kind, "center_estop");
+  EXPECT_NEAR(o.s_m, 12.0, 0.01);
+  EXPECT_NEAR(run->sim_time_s, o.t_s + 5.0, 0.002);
+  for (const TruckMetrics& m : run->trucks) {
+    EXPECT_LT(m.final_speed_mps, 0.05) << m.name;
+    EXPECT_LT(m.final_lane_use, 1.0) << m.name;
+    EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
+    ASSERT_FALSE(m.mode_changes.empty());
+    EXPECT_EQ(m.mode_changes.back().to, truck::Mode::kEmergencyStop) << m.name;
+  }
+  EXPECT_GT(run->trucks[1].min_gap_fraction, 0.8);
+}
+
+TEST(Runner, APlatoonThatDoesNotFitItsRoadIsRefusedWithItsLength) {
+  std::string trucks = "trucks: [";
+  for (int i = 0; i < 200; ++i) {
+    trucks += (i == 0 ? "" : ", ") + std::string("{name: T") + std::to_string(i) +
+              ", id: " + std::to_string(i) + "}";
+  }
+  trucks += "]\n";
+  Scenario s = Short(1.0);
+  const Result<Scenario> many =
+      Scenario::Parse(R"(
+name: many
+duration_s: 1
+track: k_track_oval.yaml
+initial_gap_m: 1.0
+center: {schedule: [{t_s: 0, speed_mps: 0.5, gap_m: 1.0}]}
+)" + trucks,
+                      "many.yaml", std::string(CYCLOPS_SOURCE_DIR) + "/config/tracks");
+  ASSERT_TRUE(many.ok()) << many.status().message();
+  const Result<RunRecord> run = RunScenario(*many);
+  ASSERT_FALSE(run.ok());
+  const std::string& why = run.status().message();
+  EXPECT_NE(why.find("many.yaml: trucks: 200 trucks at a 1.00 m gap are"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("do not fit the 48.39 m lap"), std::string::npos) << why;
+  PlatoonFit fit;
+  EXPECT_FALSE(fit.Check(*many).ok());
+  EXPECT_TRUE(fit.Check(s).ok());
+}
+
 TEST(Runner, TheSummaryHoldsTheDocumentedKeys) {
   const Result<RunRecord> run = RunScenario(Short(3.0));
   ASSERT_TRUE(run.ok());
@@ -173,7 +223,8 @@ TEST(Runner, TheSummaryHoldsTheDocumentedKeys) {
        {"\"lateral_error_rms_m\"", "\"lateral_error_max_m\"", "\"gap_error_rms_m\"",
         "\"gap_error_max_m\"", "\"min_gap_m\"", "\"lane_departures\"", "\"collisions\"",
         "\"mode_changes\"", "\"sim_time_s\"", "\"wall_time_s\"", "\"real_time_factor\"", "\"seed\"",
-        "\"string_stability_ratios\"", "\"FV2\""}) {
+        "\"string_stability_ratios\"", "\"FV2\"", "\"onsets\"", "\"min_gap_fraction\"",
+        "\"final_speed_mps\"", "\"final_lane_use\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
 }

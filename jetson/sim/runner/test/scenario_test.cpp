@@ -174,6 +174,34 @@ TEST(Scenario, RefusesBadObstacles) {
   }
 }
 
+TEST(Scenario, FaultsAndObstaclesMayBePlacedByPosition) {
+  const Result<Scenario> s = Parse(kMinimal + R"(end_after_onsets_s: 6
+faults:
+  - {kind: jetson_crash, truck: FV1, at_s_m: 12.5}
+  - {kind: center_estop, at_s_m: 20, t_s: 3, duration_s: 2}
+  - {kind: link_loss, truck: LV, t_s: 4}
+obstacles:
+  - {s_m: 30, appear_at_m: 1.8}
+)");
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  ASSERT_EQ(s->faults.size(), 3u);
+  EXPECT_DOUBLE_EQ(*s->faults[0].at_s_m, 12.5);
+  EXPECT_DOUBLE_EQ(s->faults[0].t_s, 0.0);  // no earliest time: from the start
+  EXPECT_EQ(s->faults[1].kind, FaultKind::kCenterEstop);
+  EXPECT_EQ(s->faults[1].truck, "LV");  // the centre's e-stop is placed by the leader
+  EXPECT_DOUBLE_EQ(s->faults[1].t_s, 3.0);
+  EXPECT_FALSE(s->faults[2].at_s_m.has_value());
+  EXPECT_DOUBLE_EQ(*s->obstacles[0].appear_at_m, 1.8);
+  EXPECT_DOUBLE_EQ(*s->end_after_onsets_s, 6.0);
+  EXPECT_NE(ErrorOf(kMinimal + "faults: [{kind: link_loss, truck: LV}]\n").find("faults[0].t_s"),
+            std::string::npos);  // a time or a place
+  EXPECT_NE(ErrorOf(kMinimal + "faults: [{kind: center_estop, truck: FV9, t_s: 1}]\n")
+                .find("no truck named 'FV9'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kMinimal + "end_after_onsets_s: 0\n").find("end_after_onsets_s"),
+            std::string::npos);
+}
+
 TEST(Scenario, TheShippedScenariosLoad) {
   for (const char* name : {"paper_scenario1.yaml", "paper_scenario2.yaml"}) {
     const Result<Scenario> s =

@@ -46,7 +46,7 @@ class TruckPerception {
                                       double speed_mps);
   // One revolution: beam i at angle_min + i * increment (sensor frame), taken from t_s;
   // `path_curvature_per_m` is what the truck drives (its lane's, or its steering's), which
-  // the leader's swept path follows.
+  // the leader's swept path follows, and a follower's lane gate when it has no lane.
   std::optional<TrailerEstimate> OnScan(double t_s, double angle_min_rad,
                                         double angle_increment_rad, std::span<const float> ranges_m,
                                         TimePoint stamp, double path_curvature_per_m = 0.0);

@@ -61,12 +61,31 @@ struct TruckMetrics {
   double gap_error_max_m = 0.0;
   double manoeuvre_gap_error_max_m = 0.0;  // while the leader's targets change, and after
   double min_gap_m = 0.0;
+  // Followers: the smallest true gap as a fraction of the gap the truck meant to keep then (its
+  // stack's reference; a crashed stack's last one); 0 for the leader.
+  double min_gap_fraction = 0.0;
   double speed_max_mps = 0.0;
   double decel_max_mps2 = 0.0;            // the hardest braking, from the true speed
   std::vector<double> lane_departures_s;  // times a tractor wheel crossed the lane edge
   std::vector<double> collisions_s;       // times its body started touching another's
   std::vector<ModeChange> mode_changes;
+  // Where the run left the truck: its true speed, and its tractor's farthest axle centre from
+  // the lane's centre line, as a fraction of the room a wheel has before it crosses the lane's
+  // edge (above 1: departed).
+  double final_speed_mps = 0.0;
+  double final_lane_use = 0.0;
   std::optional<PerceptionMetrics> perception;  // with perception on the sensors
+};
+
+// Where and when a fault or obstacle began.
+struct FaultOnset {
+  std::string kind;   // a fault kind's name (scenario.hpp), or "obstacle"
+  std::string truck;  // the faulted truck; an obstacle's: the leader, which meets it first
+  double t_s = 0.0;
+  double s_m = 0.0;  // along the road, wrapped to the lap: the faulted truck's rear axle, or
+                     // the obstacle's centre
+  double x_m = 0.0;
+  double y_m = 0.0;
 };
 
 // A camera frame kept for the report (8-bit grey, row-major).
@@ -98,6 +117,7 @@ struct RunRecord {
   // in one (the paper's shaded segments).
   std::vector<std::pair<double, double>> leader_curve_intervals_s;
   std::vector<CameraSnapshot> snapshots;
+  std::vector<FaultOnset> onsets;
   std::uint64_t camera_frames = 0;
   std::uint64_t v2v_sent = 0;
   std::uint64_t v2v_lost = 0;

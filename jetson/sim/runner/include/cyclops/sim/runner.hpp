@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <opencv2/core/mat.hpp>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/run_record.hpp"
 #include "cyclops/sim/scenario.hpp"
+#include "cyclops/sim/track.hpp"
 #include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_stack.hpp"
 
@@ -100,6 +102,18 @@ Status CheckServable(const Scenario& scenario);
 std::string RecordingPath(const std::string& dir, const std::string& truck_name);
 
 Result<RunRecord> RunScenario(const Scenario& scenario, const RunOptions& options = {});
+
+// Whether a scenario's platoon fits its road as it starts: on a closed road the whole platoon,
+// the leader's nose to the last trailer's tail, and the initial gap to the leader again, within
+// one lap; on an open road every truck on it. A refusal says how long the platoon is and how
+// much road there is. Reads each track once (a sweep checks every point).
+class PlatoonFit {
+ public:
+  Status Check(const Scenario& scenario);
+
+ private:
+  std::map<std::string, Track> tracks_;
+};
 
 // A lock-step run is serial: one run on one core, a sweep one run per core. A program that runs
 // them calls this once at start-up, so that OpenCV keeps each small image on the calling thread

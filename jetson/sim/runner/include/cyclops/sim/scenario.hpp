@@ -12,6 +12,10 @@
 
 #include "cyclops/common/status.hpp"
 
+namespace cyclops {
+class ConfigNode;
+}
+
 namespace cyclops::sim {
 
 // One step of the centre's schedule: from `t_s` the targets move linearly to these values
@@ -37,19 +41,31 @@ enum class FaultKind {
   kCameraBlack,   // every frame black
   kCameraNoise,   // sensor noise of `value` DN, one sigma, added to every frame
   kLidarNoise,    // range noise of `value` metres, one sigma, added to every beam
+  // Not a failure but the operator's stop: the centre sends its e-stop (and clears it when the
+  // fault ends); `truck` only names whose position starts it.
+  kCenterEstop,
 };
 const char* ToString(FaultKind kind);
+// Every fault kind, in declaration order.
+const std::vector<FaultKind>& FaultKinds();
 
+// A fault starts at `t_s`, or, with `at_s_m`, at the first moment from `t_s` on that the
+// truck's rear axle has come that far along the road (arc length of the reference line,
+// counted on from the truck's start without wrapping, so that a closed road's second lap
+// reads on beyond its length): the fault campaign puts onsets anywhere on the lap so.
 struct FaultSpec {
   FaultKind kind = FaultKind::kV2vLoss;
   std::string truck;
   double t_s = 0.0;
+  std::optional<double> at_s_m;
   double duration_s = 0.0;  // 0: until the end
   double value = 0.0;
 };
 
 // A static box on the scenario's road, there from `t_s` for `duration_s` (0: to the end): what
-// the leader's emergency braking is tested against.
+// the leader's emergency braking is tested against. With `appear_at_m` it falls into the road
+// (from `t_s` on) once the leader's lidar is that far from its near face along the road: a
+// sudden obstacle, placed by distance rather than by a time that depends on the speed.
 struct ObstacleSpec {
   double s_m = 0.0;        // arc length of its centre along the road's reference line
   double lateral_m = 0.0;  // of its centre from the scenario lane's centre line, left positive
@@ -57,6 +73,7 @@ struct ObstacleSpec {
   double width_m = 0.2;
   double height_m = 0.2;
   double t_s = 0.0;
+  std::optional<double> appear_at_m;
   double duration_s = 0.0;
 };
 
@@ -105,6 +122,9 @@ struct Scenario {
   std::string description;
   std::uint64_t seed = 1;
   double duration_s = 60.0;
+  // Ends the run this long after the last fault and obstacle began (never after duration_s):
+  // a campaign run lasts as long as its stop takes to settle, wherever its onset fell.
+  std::optional<double> end_after_onsets_s;
   std::string track_file;  // resolved against the scenario's directory
   std::string road;        // empty: the track's first road
   std::string lane = "outer";
@@ -122,6 +142,10 @@ struct Scenario {
   // V_r^max: the leader's speed limit and the followers' saturation (paper: 1.4 m/s). A target
   // above it runs at it.
   double max_speed_mps = 1.4;
+  // The followers' spacing policy: 0 keeps the commanded gap at every speed (the paper's, the
+  // default); h > 0 keeps the commanded gap plus h times the speed (a constant time gap), room
+  // for a predecessor that can stop faster than its follower.
+  double time_gap_s = 0.0;
   double sample_rate_hz = 20.0;  // rows in the CSV
   bool write_csv = true;
   bool write_json = true;
@@ -130,6 +154,8 @@ struct Scenario {
   static Result<Scenario> Load(const std::string& path);
   static Result<Scenario> Parse(const std::string& text, const std::string& name,
                                 const std::string& directory);
+  // From a document already read (relative paths resolve against `directory`).
+  static Result<Scenario> FromConfig(const ConfigNode& root, const std::string& directory);
 
   // The centre's targets at time t (ramps interpolated), and its e-stop state.
   struct Targets {
