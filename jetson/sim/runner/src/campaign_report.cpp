@@ -77,7 +77,9 @@ struct Tally {
 
   void Add(const Row& r) {
     ++runs;
-    failed += r.passed() ? 0 : 1;
+    if (!r.passed()) {
+      ++failed;
+    }
     departures += static_cast<std::size_t>(r.Number("lane_departures").value_or(0.0));
     collisions += static_cast<std::size_t>(r.Number("collisions").value_or(0.0));
     if (const auto f = r.Number("min_gap_fraction"); f && *f > 0.0) {

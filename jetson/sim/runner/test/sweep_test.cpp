@@ -171,7 +171,9 @@ checks: {lane_departures: 0, collisions: 0, min_gap_fraction: 0.4, outcome: true
   RunRecord stood = run;
   stood.onsets = {{"lidar_noise", "LV", 1.0, 3.0, 0.0, 0.0}};
   for (TruckMetrics& m : stood.trucks) {
-    m = TruckMetrics{m.name};
+    const std::string name = m.name;
+    m = TruckMetrics{};
+    m.name = name;
     m.min_gap_fraction = 0.9;
     m.final_speed_mps = 0.8;
   }
