@@ -9,6 +9,7 @@ add_library(cyclops_control STATIC
   src/lateral/lane_keeping.cpp
   src/lateral/path_memory.cpp
   src/lateral/trailer_follow.cpp
+  src/supervisor/link_latency.cpp
   src/supervisor/link_quality.cpp
   src/supervisor/modes.cpp
   src/supervisor/supervisor.cpp)
@@ -26,6 +27,7 @@ if(BUILD_TESTING)
       test/lateral/lane_keeping_test.cpp
       test/lateral/path_memory_test.cpp
       test/lateral/trailer_follow_test.cpp
+      test/supervisor/link_latency_test.cpp
       test/supervisor/link_quality_test.cpp
       test/supervisor/supervisor_test.cpp
     LIBS cyclops_control

@@ -47,7 +47,8 @@ TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& c
       braking_(config_.braking),
       supervisor_(config_.supervisor),
       predecessor_link_(config_.predecessor_link,
-                        std::chrono::duration<double>(config_.predecessor_timeout).count()) {
+                        std::chrono::duration<double>(config_.predecessor_timeout).count()),
+      predecessor_latency_(config_.predecessor_latency) {
   state_.truck_id = config_.truck_id;
   state_.mode = Mode::kSafeStop;
 }
@@ -73,6 +74,8 @@ void TruckStack::OnPlatoonState(const PlatoonState& state) {
   if (from_predecessor) {
     // Every delivery, late and repeated ones too: the link's loss is what never arrives.
     predecessor_link_.OnSample(state.sequence, Seconds(clock_.Now()));
+    predecessor_latency_.OnSample(
+        std::chrono::duration<double>(clock_.Now() - state.stamp).count());
   }
   // Late or repeated deliveries (the network may reorder) never replace a newer state.
   auto member = std::find_if(members_.begin(), members_.end(),
@@ -135,6 +138,8 @@ control::SupervisorInputs TruckStack::Monitor(TimePoint now, double speed_mps) {
   in.predecessor_fresh =
       !in.leader && Fresh(predecessor_received_, config_.predecessor_timeout, now);
   in.predecessor_lossy = in.predecessor_fresh && predecessor_link_.lossy();
+  in.predecessor_late = in.predecessor_fresh && predecessor_latency_.late();
+  in.predecessor_stale = in.predecessor_fresh && predecessor_latency_.stale();
   in.predecessor_emergency = in.predecessor_fresh && predecessor_->mode == Mode::kEmergencyStop;
   in.platoon_stop_requested =
       std::any_of(members_.begin(), members_.end(), [](const Member& m) { return m.stop_platoon; });

@@ -20,7 +20,7 @@ const char* ToString(Mode mode) {
 }
 
 std::string FaultNames(std::uint32_t faults) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 13> kNames = {{
+  static constexpr std::array<std::pair<std::uint32_t, const char*>, 14> kNames = {{
       {kFaultLaneLost, "lane_lost"},
       {kFaultTrailerLost, "trailer_lost"},
       {kFaultPredecessorLost, "predecessor_lost"},
@@ -34,6 +34,7 @@ std::string FaultNames(std::uint32_t faults) {
       {kFaultSpeedMismatch, "speed_mismatch"},
       {kFaultShutdown, "shutdown"},
       {kFaultV2vLossy, "v2v_lossy"},
+      {kFaultV2vLate, "v2v_late"},
   }};
   std::string out;
   for (const auto& [bit, name] : kNames) {

@@ -10,7 +10,7 @@ constexpr std::uint32_t kCameraFaults = kFaultCameraUnhealthy | kFaultLaneLost;
 // Causes that come from elsewhere: every truck hears them itself, so none relays them.
 constexpr std::uint32_t kForeignCauses = kFaultPlatoonStop | kFaultEmergencyStop;
 // A follower's V2V, lost or lossy: it drives on, on a wider gap.
-constexpr std::uint32_t kV2vFaults = kFaultPredecessorLost | kFaultV2vLossy;
+constexpr std::uint32_t kV2vFaults = kFaultPredecessorLost | kFaultV2vLossy | kFaultV2vLate;
 
 }  // namespace
 
@@ -50,8 +50,10 @@ std::uint32_t Supervisor::Faults(const SupervisorInputs& in, bool moving, double
     }
     if (!in.predecessor_fresh) {
       f |= kFaultPredecessorLost;
-    } else if (in.predecessor_lossy) {
-      f |= kFaultV2vLossy;  // a lost link is not also a lossy one
+    } else {
+      // A lost link is not also a lossy or a late one.
+      f |= in.predecessor_lossy ? kFaultV2vLossy : kFaultNone;
+      f |= in.predecessor_late || in.predecessor_stale ? kFaultV2vLate : kFaultNone;
     }
   }
 
@@ -123,7 +125,7 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
 
   SupervisorDecision d;
   d.faults = faults;
-  d.feed_forward = !in.leader && in.predecessor_fresh;
+  d.feed_forward = !in.leader && in.predecessor_fresh && !in.predecessor_stale;
   d.gap_factor = (faults & kV2vFaults) != 0 ? params_.sensor_only_gap_factor : 1.0;
   if (emergency_latch_ != kFaultNone) {
     d.mode = Mode::kEmergencyStop;

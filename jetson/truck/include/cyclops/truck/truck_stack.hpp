@@ -21,6 +21,7 @@
 #include "cyclops/control/longitudinal/emergency_braking.hpp"
 #include "cyclops/control/longitudinal/gap_controller.hpp"
 #include "cyclops/control/longitudinal/speed_profile.hpp"
+#include "cyclops/control/supervisor/link_latency.hpp"
 #include "cyclops/control/supervisor/link_quality.hpp"
 #include "cyclops/control/supervisor/supervisor.hpp"
 #include "cyclops/truck/messages.hpp"
@@ -63,6 +64,8 @@ struct TruckStackConfig {
   // The predecessor's V2V loss rate, from its sequence numbers; a silence beyond
   // predecessor_timeout is an outage, not loss.
   control::LinkQualityParams predecessor_link;
+  // How old its states are on arrival (the sending instant on this truck's clock).
+  control::LinkLatencyParams predecessor_latency;
   Duration center_timeout = std::chrono::milliseconds(1500);
   double min_lane_confidence = 0.2;
   // The gap reference moves at most this fast (a V2V loss widening it, a new target), so
@@ -106,6 +109,7 @@ class TruckStack {
   Mode mode() const { return state_.mode; }
   const control::SupervisorDecision& decision() const { return decision_; }
   const control::LinkQuality& predecessor_link() const { return predecessor_link_; }
+  const control::LinkLatency& predecessor_latency() const { return predecessor_latency_; }
   // Every mode change since start, with its cause.
   const std::vector<control::ModeTransition>& transitions() const { return transitions_; }
   double steer_rad() const { return steer_rad_; }
@@ -145,6 +149,7 @@ class TruckStack {
   control::EmergencyBraking braking_;
   control::Supervisor supervisor_;
   control::LinkQuality predecessor_link_;
+  control::LinkLatency predecessor_latency_;
 
   std::optional<LaneEstimate> lane_;
   std::optional<CameraReport> camera_;

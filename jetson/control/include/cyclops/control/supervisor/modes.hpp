@@ -12,7 +12,7 @@ enum class Mode : std::uint8_t {
   kNormal,         // lane keeping and gap control (LV: speed profile)
   kDegraded,       // running on a fallback: lidar trailer-follow (camera lost, slowing to a
                    // stop) or gap control on a wider gap (V2V lost: sensor only; or
-                   // V2V lossy)
+                   // V2V lossy or late)
   kSafeStop,       // controlled deceleration to standstill, lane keeping on
   kEmergencyStop,  // the hardest stop: the firmware holds neutral until cleared
 };
@@ -34,6 +34,7 @@ enum Fault : std::uint32_t {
   kFaultSpeedMismatch = 1u << 10,   // the measured speed does not follow the command
   kFaultShutdown = 1u << 11,        // the truck program is being stopped
   kFaultV2vLossy = 1u << 12,        // the predecessor's V2V arrives, but with too many losses
+  kFaultV2vLate = 1u << 13,         // the predecessor's V2V arrives, but late (LinkLatency)
 };
 std::string FaultNames(std::uint32_t faults);
 

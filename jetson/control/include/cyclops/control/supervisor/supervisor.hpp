@@ -17,8 +17,10 @@
 //   SAFE_STOP       firmware link, centre (leader), leader's lidar, speed mismatch, another
 //                   truck's stop request, a shutdown, or a lane lost at standstill;
 //   DEGRADED        V2V from the predecessor lost: sensor-only gap control on a wider gap;
-//                   or lossy (fresh, but many states missing): the same wider gap, with the
-//                   feed-forward kept, since a link that drops states may soon drop out;
+//                   or lossy (fresh, but many states missing) or late (fresh, but old on
+//                   arrival): the same wider gap, with the feed-forward kept, since a link
+//                   that drops or holds states may soon drop out; stale (older on arrival
+//                   than a feed-forward is worth): the wider gap and sensor only;
 //   NORMAL.
 // A stop, once begun, is finished: the truck leaves it only at standstill with its cause
 // gone, so a fault that flickers cannot make it lurch. A truck boots stopped, and a follower
@@ -56,6 +58,8 @@ struct SupervisorInputs {
   bool trailer_fresh = false;      // followers: the predecessor's trailer tracked
   bool predecessor_fresh = false;  // followers: its V2V state
   bool predecessor_lossy = false;  // followers: its V2V loses too many states (LinkQuality)
+  bool predecessor_late = false;   // followers: its V2V arrives late (LinkLatency)
+  bool predecessor_stale = false;  // ... too late to feed forward
   bool predecessor_emergency = false;
   bool platoon_stop_requested = false;  // another member asks the platoon to stop
   bool link_connected = false;
