@@ -4,14 +4,14 @@
 # with an emulated RPLidar and rendered frames. The centre sees the leader, its targets move
 # it, its e-stop stops it (the mode change reaches the centre as an event), a target out of
 # range is refused, and a leader whose centre goes away says so (center_lost) and stops. The
-# platoon runs with credentials (scripts/platoon-credentials.sh): a stranger's centre on the
-# same network and domain can neither move nor stop the leader, the genuine centre can.
+# platoon runs with DDS Security (scripts/platoon-credentials.sh): a stranger's centre on the
+# same network and domain can neither see, move nor stop the leader; the genuine centre can.
 #   usage: center_platoon.sh <cyclops-center> <cyclops-truck> <cyclops-opencr-host> <cyclops-sim>
 #          <cyclops-rplidar-emu> <source dir> <dds domain>
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/platoon_fixture.sh"
 credentials="$work/credentials"
-bash "$src/scripts/platoon-credentials.sh" "$credentials" 2 >/dev/null || fail "credentials"
+bash "$src/scripts/platoon-credentials.sh" "$credentials" >/dev/null || fail "credentials"
 
 "$center" --help >/dev/null || fail "cyclops-center --help"
 
@@ -26,20 +26,19 @@ out=$("$center" set --speed 9 --url "$url" 2>&1)
 [ $? -eq 2 ] || fail "set --speed 9 was not refused: $out"
 case "$out" in *speed_mps*) ;; *) fail "unexpected refusal: $out" ;; esac
 
-# A stranger's centre (no credentials) on the same domain: its targets and e-stop are refused.
+# A stranger's centre (no credentials) on the same domain: DDS Security keeps it out. Its
+# targets and e-stop go nowhere, and it sees no truck.
 rogue_url="http://127.0.0.1:$((18000 + domain + 1))"
 "$center" serve --dds-domain "$domain" --listen "127.0.0.1:$((18000 + domain + 1))" \
   --speed 1.2 >"$work/rogue.log" 2>&1 &
 pids+=($!)
 wait_for 5 "the stranger's centre did not come up" "$center" status --url "$rogue_url"
 "$center" estop --url "$rogue_url" >/dev/null || fail "the stranger's estop request"
-stranger_refused() { grep 'event=status' "$work/truck.log" | tail -n 1 | grep -q 'unauthenticated=[1-9]'; }
-wait_for 10 "the leader did not count the stranger's commands as unauthenticated" stranger_refused
-sleep 1  # a few more of the stranger's commands
+sleep 3  # the stranger's commands go out ten times a second
 leader_mode_is NORMAL || fail "a stranger's e-stop reached the leader"
 [ "$(leader "t['target_speed_mps']")" = 0.5 ] || fail "a stranger's target reached the leader"
-[ "$("$center" status --json --url "$rogue_url" | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["trucks"]))')" -ge 1 ] ||
-  fail "the stranger should still see the platoon: credentials sign, they do not encrypt"
+[ "$("$center" status --json --url "$rogue_url" | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["trucks"]))')" -eq 0 ] ||
+  fail "the stranger sees the platoon: DDS Security should keep it out"
 
 # The genuine e-stop stops it, and the mode change comes back as an event.
 "$center" estop --url "$url" >/dev/null || fail "estop"

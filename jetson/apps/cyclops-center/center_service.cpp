@@ -83,11 +83,7 @@ std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns
     c.target_gap_m = gap_m_;
     c.emergency_stop = estop_;
     c.clear_emergency_stop = clear_until_ && now < *clear_until_;
-    comms::platoon::WireCommand wire = comms::platoon::ToWire(c, config_.issuer, wall_ns);
-    if (credentials_) {
-      comms::platoon::SignInPlace(*credentials_, wire);
-    }
-    (void)node_.Write(wire);
+    (void)node_.Write(comms::platoon::ToWire(c, config_.issuer, wall_ns));
   }
   for (const auto& r : node_.TakeStates()) {
     if (credentials_ && !comms::platoon::Authentic(*credentials_, r.data)) {
@@ -98,6 +94,10 @@ std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns
   }
   for (const auto& r : node_.TakeEvents()) {
     const auto& e = r.data;
+    if (credentials_ && !comms::platoon::Authentic(*credentials_, e)) {
+      ++unauthenticated_;
+      continue;
+    }
     texts.push_back(comms::platoon::WireString(e.text, sizeof e.text));
     events_.push_back({{"truck", TruckName(e.truck_id)},
                        {"truck_id", e.truck_id},

@@ -49,11 +49,6 @@ int Serve(const ServeOptions& o) {
   cyclops::comms::platoon::DdsOptions dds;
   dds.domain_id = o.domain_id;
   dds.config = o.dds_config;
-  auto node = cyclops::comms::platoon::PlatoonNode::Create(dds);
-  if (!node.ok()) {
-    std::fprintf(stderr, "cyclops-center: platoon: %s\n", node.status().message().c_str());
-    return 3;
-  }
   std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
   if (!o.credentials.empty()) {
     auto loaded = cyclops::comms::platoon::PlatoonCredentials::Load(o.credentials, "center");
@@ -62,6 +57,12 @@ int Serve(const ServeOptions& o) {
       return 2;
     }
     credentials = *loaded;
+    dds = cyclops::comms::platoon::Secured(dds, *credentials);
+  }
+  auto node = cyclops::comms::platoon::PlatoonNode::Create(dds);
+  if (!node.ok()) {
+    std::fprintf(stderr, "cyclops-center: platoon: %s\n", node.status().message().c_str());
+    return 3;
   }
   cyclops::apps::CenterService center(o.center, **node, credentials);
   if (const cyclops::Status s = center.SetTargets(o.center.speed_mps, o.center.gap_m); !s.ok()) {
@@ -164,8 +165,8 @@ int Main(int argc, char** argv) {
                 "A Cyclone DDS configuration file (default: loopback only)")
       ->check(CLI::ExistingFile);
   s->add_option("--credentials", serve.credentials,
-                "The platoon's credentials (scripts/platoon-credentials.sh): sign the commands, "
-                "show only authentic trucks")
+                "The platoon's credentials (scripts/platoon-credentials.sh): join the secured "
+                "platoon, show only authentic trucks")
       ->check(CLI::ExistingDirectory);
   s->add_option("--speed", serve.center.speed_mps, "Initial target speed, m/s")
       ->capture_default_str();

@@ -7,17 +7,36 @@ namespace cyclops::apps {
 using comms::platoon::DdsPlatoonTransport;
 using comms::platoon::PlatoonNode;
 
-LivePlatoon::LivePlatoon(std::unique_ptr<PlatoonNode> node) : node_(std::move(node)) {}
-
 Result<std::unique_ptr<LivePlatoon>> LivePlatoon::Create(
-    const comms::platoon::DdsOptions& options, const std::vector<std::uint32_t>& truck_ids) {
-  auto node = PlatoonNode::Create(options);
+    const comms::platoon::DdsOptions& options, const std::vector<std::uint32_t>& truck_ids,
+    const std::string& credentials) {
+  std::unique_ptr<LivePlatoon> live(new LivePlatoon());
+  std::vector<std::shared_ptr<const comms::platoon::PlatoonCredentials>> signers;
+  comms::platoon::DdsOptions secured = options;
+  for (const std::uint32_t id : truck_ids) {
+    if (credentials.empty()) {
+      signers.push_back(nullptr);
+      continue;
+    }
+    auto own = comms::platoon::PlatoonCredentials::Load(credentials, comms::platoon::TruckName(id));
+    if (!own.ok()) {
+      return own.status();
+    }
+    signers.push_back(*own);
+  }
+  if (!credentials.empty() && !signers.empty()) {
+    // Cyclone takes one DDS Security identity per domain and process: the simulator joins as
+    // its leader, a truck's member, and signs each truck's states with that truck's key.
+    secured = comms::platoon::Secured(options, *signers.front());
+  }
+  auto node = PlatoonNode::Create(secured);
   if (!node.ok()) {
     return node.status();
   }
-  std::unique_ptr<LivePlatoon> live(new LivePlatoon(std::move(node).value()));
-  for (const std::uint32_t id : truck_ids) {
-    live->trucks_.push_back(std::make_unique<DdsPlatoonTransport>(*live->node_, live->clock_, id));
+  live->node_ = std::move(node).value();
+  for (std::size_t i = 0; i < truck_ids.size(); ++i) {
+    live->trucks_.push_back(std::make_unique<DdsPlatoonTransport>(*live->node_, live->clock_,
+                                                                  truck_ids[i], signers[i]));
   }
   return live;
 }

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "cyclops/common/clock.hpp"
@@ -18,9 +19,12 @@ namespace cyclops::apps {
 
 class LivePlatoon final : public sim::LiveLink {
  public:
-  // `truck_ids`: the scenario's, in its order.
+  // `truck_ids`: the scenario's, in its order. With `credentials` (a directory, as
+  // scripts/platoon-credentials.sh makes it) the run joins the secured platoon as its leader
+  // (one DDS Security identity a process) and signs each truck's states with its own key.
   static Result<std::unique_ptr<LivePlatoon>> Create(const comms::platoon::DdsOptions& options,
-                                                     const std::vector<std::uint32_t>& truck_ids);
+                                                     const std::vector<std::uint32_t>& truck_ids,
+                                                     const std::string& credentials = "");
 
   void Pace(double sim_s) override;
   void OnState(std::size_t truck, const truck::PlatoonState& state) override;
@@ -29,7 +33,7 @@ class LivePlatoon final : public sim::LiveLink {
   std::uint64_t commands_taken() const { return commands_taken_; }
 
  private:
-  explicit LivePlatoon(std::unique_ptr<comms::platoon::PlatoonNode> node);
+  LivePlatoon() = default;
 
   std::unique_ptr<comms::platoon::PlatoonNode> node_;
   SteadyClock clock_;

@@ -118,6 +118,7 @@ struct RunArgs {
   std::string record_dir;
   bool live = false;
   cyclops::comms::platoon::DdsOptions dds;
+  std::string credentials;  // with --live: each truck joins the secured platoon as itself
 };
 
 int RunCommand(const RunArgs& a) {
@@ -141,7 +142,7 @@ int RunCommand(const RunArgs& a) {
     for (const auto& t : scenario->trucks) {
       ids.push_back(t.id);
     }
-    auto created = cyclops::apps::LivePlatoon::Create(a.dds, ids);
+    auto created = cyclops::apps::LivePlatoon::Create(a.dds, ids, a.credentials);
     if (!created.ok()) {
       std::fprintf(stderr, "cyclops-sim: platoon: %s\n", created.status().message().c_str());
       return 3;
@@ -315,6 +316,10 @@ int Main(int argc, char** argv) {
   run->add_option("--dds-config", run_args.dds.config,
                   "With --live: a Cyclone DDS configuration file (default: loopback only)")
       ->check(CLI::ExistingFile);
+  run->add_option("--credentials", run_args.credentials,
+                  "With --live: the platoon's credentials (scripts/platoon-credentials.sh): "
+                  "DDS Security, each truck as itself")
+      ->check(CLI::ExistingDirectory);
 
   ServeArgs serve_args;
   auto* serve = app.add_subcommand(

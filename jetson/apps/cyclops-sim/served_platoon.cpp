@@ -71,7 +71,10 @@ Result<std::unique_ptr<ServedPlatoon>> ServedPlatoon::Create(const ServeOptions&
     }
     served->credentials_ = std::move(loaded).value();
   }
-  auto node = comms::platoon::PlatoonNode::Create(options.dds);
+  // The world speaks for the centre: with credentials, as the centre's member.
+  auto node = comms::platoon::PlatoonNode::Create(
+      served->credentials_ ? comms::platoon::Secured(options.dds, *served->credentials_)
+                           : options.dds);
   if (!node.ok()) {
     return node.status();
   }
@@ -214,10 +217,7 @@ void ServedPlatoon::OnWorld(const sim::World& world, const std::vector<bool>& li
 }
 
 void ServedPlatoon::OnCenter(const truck::CenterCommand& command) {
-  comms::platoon::WireCommand wire = comms::platoon::ToWire(command, kIssuer, WallNs());
-  if (credentials_) {
-    comms::platoon::SignInPlace(*credentials_, wire);
-  }
+  const comms::platoon::WireCommand wire = comms::platoon::ToWire(command, kIssuer, WallNs());
   // A command that could not go out is the trucks' to notice (the leader's centre timeout),
   // and the run's summary counts it.
   if (const Status s = node_->Write(wire); s.ok()) {

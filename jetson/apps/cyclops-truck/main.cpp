@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -303,13 +304,8 @@ int Run(const Options& o) {
   std::unique_ptr<truck::PlatoonTransport> platoon_transport;
   const cyclops::comms::platoon::DdsPlatoonTransport* dds = nullptr;
   if (config.platoon_transport == "dds") {
-    auto node = cyclops::comms::platoon::PlatoonNode::Create(config.dds);
-    if (!node.ok()) {
-      std::fprintf(stderr, "cyclops-truck: platoon: %s\n", node.status().message().c_str());
-      return 3;
-    }
-    dds_node = std::move(node).value();
     std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
+    cyclops::comms::platoon::DdsOptions dds_options = config.dds;
     if (!config.credentials.empty()) {
       auto own = cyclops::comms::platoon::PlatoonCredentials::Load(
           config.credentials, cyclops::comms::platoon::TruckName(config.stack.truck_id));
@@ -318,7 +314,14 @@ int Run(const Options& o) {
         return 2;
       }
       credentials = *own;
+      dds_options = cyclops::comms::platoon::Secured(dds_options, *credentials);
     }
+    auto node = cyclops::comms::platoon::PlatoonNode::Create(dds_options);
+    if (!node.ok()) {
+      std::fprintf(stderr, "cyclops-truck: platoon: %s\n", node.status().message().c_str());
+      return 3;
+    }
+    dds_node = std::move(node).value();
     auto transport = std::make_unique<cyclops::comms::platoon::DdsPlatoonTransport>(
         *dds_node, clock, config.stack.truck_id, credentials);
     dds = transport.get();
@@ -463,6 +466,8 @@ int Run(const Options& o) {
            {"frames_skipped", std::to_string(frames.skipped)},
            {"frames_dropped", std::to_string(frames.dropped)},
            {"v2v_in", std::to_string(dds != nullptr ? dds->counters().states_accepted : 0)},
+           {"v2v_age_ms", std::to_string(static_cast<int>(
+                              std::lround(stack.predecessor_latency().age_s() * 1e3)))},
            {"commands_in", std::to_string(dds != nullptr ? dds->counters().commands_accepted : 0)},
            {"v2v_rejected", std::to_string(dds != nullptr ? dds->counters().rejected : 0)},
            {"unauthenticated",

@@ -11,8 +11,20 @@ target_link_libraries(cyclops_platoon_types PRIVATE cyclops_platoon_idl PUBLIC C
 target_include_directories(cyclops_platoon_types SYSTEM PUBLIC "${CMAKE_CURRENT_BINARY_DIR}")
 
 add_library(cyclops_platoon STATIC
-  src/wire.cpp src/dds_node.cpp src/dds_transport.cpp src/peer_table.cpp src/dds_config.cpp src/credentials.cpp)
+  src/wire.cpp src/dds_node.cpp src/dds_transport.cpp src/peer_table.cpp src/dds_config.cpp
+  src/dds_security.cpp src/credentials.cpp)
 target_include_directories(cyclops_platoon PUBLIC include)
+# DDS Security's plugins: Debian ships them in a private folder of libddsc0debian, which no
+# loader searches; the programs name them by path (CYCLOPS_DDS_SECURITY_DIR overrides it).
+find_path(CYCLOPS_DDS_SECURITY_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/libddsc0debian
+  NO_DEFAULT_PATH)
+if(NOT CYCLOPS_DDS_SECURITY_DIR)
+  message(FATAL_ERROR "Cyclone DDS's security plugins (libdds_security_auth.so) not found: "
+    "Debian's libddsc0debian has them; set CYCLOPS_DDS_SECURITY_DIR to their folder")
+endif()
+target_compile_definitions(cyclops_platoon PRIVATE
+  CYCLOPS_DDS_SECURITY_DIR="${CYCLOPS_DDS_SECURITY_DIR}")
 target_link_libraries(cyclops_platoon
   PUBLIC cyclops_truck_perception cyclops_common cyclops_platoon_types
   PRIVATE OpenSSL::Crypto)
@@ -36,4 +48,17 @@ if(BUILD_TESTING)
     LABELS unit distributed
     ENVIRONMENT CYCLOPS_TEST_DDS_DOMAIN=201)
   target_compile_definitions(platoon_dds_test PRIVATE CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # DDS Security with Debian's plugins: each member a process of its own (security_member).
+  add_executable(security_member test/security_member.cpp)
+  target_link_libraries(security_member PRIVATE cyclops_platoon)
+  cyclops_set_warnings(security_member)
+  cyclops_add_gtest(platoon_security_test
+    SOURCES test/security_test.cpp
+    LIBS cyclops_platoon
+    LABELS distributed
+    ENVIRONMENT CYCLOPS_TEST_DDS_DOMAIN=203)
+  target_compile_definitions(platoon_security_test PRIVATE
+    CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CYCLOPS_SECURITY_MEMBER="$<TARGET_FILE:security_member>")
+  add_dependencies(platoon_security_test security_member)
 endif()

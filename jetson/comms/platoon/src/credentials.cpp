@@ -1,5 +1,7 @@
 #include "cyclops/comms/platoon/credentials.hpp"
 
+#include <openssl/bn.h>
+#include <openssl/ec.h>
 #include <openssl/evp.h>
 #include <openssl/pem.h>
 #include <openssl/x509.h>
@@ -12,8 +14,6 @@
 namespace cyclops::comms::platoon {
 namespace {
 
-constexpr const char* kNamePrefix = "cyclops ";
-
 template <class T, void (*Free)(T*)>
 struct Deleter {
   void operator()(T* p) const { Free(p); }
@@ -23,6 +23,18 @@ using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
 using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
 using StoreCtx = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
 using MdCtx = std::unique_ptr<EVP_MD_CTX, Deleter<EVP_MD_CTX, EVP_MD_CTX_free>>;
+using EcSig = std::unique_ptr<ECDSA_SIG, Deleter<ECDSA_SIG, ECDSA_SIG_free>>;
+
+// An identity key: EC on P-256, as DDS Security's builtin authentication takes it.
+bool IsP256(EVP_PKEY* key) {
+  if (key == nullptr || EVP_PKEY_id(key) != EVP_PKEY_EC) {
+    return false;
+  }
+  std::array<char, 64> curve{};
+  std::size_t length = 0;
+  return EVP_PKEY_get_utf8_string_param(key, "group", curve.data(), curve.size(), &length) == 1 &&
+         std::string(curve.data(), length) == "prime256v1";
+}
 
 Status Refuse(const std::string& what) {
   return {StatusCode::kPermissionDenied, what};
@@ -74,7 +86,11 @@ PlatoonCredentials::~PlatoonCredentials() = default;
 Result<std::shared_ptr<const PlatoonCredentials>> PlatoonCredentials::Load(
     const std::string& dir, const std::string& self) {
   namespace fs = std::filesystem;
-  const std::string ca_path = (fs::path(dir) / "ca.pem").string();
+  Result<SecurityFiles> files = SecurityFilesIn(dir, self);
+  if (!files.ok()) {
+    return files.status();
+  }
+  const std::string ca_path = files->identity_ca;
   const Cert ca = ReadCertificate(ca_path);
   if (!ca) {
     return Refuse("credentials: " + ca_path + ": no CA certificate");
@@ -84,17 +100,19 @@ Result<std::shared_ptr<const PlatoonCredentials>> PlatoonCredentials::Load(
 
   std::shared_ptr<PlatoonCredentials> c(new PlatoonCredentials());
   c->self_ = self;
-  const std::string key_path = (fs::path(dir) / (self + ".key")).string();
+  c->security_ = *files;
+  const std::string key_path = files->private_key;
   Pkey own = ReadPrivateKey(key_path);
-  if (!own || EVP_PKEY_id(own.get()) != EVP_PKEY_ED25519) {
-    return Refuse("credentials: " + key_path + ": no Ed25519 private key");
+  if (!IsP256(own.get())) {
+    return Refuse("credentials: " + key_path + ": no ECDSA P-256 private key");
   }
   c->own_ = std::make_unique<Key>(Key{std::move(own)});
 
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const fs::path& p = entry.path();
-    if (p.extension() != ".pem" || p.filename() == "ca.pem") {
+    if (p.extension() != ".pem" || p.filename() == "identity_ca.pem" ||
+        p.filename() == "permissions_ca.pem") {
       continue;
     }
     const Cert cert = ReadCertificate(p.string());
@@ -108,21 +126,25 @@ Result<std::shared_ptr<const PlatoonCredentials>> PlatoonCredentials::Load(
                     X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) + ")");
     }
     const std::string cn = CommonName(cert.get());
-    if (!cn.starts_with(kNamePrefix) || cn.substr(std::strlen(kNamePrefix)) != p.stem().string()) {
-      return Refuse("credentials: " + p.string() + ": its name '" + cn + "' is not 'cyclops " +
+    if (cn != p.stem().string()) {
+      return Refuse("credentials: " + p.string() + ": its name '" + cn + "' is not '" +
                     p.stem().string() + "'");
     }
     Pkey pub(X509_get_pubkey(cert.get()));
-    if (!pub || EVP_PKEY_id(pub.get()) != EVP_PKEY_ED25519) {
-      return Refuse("credentials: " + p.string() + ": not an Ed25519 certificate");
+    if (!IsP256(pub.get())) {
+      return Refuse("credentials: " + p.string() + ": not an ECDSA P-256 certificate");
     }
     c->peers_[p.stem().string()] = std::make_unique<Key>(Key{std::move(pub)});
   }
   if (ec) {
     return Refuse("credentials: " + dir + ": " + ec.message());
   }
-  if (c->peers_.find(self) == c->peers_.end()) {
+  const auto mine = c->peers_.find(self);
+  if (mine == c->peers_.end()) {
     return Refuse("credentials: " + dir + ": no certificate for " + self);
+  }
+  if (EVP_PKEY_eq(mine->second->pkey.get(), c->own_->pkey.get()) != 1) {
+    return Refuse("credentials: " + key_path + ": not the key of " + self + ".pem");
   }
   return std::shared_ptr<const PlatoonCredentials>(std::move(c));
 }
@@ -136,12 +158,19 @@ std::vector<std::string> PlatoonCredentials::known() const {
 }
 
 Signature PlatoonCredentials::Sign(std::span<const std::uint8_t> bytes) const {
-  Signature signature{};
+  Signature signature{};  // all zero never verifies
   MdCtx ctx(EVP_MD_CTX_new());
-  std::size_t length = signature.size();
-  if (EVP_DigestSignInit(ctx.get(), nullptr, nullptr, nullptr, own_->pkey.get()) != 1 ||
-      EVP_DigestSign(ctx.get(), signature.data(), &length, bytes.data(), bytes.size()) != 1) {
-    signature.fill(0);  // never verifies
+  std::array<std::uint8_t, 80> der{};  // a P-256 signature in DER takes at most 72
+  std::size_t length = der.size();
+  if (EVP_DigestSignInit(ctx.get(), nullptr, EVP_sha256(), nullptr, own_->pkey.get()) != 1 ||
+      EVP_DigestSign(ctx.get(), der.data(), &length, bytes.data(), bytes.size()) != 1) {
+    return signature;
+  }
+  const unsigned char* at = der.data();
+  const EcSig sig(d2i_ECDSA_SIG(nullptr, &at, static_cast<long>(length)));
+  if (!sig || BN_bn2binpad(ECDSA_SIG_get0_r(sig.get()), signature.data(), 32) != 32 ||
+      BN_bn2binpad(ECDSA_SIG_get0_s(sig.get()), signature.data() + 32, 32) != 32) {
+    signature.fill(0);
   }
   return signature;
 }
@@ -152,10 +181,26 @@ bool PlatoonCredentials::Verify(const std::string& signer, std::span<const std::
   if (it == peers_.end()) {
     return false;
   }
+  EcSig sig(ECDSA_SIG_new());
+  BIGNUM* r = BN_bin2bn(signature.data(), 32, nullptr);
+  BIGNUM* s = BN_bin2bn(signature.data() + 32, 32, nullptr);
+  if (!sig || r == nullptr || s == nullptr || ECDSA_SIG_set0(sig.get(), r, s) != 1) {
+    BN_free(r);
+    BN_free(s);
+    return false;
+  }
+  unsigned char* der = nullptr;
+  const int length = i2d_ECDSA_SIG(sig.get(), &der);
+  if (length <= 0) {
+    return false;
+  }
   MdCtx ctx(EVP_MD_CTX_new());
-  return EVP_DigestVerifyInit(ctx.get(), nullptr, nullptr, nullptr, it->second->pkey.get()) == 1 &&
-         EVP_DigestVerify(ctx.get(), signature.data(), signature.size(), bytes.data(),
-                          bytes.size()) == 1;
+  const bool ok = EVP_DigestVerifyInit(ctx.get(), nullptr, EVP_sha256(), nullptr,
+                                       it->second->pkey.get()) == 1 &&
+                  EVP_DigestVerify(ctx.get(), der, static_cast<std::size_t>(length), bytes.data(),
+                                   bytes.size()) == 1;
+  OPENSSL_free(der);
+  return ok;
 }
 
 std::vector<std::uint8_t> SignedBytes(const WireState& s) {
@@ -178,20 +223,21 @@ std::vector<std::uint8_t> SignedBytes(const WireState& s) {
   return out;
 }
 
-std::vector<std::uint8_t> SignedBytes(const WireCommand& c) {
+std::vector<std::uint8_t> SignedBytes(const WireEvent& e) {
   std::vector<std::uint8_t> out;
-  out.reserve(96);
-  constexpr std::string_view kTag = "cyclops/platoon_command/1";
+  out.reserve(160);
+  constexpr std::string_view kTag = "cyclops/platoon_event/1";
   out.insert(out.end(), kTag.begin(), kTag.end());
-  Put(out, c.sequence_number);
-  Put(out, c.stamp_ns);
-  Put(out, c.target_speed_mps);
-  Put(out, c.target_gap_m);
-  Put(out, static_cast<std::uint8_t>(c.emergency_stop ? 1 : 0));
-  Put(out, static_cast<std::uint8_t>(c.clear_emergency_stop ? 1 : 0));
-  const std::string issuer = WireString(c.issuer, sizeof c.issuer);
-  Put(out, static_cast<std::uint32_t>(issuer.size()));
-  out.insert(out.end(), issuer.begin(), issuer.end());
+  Put(out, e.truck_id);
+  Put(out, e.sequence_number);
+  Put(out, e.stamp_ns);
+  Put(out, e.mode);
+  Put(out, e.previous_mode);
+  Put(out, e.faults);
+  Put(out, e.cause);
+  const std::string text = WireString(e.text, sizeof e.text);
+  Put(out, static_cast<std::uint32_t>(text.size()));
+  out.insert(out.end(), text.begin(), text.end());
   return out;
 }
 
@@ -217,16 +263,22 @@ void SignInPlace(const PlatoonCredentials& credentials, WireState& state) {
   SignWire(credentials, state);
 }
 
-void SignInPlace(const PlatoonCredentials& credentials, WireCommand& command) {
-  SignWire(credentials, command);
+void SignInPlace(const PlatoonCredentials& credentials, WireEvent& event) {
+  SignWire(credentials, event);
 }
 
 bool Authentic(const PlatoonCredentials& credentials, const WireState& state) {
   return VerifyWire(credentials, TruckName(state.truck_id), state);
 }
 
-bool Authentic(const PlatoonCredentials& credentials, const WireCommand& command) {
-  return VerifyWire(credentials, "center", command);
+bool Authentic(const PlatoonCredentials& credentials, const WireEvent& event) {
+  return VerifyWire(credentials, TruckName(event.truck_id), event);
+}
+
+DdsOptions Secured(DdsOptions options, const PlatoonCredentials& credentials) {
+  options.security = credentials.security();
+  options.role = RoleOf(credentials.self());
+  return options;
 }
 
 }  // namespace cyclops::comms::platoon

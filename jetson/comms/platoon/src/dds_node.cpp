@@ -5,6 +5,9 @@
 #include <array>
 #include <map>
 #include <mutex>
+#include <string>
+
+#include "cyclops/comms/platoon/dds_security.hpp"
 
 namespace cyclops::comms::platoon {
 namespace {
@@ -32,7 +35,12 @@ class DomainRegistry {
     static DomainRegistry registry;
     return registry;
   }
-  Result<dds_entity_t> Acquire(std::uint32_t id, const std::string& config) {
+  // `identity`: the DDS Security identity certificate of the node (empty: none). Cyclone
+  // checks every participant of a domain in one process against the permissions of the first
+  // that was secured, so a second identity there would be granted the first one's rights, or
+  // refused them: it is refused here, with the reason.
+  Result<dds_entity_t> Acquire(std::uint32_t id, const std::string& config,
+                               const std::string& identity) {
     const std::lock_guard lock(mutex_);
     auto it = domains_.find(id);
     if (it == domains_.end()) {
@@ -40,7 +48,14 @@ class DomainRegistry {
       if (domain < 0) {
         return DdsError("domain " + std::to_string(id) + " (check the configuration)", domain);
       }
-      it = domains_.emplace(id, Entry{domain, 0}).first;
+      it = domains_.emplace(id, Entry{domain, 0, identity}).first;
+    } else if (it->second.identity != identity) {
+      return Status{
+          StatusCode::kFailedPrecondition,
+          "dds: domain " + std::to_string(id) + ": this process is already on it as '" +
+              (it->second.identity.empty() ? "unsecured" : it->second.identity) +
+              "'; Cyclone DDS takes one DDS Security identity a domain and process, so '" +
+              (identity.empty() ? "unsecured" : identity) + "' needs a process of its own"};
     }
     ++it->second.users;
     return it->second.domain;
@@ -58,6 +73,7 @@ class DomainRegistry {
   struct Entry {
     dds_entity_t domain;
     int users;
+    std::string identity;
   };
   std::mutex mutex_;
   std::map<std::uint32_t, Entry> domains_;
@@ -123,15 +139,27 @@ Result<std::unique_ptr<PlatoonNode>> PlatoonNode::Create(const DdsOptions& optio
 }
 
 Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
-  auto domain = DomainRegistry::Instance().Acquire(options.domain_id, config);
+  auto domain = DomainRegistry::Instance().Acquire(
+      options.domain_id, config,
+      options.security ? options.security->identity_certificate : std::string());
   if (!domain.ok()) {
     return domain.status();
   }
   domain_id_ = options.domain_id;
   domain_ = *domain;
-  participant_ = dds_create_participant(options.domain_id, nullptr, nullptr);
+  Qos participant_qos(dds_create_qos());
+  if (options.security) {
+    for (const auto& [name, value] : SecurityProperties(*options.security)) {
+      dds_qset_prop(participant_qos.get(), name.c_str(), value.c_str());
+    }
+  }
+  participant_ = dds_create_participant(options.domain_id, participant_qos.get(), nullptr);
   if (participant_ < 0) {
-    return DdsError("participant", participant_);
+    return DdsError(options.security ? "participant (DDS Security refused " +
+                                           options.security->identity_certificate +
+                                           " or its permissions; Cyclone's log says why)"
+                                     : std::string("participant"),
+                    participant_);
   }
   struct Endpoint {
     const dds_topic_descriptor_t* type;
@@ -140,23 +168,28 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
     Qos reader_qos;
     dds_entity_t* writer;
     dds_entity_t* reader;
+    bool written;  // by this member's role
   };
+  const bool trucks_write = options.role != MemberRole::kCenter;
+  const bool center_writes = options.role != MemberRole::kTruck;
   std::array<Endpoint, 3> endpoints = {
       Endpoint{&cyclops_msg_dds__TruckState__desc, kStateTopic, StateQos(), StateReaderQos(),
-               &state_writer_, &state_reader_},
+               &state_writer_, &state_reader_, trucks_write},
       Endpoint{&cyclops_msg_dds__PlatoonCommand__desc, kCommandTopic, CommandQos(), CommandQos(),
-               &command_writer_, &command_reader_},
+               &command_writer_, &command_reader_, center_writes},
       Endpoint{&cyclops_msg_dds__PlatoonEvent__desc, kEventTopic, EventQos(), EventQos(),
-               &event_writer_, &event_reader_}};
+               &event_writer_, &event_reader_, trucks_write}};
   for (Endpoint& e : endpoints) {
     const dds_entity_t topic =
         dds_create_topic(participant_, e.type, e.topic, e.qos.get(), nullptr);
     if (topic < 0) {
       return DdsError(std::string("topic ") + e.topic, topic);
     }
-    *e.writer = dds_create_writer(participant_, topic, e.qos.get(), nullptr);
-    if (*e.writer < 0) {
-      return DdsError(std::string("writer on ") + e.topic, *e.writer);
+    if (e.written) {
+      *e.writer = dds_create_writer(participant_, topic, e.qos.get(), nullptr);
+      if (*e.writer < 0) {
+        return DdsError(std::string("writer on ") + e.topic, *e.writer);
+      }
     }
     *e.reader = dds_create_reader(participant_, topic, e.reader_qos.get(), nullptr);
     if (*e.reader < 0) {
@@ -190,6 +223,10 @@ PlatoonNode::~PlatoonNode() {
 
 Status PlatoonNode::WriteSample(std::int32_t writer, const void* sample, std::int64_t stamp_ns,
                                 std::uint64_t& written) {
+  if (writer <= 0) {
+    ++counters_.write_errors;
+    return {StatusCode::kPermissionDenied, "dds: write: not this member's topic to write"};
+  }
   const dds_return_t rc = dds_write_ts(writer, sample, stamp_ns);
   if (rc != DDS_RETCODE_OK) {
     ++counters_.write_errors;

@@ -42,7 +42,11 @@ void DdsPlatoonTransport::Publish(const truck::PlatoonState& state) {
   if (!published_ || state.mode != last_mode_) {
     // The first state is an event too: a centre started late learns every truck's mode.
     const truck::Mode from = published_ ? last_mode_ : state.mode;
-    if (node_.Write(ModeChangeEvent(truck_id_, ++event_sequence_, now_ns, from, state)).ok()) {
+    WireEvent event = ModeChangeEvent(truck_id_, ++event_sequence_, now_ns, from, state);
+    if (credentials_) {
+      SignInPlace(*credentials_, event);
+    }
+    if (node_.Write(event).ok()) {
       ++counters_.events_published;
     } else {
       ++counters_.publish_errors;
@@ -88,14 +92,10 @@ std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
     ++counters_.states_accepted;
     out.emplace_back(*state);
   }
+  // With credentials only the centre may write commands (DDS Security's access control);
+  // without, anyone on the domain may.
   for (const Received<WireCommand>& r : node_.TakeCommands()) {
-    if (credentials_ && !Authentic(*credentials_, r.data)) {
-      ++counters_.unauthenticated;
-      last_rejection_ = "a command from '" + WireString(r.data.issuer, sizeof r.data.issuer) +
-                        "': not signed by the centre's certificate";
-      continue;
-    }
-    // Ordered by the signed stamp: the DDS source timestamp is the sender's to set.
+    // Ordered by the command's own stamp (the issuer's clock, as its source timestamp is).
     if (r.data.stamp_ns <= newest_command_ns_) {
       ++counters_.stale_commands;
       continue;

@@ -3,9 +3,11 @@
 // Where a platoon node's Cyclone DDS configuration comes from.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "cyclops/common/status.hpp"
+#include "cyclops/comms/platoon/dds_security.hpp"
 
 namespace cyclops::comms::platoon {
 
@@ -16,6 +18,11 @@ struct DdsOptions {
   // A Cyclone DDS configuration: XML text, or a file path. Empty: config/dds/loopback.xml
   // (built in), the platoon on one machine.
   std::string config;
+  // DDS Security with this member's files (PlatoonCredentials::security()); none: the open
+  // platoon of a first try on one machine.
+  std::optional<SecurityFiles> security;
+  // The writers this node opens (a secured member may open only what its permissions grant).
+  MemberRole role = MemberRole::kAny;
 };
 
 // config/dds/loopback.xml, as built in.

@@ -35,15 +35,17 @@ struct TransportCounters {
   std::uint64_t rejected = 0;        // refused by FromWire: a broken or foreign sender
   std::uint64_t stale_commands = 0;  // not newer than the last command taken
   std::uint64_t stale_states = 0;    // out of order or repeated
-  // With credentials: states not signed by their truck, commands not signed by the centre.
+  // With credentials: states not signed by the truck they name (a genuine truck posing as
+  // another; strangers DDS Security keeps out before this).
   std::uint64_t unauthenticated = 0;
 };
 
 class DdsPlatoonTransport final : public truck::PlatoonTransport {
  public:
   using WallClock = std::function<std::int64_t()>;
-  // With `credentials`, everything published is signed and everything received must be
-  // authentic; without, nothing is signed or checked (a platoon on one machine).
+  // With `credentials` (the node secured by them), states and events published are signed and
+  // states received must be their truck's; without, nothing is signed or checked (a platoon on
+  // one machine).
   DdsPlatoonTransport(PlatoonNode& node, const Clock& clock, std::uint32_t truck_id,
                       std::shared_ptr<const PlatoonCredentials> credentials = nullptr,
                       WallClock wall = WallClockNs);
