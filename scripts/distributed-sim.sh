@@ -6,15 +6,21 @@
 #
 # With --netns every process sits in a network namespace of its own, joined to the others by a
 # veth pair to one bridge (192.0.2.0/24, TEST-NET-1: an address range that is never routed, in
-# namespaces that have no route out). The faults go on one truck's cable there, with nftables
-# (this kernel has no netem; loss is what nftables can do, delay it cannot):
+# namespaces that have no route out). The faults go on one truck's cable there (this kernel has
+# no netem: loss and blackouts by nftables, delay by NFQUEUE and tests/support/net_delay):
 #   --loss TRUCK:PERCENT            that share of the packets to and from TRUCK dropped at random
 #   --blackout TRUCK:AT_S:FOR_S     every packet to and from TRUCK dropped from AT_S (world time)
 #                                   for FOR_S seconds
-# Without --netns everything is on loopback and no fault can be injected.
+#   --delay TRUCK:MS[:JITTER_MS][@AT_S]
+#                                   every packet to and from TRUCK held MS ms, give or take up
+#                                   to JITTER_MS (uniform), from AT_S (world time; default 0).
+#                                   Fail-open: should net_delay stop, the traffic flows undelayed.
+# Without --netns everything is on loopback and no fault can be injected. --credentials DIR
+# runs the platoon with DDS Security (scripts/platoon-credentials.sh makes DIR).
 #
-#   usage: distributed-sim.sh [--netns] [--loss T:P] [--blackout T:AT:FOR] [--duration S]
-#                             [--out DIR] [--build DIR] [--domain N] SCENARIO
+#   usage: distributed-sim.sh [--netns] [--loss T:P] [--blackout T:AT:FOR] [--delay T:MS...]
+#                             [--credentials DIR] [--duration S] [--out DIR] [--build DIR]
+#                             [--domain N] SCENARIO
 # Prints the simulator's report; the outputs (summary.json, CSVs, figures) go in --out, each
 # process's log beside them. Exit 0 when the run ran; 77 when --netns is asked for and this
 # machine cannot make namespaces; other codes on a failure, with the logs.
@@ -24,6 +30,8 @@ build="$repo/build/release"
 netns=0
 loss=
 blackout=
+delay=
+credentials=
 duration=
 out=
 domain=0
@@ -32,6 +40,8 @@ while [ $# -gt 1 ]; do
     --netns) netns=1; shift ;;
     --loss) loss=$2; shift 2 ;;
     --blackout) blackout=$2; shift 2 ;;
+    --delay) delay=$2; shift 2 ;;
+    --credentials) credentials=$(cd "$2" && pwd); shift 2 ;;
     --duration) duration=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --build) build=$(cd "$2" && pwd); shift 2 ;;
@@ -42,14 +52,21 @@ done
 scenario=${1:?usage: distributed-sim.sh [options] SCENARIO}
 scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 [ -f "$scenario" ] || { echo "distributed-sim.sh: $scenario: no such file" >&2; exit 2; }
-if [ -n "$loss$blackout" ] && [ "$netns" -eq 0 ]; then
-  echo "distributed-sim.sh: --loss and --blackout need --netns" >&2
+if [ -n "$loss$blackout$delay" ] && [ "$netns" -eq 0 ]; then
+  echo "distributed-sim.sh: --loss, --blackout and --delay need --netns" >&2
+  exit 2
+fi
+if [ -n "$delay" ] && ! [[ "$delay" =~ ^[A-Za-z0-9]+:[0-9.]+(:[0-9.]+)?(@[0-9.]+)?$ ]]; then
+  echo "distributed-sim.sh: --delay $delay: TRUCK:MS[:JITTER_MS][@AT_S]" >&2
   exit 2
 fi
 sim="$build/jetson/apps/cyclops-sim/cyclops-sim"
 truck="$build/jetson/apps/cyclops-truck/cyclops-truck"
 shim="$build/tests/libcyclops_pty_shim.so"
-for f in "$sim" "$truck" "$shim"; do
+net_delay="$build/tests/net_delay"
+needed=("$sim" "$truck" "$shim")
+[ -n "$delay" ] && needed+=("$net_delay")
+for f in "${needed[@]}"; do
   [ -e "$f" ] || { echo "distributed-sim.sh: $f is not built (cmake --build --preset release)" >&2; exit 2; }
 done
 
@@ -117,6 +134,7 @@ if [ "$netns" -eq 1 ]; then
   done
   dds_config="$repo/config/dds/netns.xml"
   command -v nft >/dev/null || { [ -z "$loss$blackout" ] || fail "nft is not installed"; }
+  command -v iptables >/dev/null || { [ -z "$delay" ] || fail "iptables is not installed"; }
 fi
 # spawn WHO CMD... &: CMD in WHO's namespace (or here without --netns), as the background job
 # itself, so that $! is CMD's own pid and the cleanup stops CMD rather than a subshell.
@@ -158,6 +176,7 @@ done
 
 endpoints="$work/serve"
 sim_args=(serve "$scenario" --dir "$endpoints" --out "$out" --dds-domain "$domain")
+[ -n "$credentials" ] && sim_args+=(--credentials "$credentials")
 [ -n "$duration" ] && sim_args+=(--duration "$duration")
 [ -n "$dds_config" ] && sim_args+=(--dds-config "$dds_config")
 spawn sim "$sim" "${sim_args[@]}" >"$out/sim.log" 2>&1 &
@@ -169,9 +188,11 @@ grep -q "point each truck" "$out/sim.log" || fail "cyclops-sim serve did not com
 for m in "${members[@]}"; do
   name=${m%% *}
   n=${name,,}
+  secure=()
+  [ -n "$credentials" ] && secure=(--credentials "$credentials")
   LD_PRELOAD="$shim" ASAN_OPTIONS=verify_asan_link_order=0 spawn "$name" "$truck" --config "$work/$n.yaml" \
     --port "$endpoints/$name.opencr" --lidar "$endpoints/$name.lidar" \
-    --camera "sim:$endpoints/$name.camera" --status-period 1 >"$out/$n.log" 2>&1 &
+    --camera "sim:$endpoints/$name.camera" --status-period 1 "${secure[@]}" >"$out/$n.log" 2>&1 &
   pids+=($!)
 done
 
@@ -198,6 +219,32 @@ if [ -n "$blackout" ]; then
     echo "distributed-sim.sh: $who blacked out at $at_s s for $for_s s"
     sleep "$for_s"
     nft_undo cyclops_blackout "$who"
+  ) &
+  pids+=($!)
+fi
+
+if [ -n "$delay" ]; then
+  who=${delay%%:*}
+  rest=${delay#*:}
+  at_s=0
+  [[ "$rest" == *@* ]] && { at_s=${rest#*@}; rest=${rest%@*}; }
+  ms=${rest%%:*}
+  jitter=0
+  [[ "$rest" == *:* ]] && jitter=${rest#*:}
+  (
+    sleep "$(python3 -c "print(max(0.0, $at_s - ($(date +%s.%N) - $started)))")"
+    # The daemon first, then the rules that feed it: with --queue-bypass a packet meets no
+    # queue it cannot pass.
+    ip netns exec "cyc$tag-${who,,}" "$net_delay" --queue 0 --delay-ms "$ms" --jitter-ms "$jitter" \
+      >"$out/net_delay.log" 2>&1 &
+    daemon=$!
+    for _ in $(seq 50); do grep -q "net_delay: queue" "$out/net_delay.log" 2>/dev/null && break; sleep 0.02; done
+    for chain in "OUTPUT -o eth0" "INPUT -i eth0"; do
+      ip netns exec "cyc$tag-${who,,}" iptables -A $chain -j NFQUEUE --queue-num 0 --queue-bypass
+    done
+    echo "distributed-sim.sh: every packet to and from $who held ${ms} ms +- ${jitter} ms from $at_s s"
+    trap 'kill -TERM $daemon 2>/dev/null; wait $daemon' TERM EXIT
+    wait "$daemon"
   ) &
   pids+=($!)
 fi

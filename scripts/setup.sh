@@ -30,9 +30,10 @@ packages=(
   libssl-dev openssl
   # the dashboard's browser test: headless Chromium through WebDriver
   chromium chromium-driver
-  # the distributed simulation: network namespaces and veth pairs, faults by nftables; the
+  # the distributed simulation: network namespaces and veth pairs, loss by nftables, delay by
+  # NFQUEUE (iptables-nft's target; the kernel has no netem) and tests/support/net_delay; the
   # script reads the scenario's trucks with PyYAML
-  iproute2 nftables python3-yaml
+  iproute2 nftables iptables libnetfilter-queue-dev python3-yaml
   # cameras, lane detection and the simulator's renderer; geometry
   libopencv-dev libeigen3-dev
   # simulation reports (summary.json)

@@ -159,12 +159,20 @@ add_test(NAME dashboard_browser
           "$<TARGET_FILE:cyclops-sim>" "${PROJECT_SOURCE_DIR}" 204)
 set_tests_properties(dashboard_browser PROPERTIES LABELS "browser;distributed" TIMEOUT 120)
 
+# The distributed simulation's delay injector (scripts/distributed-sim.sh --delay): NFQUEUE,
+# since this kernel has no netem.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETFILTER_QUEUE REQUIRED IMPORTED_TARGET libnetfilter_queue)
+add_executable(net_delay support/net_delay.cpp)
+target_link_libraries(net_delay PRIVATE PkgConfig::NETFILTER_QUEUE)
+cyclops_set_warnings(net_delay)
+
 # The distributed simulation (scripts/distributed-sim.sh): cyclops-sim serves the world in real
 # time to three cyclops-truck processes. Only the optimised build keeps real time: a sanitised
 # one runs the world at a tenth of it.
 if(NOT CYCLOPS_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "Rel")
   set(_domain 205)
-  foreach(part scenario1 faults)
+  foreach(part scenario1 faults delay)
     add_test(NAME distributed_${part}
       COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/distributed_platoon.sh" ${part}
               "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}" ${_domain})

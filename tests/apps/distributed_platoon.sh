@@ -11,7 +11,11 @@
 #              a 3 s blackout of FV1 (from 6 s): FV1 degrades for its lost predecessor, its gap reference
 #              widens, and it is back in NORMAL once the blackout ends; no collision. Needs
 #              network namespaces: exits 77 (skipped) where there are none.
-#   usage: distributed_platoon.sh scenario1|faults <build dir> <source dir> <dds domain>
+#   delay      every packet to and from FV1 held 50 ms +- 20 ms from 5 s: FV1 reports its V2V as
+#              late (v2v_late, its log's received-state age about 50 ms), widens its gap, no
+#              collision, no departure; held 300 ms from 5 s: DEGRADED (v2v_late, sensor-only)
+#              and a larger gap, no collision. The platoon runs with DDS Security.
+#   usage: distributed_platoon.sh scenario1|faults|delay <build dir> <source dir> <dds domain>
 set -uo pipefail
 what=$1
 build=$2
@@ -132,6 +136,35 @@ degraded = [c for c in s["trucks"]["FV2"]["mode_changes"] if c["to"] == "DEGRADE
 want(degraded and 6 < degraded[0]["t_s"] < 8, f"FV2 degrades when FV1 falls silent: {degraded}")
 PY
     ;;
-  *) fail "what: scenario1 or faults" ;;
+  delay)
+    netns_works || { echo "SKIP: this machine makes no network namespaces"; exit 77; }
+    scenario="$src/config/scenarios/paper_scenario1.yaml"
+    bash "$src/scripts/platoon-credentials.sh" "$work/credentials" >/dev/null || fail "credentials"
+    for held in 50:20 300; do
+      dist --netns --credentials "$work/credentials" --delay "FV1:$held@5" --duration 16 \
+        --out "$work/late$held" "$scenario" >"$work/late.txt" 2>&1 ||
+        { cat "$work/late.txt"; fail "the run with FV1's packets held $held ms"; }
+      cat "$work/late.txt"
+      check "$work/late$held" <<PY || fail "FV1's packets held $held ms"
+held_ms = float("$held".split(":")[0])
+for name, m in s["trucks"].items():
+    want(m["collisions"] == 0, f"{name}: no collision")
+    want(m["lane_departures"] == 0, f"{name}: no lane departure")
+log = [l for l in open(f"{out}/fv1.log", errors="replace")]
+modes = [l.split("event=mode ")[1].split(" speed_mps")[0] for l in log if "event=mode " in l]
+want(any("to=DEGRADED" in m and "v2v_late" in m for m in modes), f"FV1 reports its V2V late: {modes}")
+ages = [int(l.split("v2v_age_ms=")[1].split()[0]) for l in log if "event=status" in l and "v2v_age_ms=" in l]
+want(ages and min(ages[:3]) < 20, f"FV1's received states are young before the delay: {ages}")
+want(ages and abs(ages[-1] - held_ms) < 0.4 * held_ms + 10, f"FV1's received states are {held_ms:.0f} ms old at the end: {ages}")
+fv1 = rows["FV1"]
+before = [float(r["gap_ref_m"]) for r in fv1 if 2 < float(r["t_s"]) < 5 and r["gap_ref_m"]]
+after = [float(r["gap_ref_m"]) for r in fv1 if 8 < float(r["t_s"]) and r["gap_ref_m"]]
+want(before and after and max(after) > max(before) + 0.2, f"FV1's gap reference widens: {max(before or [0]):.2f} -> {max(after or [0]):.2f} m")
+gaps = [float(r["gap_m"]) for r in fv1 if 12 < float(r["t_s"]) and r["gap_m"]]
+want(gaps and min(gaps) > max(before) + 0.1, f"FV1 keeps a larger gap: {min(gaps or [0]):.2f} m")
+PY
+    done
+    ;;
+  *) fail "what: scenario1, faults or delay" ;;
 esac
 echo "PASS: $what"
