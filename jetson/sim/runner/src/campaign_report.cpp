@@ -116,9 +116,10 @@ Status DrawMap(const Sweep& sweep, const std::vector<Row>& rows, const std::stri
   double hi_x = -lo_x;
   double hi_y = -lo_x;
   for (const Road& road : track->roads()) {
-    for (double s = 0.0; s <= road.length_m(); s += 0.1) {
+    const auto samples = static_cast<std::size_t>(std::floor(road.length_m() / 0.1)) + 1;
+    for (std::size_t i = 0; i < samples; ++i) {
       for (const Marking& m : road.markings()) {
-        const Vec2 p = road.PointAt(s, m.offset_m);
+        const Vec2 p = road.PointAt(static_cast<double>(i) * 0.1, m.offset_m);
         lo_x = std::min(lo_x, p.x_m);
         hi_x = std::max(hi_x, p.x_m);
         lo_y = std::min(lo_y, p.y_m);
@@ -137,9 +138,12 @@ Status DrawMap(const Sweep& sweep, const std::vector<Row>& rows, const std::stri
   };
   for (const Road& road : track->roads()) {
     for (const Marking& m : road.markings()) {
+      constexpr double kStep_m = 0.05;
+      const auto points = static_cast<std::size_t>(std::floor(road.length_m() / kStep_m)) + 1;
       std::vector<cv::Point> line;
-      for (double s = 0.0; s <= road.length_m() + 1e-9; s += 0.05) {
-        const Vec2 p = road.PointAt(s, m.offset_m);
+      line.reserve(points);
+      for (std::size_t i = 0; i < points; ++i) {
+        const Vec2 p = road.PointAt(static_cast<double>(i) * kStep_m, m.offset_m);
         line.push_back(pixel(p.x_m, p.y_m));
       }
       cv::polylines(img, line, road.closed(), cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
@@ -182,6 +186,7 @@ Result<CampaignSummary> WriteCampaignReport(const Sweep& sweep, const std::strin
     columns[names[c]] = c;
   }
   std::vector<Row> parsed;
+  parsed.reserve(rows.size());
   for (const std::string& line : rows) {
     parsed.emplace_back(columns, Split(line));
   }
@@ -224,7 +229,10 @@ Result<CampaignSummary> WriteCampaignReport(const Sweep& sweep, const std::strin
       "meant to keep. Widest in lane: the farthest any truck's axle centre ended from its lane's "
       "centre, as a share of the room before a wheel crosses the edge.\n";
   for (const std::string& kind : kinds) {
-    md += "\n## " + kind + "\n\n" + head;
+    md += "\n## ";
+    md += kind;
+    md += "\n\n";
+    md += head;
     for (const SweepCase& c : sweep.cases) {
       if (KindOf(c.name) == kind && by_case.count(c.name) != 0) {
         md += TallyRow(c.name, by_case[c.name]);

@@ -107,6 +107,7 @@ ObstacleSpec ReadObstacle(ConfigReader& r) {
 const std::vector<FaultKind>& FaultKinds() {
   static const std::vector<FaultKind> kKinds = [] {
     std::vector<FaultKind> kinds;
+    kinds.reserve(std::size(kFaultNames));
     for (const auto& [kind, name] : kFaultNames) {
       kinds.push_back(kind);
     }
