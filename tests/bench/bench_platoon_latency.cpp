@@ -2,24 +2,30 @@
 // a subscriber in another, over Cyclone DDS on loopback with the platoon's QoS and the built-in
 // loopback configuration. Latency is the subscriber's wall clock at delivery minus the
 // publisher's stamp (one machine, one clock). 2000 states at 500 Hz after discovery.
-// Prints BENCH lines: the median, p99 and max in microseconds, and the samples lost.
+// Prints BENCH lines: the median, p99 and max in microseconds, and the samples lost. With
+// credentials the two are LV and FV1 of a secured platoon (DDS Security as the governance
+// says, encrypted by default) and each state is signed and verified as the trucks do; the
+// figures are named _secure.
 //
-//   usage: bench_platoon_latency [domain]   (default 220)
+//   usage: bench_platoon_latency [domain (default 220)] [credentials directory]
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
 
 namespace {
 
 using cyclops::comms::platoon::DdsOptions;
+using cyclops::comms::platoon::PlatoonCredentials;
 using cyclops::comms::platoon::PlatoonNode;
 using cyclops::comms::platoon::WallClockNs;
 using cyclops::comms::platoon::WireState;
@@ -28,8 +34,30 @@ constexpr std::uint32_t kSamples = 2000;
 constexpr auto kPeriod = std::chrono::microseconds(2000);
 constexpr std::uint32_t kLastMarker = 0xFFFF'FFFFu;
 
+using Credentials = std::shared_ptr<const PlatoonCredentials>;
+
+// The member `self` of the platoon in `dir` (none without a directory), and its options.
+bool Member(const std::string& dir, const char* self, DdsOptions& options,
+            Credentials& credentials) {
+  if (dir.empty()) {
+    return true;
+  }
+  auto loaded = PlatoonCredentials::Load(dir, self);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "bench_platoon_latency: %s\n", loaded.status().message().c_str());
+    return false;
+  }
+  credentials = *loaded;
+  options = cyclops::comms::platoon::Secured(options, *credentials);
+  return true;
+}
+
 // The child: every latency, in nanoseconds, to the pipe.
-int Subscribe(const DdsOptions& options, int out) {
+int Subscribe(DdsOptions options, const std::string& dir, int out) {
+  Credentials credentials;
+  if (!Member(dir, "FV1", options, credentials)) {
+    return 1;
+  }
   auto node = PlatoonNode::Create(options);
   if (!node.ok()) {
     std::fprintf(stderr, "subscriber: %s\n", node.status().message().c_str());
@@ -42,12 +70,14 @@ int Subscribe(const DdsOptions& options, int out) {
   while (!done && std::chrono::steady_clock::now() < give_up) {
     (*node)->WaitForData(std::chrono::milliseconds(100));
     for (const auto& r : (*node)->TakeStates()) {
-      const std::int64_t now = WallClockNs();
       if (r.data.sequence_number == kLastMarker) {
         done = true;
         continue;
       }
-      latencies.push_back(now - r.source_ns);
+      if (credentials && !cyclops::comms::platoon::Authentic(*credentials, r.data)) {
+        continue;  // counted as lost
+      }
+      latencies.push_back(WallClockNs() - r.source_ns);  // verified: its cost counts
     }
   }
   const auto bytes = static_cast<ssize_t>(latencies.size() * sizeof(std::int64_t));
@@ -59,6 +89,8 @@ int Subscribe(const DdsOptions& options, int out) {
 int main(int argc, char** argv) {
   DdsOptions options;
   options.domain_id = argc > 1 ? static_cast<std::uint32_t>(std::stoul(argv[1])) : 220;
+  const std::string dir = argc > 2 ? argv[2] : "";
+  const char* suffix = dir.empty() ? "" : "_secure";
   int fds[2];
   if (pipe(fds) != 0) {
     return 1;
@@ -67,9 +99,13 @@ int main(int argc, char** argv) {
   const pid_t child = fork();
   if (child == 0) {
     close(fds[0]);
-    _exit(Subscribe(options, fds[1]));
+    _exit(Subscribe(options, dir, fds[1]));
   }
   close(fds[1]);
+  Credentials credentials;
+  if (!Member(dir, "LV", options, credentials)) {
+    return 1;
+  }
   auto node = PlatoonNode::Create(options);
   if (!node.ok()) {
     std::fprintf(stderr, "bench_platoon_latency: %s\n", node.status().message().c_str());
@@ -85,13 +121,16 @@ int main(int argc, char** argv) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // discovery settles
   WireState s{};
-  s.truck_id = 1;
+  s.truck_id = 0;
   auto next = std::chrono::steady_clock::now();
   for (std::uint32_t i = 1; i <= kSamples; ++i) {
     std::this_thread::sleep_until(next);
     next += kPeriod;
     s.sequence_number = i;
     s.stamp_ns = WallClockNs();
+    if (credentials) {
+      cyclops::comms::platoon::SignInPlace(*credentials, s);
+    }
     (void)(*node)->Write(s);
   }
   // The marker, a few times: the topic is best effort.
@@ -117,9 +156,9 @@ int main(int argc, char** argv) {
     const auto i = static_cast<std::size_t>(q * static_cast<double>(latencies.size() - 1));
     return static_cast<double>(latencies[i]) * 1e-3;
   };
-  std::printf("BENCH platoon_state_latency_median %.1f us\n", at(0.5));
-  std::printf("BENCH platoon_state_latency_p99 %.1f us\n", at(0.99));
-  std::printf("BENCH platoon_state_latency_max %.1f us\n", at(1.0));
-  std::printf("BENCH platoon_state_lost %zu samples\n", kSamples - latencies.size());
+  std::printf("BENCH platoon_state_latency_median%s %.1f us\n", suffix, at(0.5));
+  std::printf("BENCH platoon_state_latency_p99%s %.1f us\n", suffix, at(0.99));
+  std::printf("BENCH platoon_state_latency_max%s %.1f us\n", suffix, at(1.0));
+  std::printf("BENCH platoon_state_lost%s %zu samples\n", suffix, kSamples - latencies.size());
   return 0;
 }
