@@ -83,6 +83,16 @@ class Security : public ::testing::Test {
     const auto at = out.find(key + " ");
     return at == std::string::npos ? -1 : std::atoll(out.c_str() + at + key.size() + 1);
   }
+  // FV9's certificate issued again by our identity CA, valid for `days` (negative: expired).
+  static bool ReissueFv9(int days) {
+    const std::string command =
+        "cd " + (root_ / "ours").string() +
+        " && openssl req -new -key FV9.key -subj /C=NL/O=Cyclops/CN=FV9 -out FV9.csr 2>/dev/null"
+        " && openssl x509 -req -in FV9.csr -CA identity_ca.pem -CAkey identity_ca.key"
+        " -CAcreateserial -days " +
+        std::to_string(days) + " -sha256 -out FV9.pem 2>/dev/null && rm -f FV9.csr";
+    return std::system(command.c_str()) == 0;
+  }
   static std::string Out(std::size_t i) {
     return (root_ / ("member" + std::to_string(i) + ".out")).string();
   }
@@ -136,14 +146,8 @@ TEST_F(Security, AGenuineTruckCannotSpeakForAnother) {
 }
 
 TEST_F(Security, AnExpiredCertificateIsRefused) {
-  const fs::path dir = root_ / "ours";
   // FV9's identity again, expired a day ago.
-  const std::string command =
-      "cd " + dir.string() +
-      " && openssl req -new -key FV9.key -subj /C=NL/O=Cyclops/CN=FV9 -out FV9.csr 2>/dev/null"
-      " && openssl x509 -req -in FV9.csr -CA identity_ca.pem -CAkey identity_ca.key"
-      " -CAcreateserial -days -1 -sha256 -out FV9.pem 2>/dev/null && rm -f FV9.csr";
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  ASSERT_TRUE(ReissueFv9(-1));
   // Our programs refuse to start on it; a stranger's program that hands it to Cyclone as it is
   // gets no participant either.
   const std::string ours = One(Member("ours/FV9", "create"));
@@ -157,12 +161,7 @@ TEST_F(Security, AMemberLeftOutOfThePermissionsIsRefused) {
   // Revoked by omission: FV9 keeps a valid identity, but the permissions it holds grant
   // nothing to its name (FV1's, signed as they are).
   const fs::path dir = root_ / "ours";
-  const std::string valid =
-      "cd " + dir.string() +
-      " && openssl req -new -key FV9.key -subj /C=NL/O=Cyclops/CN=FV9 -out FV9.csr 2>/dev/null"
-      " && openssl x509 -req -in FV9.csr -CA identity_ca.pem -CAkey identity_ca.key"
-      " -CAcreateserial -days 30 -sha256 -out FV9.pem 2>/dev/null && rm -f FV9.csr";
-  ASSERT_EQ(std::system(valid.c_str()), 0);
+  ASSERT_TRUE(ReissueFv9(30));
   EXPECT_NE(One(Member("ours/FV9", "create")).find("created"), std::string::npos);
   fs::copy_file(dir / "FV1.permissions.p7s", dir / "FV9.permissions.p7s",
                 fs::copy_options::overwrite_existing);
