@@ -96,7 +96,8 @@ double PathMemory::SteerFrom(const Pose& pose) const {
     // On along the last point's arc until it is far enough.
     const Point& last = points_.back();
     Pose along{last.x_m, last.y_m, last.heading_rad};
-    for (double d = 0.0; d < kExtrapolateM; d += params_.rollout_step_m) {
+    const auto steps = static_cast<int>(std::ceil(kExtrapolateM / params_.rollout_step_m));
+    for (int i = 0; i < steps; ++i) {
       along = Moved(along, params_.rollout_step_m, last.curvature_per_m);
       local(along.x_m, along.y_m, ahead, left);
       if (ahead > 0.0 && std::hypot(ahead, left) >= l) {
