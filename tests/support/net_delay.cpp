@@ -48,6 +48,10 @@ struct Delay {
   std::mt19937_64 random;
   std::priority_queue<Held, std::vector<Held>, std::greater<>> held;
   std::uint64_t packets = 0;
+  // Said at the end: a verdict the kernel refused, a read that failed (ENOBUFS: the queue
+  // overflowed, and what it could not hold passed undelayed, by the fail-open flag).
+  std::uint64_t verdicts_refused = 0;
+  std::uint64_t reads_failed = 0;
 };
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -73,7 +77,9 @@ int OnPacket(nfq_q_handle* /*queue*/, nfgenmsg* /*message*/, nfq_data* data, voi
 void Release(nfq_q_handle* queue, Delay& d, bool all) {
   const Clock::time_point now = Clock::now();
   while (!d.held.empty() && (all || d.held.top().due <= now)) {
-    nfq_set_verdict(queue, d.held.top().id, NF_ACCEPT, 0, nullptr);
+    if (nfq_set_verdict(queue, d.held.top().id, NF_ACCEPT, 0, nullptr) < 0) {
+      ++d.verdicts_refused;
+    }
     d.held.pop();
   }
 }
@@ -162,12 +168,17 @@ int main(int argc, char** argv) {
       const ssize_t n = ::recv(fd, buffer.data(), buffer.size(), MSG_DONTWAIT);
       if (n > 0) {
         nfq_handle_packet(handle, buffer.data(), static_cast<int>(n));
+      } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
+        ++d.reads_failed;
       }
     }
     Release(queue, d, false);
   }
   Release(queue, d, true);
-  std::printf("net_delay: %llu packets delayed\n", static_cast<unsigned long long>(d.packets));
+  std::printf("net_delay: %llu packets delayed, %llu verdicts refused, %llu reads failed\n",
+              static_cast<unsigned long long>(d.packets),
+              static_cast<unsigned long long>(d.verdicts_refused),
+              static_cast<unsigned long long>(d.reads_failed));
   nfq_destroy_queue(queue);
   nfq_close(handle);
   return 0;

@@ -20,11 +20,4 @@ void LinkLatency::OnSample(double age_s) {
   }
 }
 
-void LinkLatency::Reset() {
-  started_ = false;
-  age_s_ = 0.0;
-  late_ = false;
-  stale_ = false;
-}
-
 }  // namespace cyclops::control

@@ -24,7 +24,6 @@ class LinkLatency {
   explicit LinkLatency(LinkLatencyParams params = {}) : params_(params) {}
 
   void OnSample(double age_s);
-  void Reset();
 
   bool late() const { return late_; }
   bool stale() const { return stale_; }
