@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Static checks: clang-format on every tracked C/C++ file, and clang-tidy (.clang-tidy, warnings
-# as errors) on the product sources, from the host build's compile_commands.json.
+# Static checks: clang-format on every tracked C/C++ file, the Jetson tier's dependency rules
+# (scripts/check_layers.py), and clang-tidy (.clang-tidy, warnings as errors) on the product
+# sources, from the host build's compile_commands.json.
 #   usage: lint.sh [build-dir]   (default build/host, configured by `cmake --preset host`)
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,7 +19,14 @@ mapfile -t product < <(git ls-files 'proto/*.cpp' 'firmware-opencr/*.cpp' 'jetso
     grep -q "\"file\": \"$repo/$f\"" "$build/compile_commands.json" && echo "$f"
   done)
 log=$(mktemp)
-trap 'rm -f "$log"' EXIT
+graph=$(mktemp -d)
+trap 'rm -rf "$log" "$graph"' EXIT
+
+# The Jetson tier's dependency rules (ARCHITECTURE.md section 2): on every include, and on the
+# link graph CMake has configured.
+(cd "$build" && cmake --graphviz="$graph/deps.dot" . >/dev/null)
+python3 scripts/check_layers.py "$repo" "$graph/deps.dot"
+
 # A few files per clang-tidy process, one process per core.
 if ! printf '%s\n' "${product[@]}" |
   xargs -P "$(nproc)" -n 4 clang-tidy --quiet --warnings-as-errors='*' -p "$build" >"$log" 2>&1; then

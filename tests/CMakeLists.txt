@@ -114,6 +114,12 @@ if(CYCLOPS_BENCHMARKS)
     PROPERTIES LABELS "bench;protocol")
 endif()
 
+# The Jetson tier's dependency rules (ARCHITECTURE.md section 2) on every include; lint.sh also
+# checks the link graph.
+add_test(NAME dependency_layers
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/support/check_layers_test.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(dependency_layers PROPERTIES LABELS unit)
+
 add_test(NAME fuzz_seeds_current
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_seeds.sh" "$<TARGET_FILE:make_fuzz_seeds>"
           "${CYCLOPS_FUZZ_CORPUS}")

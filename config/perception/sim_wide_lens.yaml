@@ -14,6 +14,5 @@ view:
   far_m: 1.54
   half_width_m: 0.385
   px_per_m: 250
-  lidar_forward_m: 0.30
 lane:
   preview_m: 1.34

@@ -11,10 +11,9 @@ add_library(cyclops_control STATIC
   src/lateral/trailer_follow.cpp
   src/supervisor/link_latency.cpp
   src/supervisor/link_quality.cpp
-  src/supervisor/modes.cpp
   src/supervisor/supervisor.cpp)
 target_include_directories(cyclops_control PUBLIC include)
-target_link_libraries(cyclops_control PUBLIC cyclops_common)
+target_link_libraries(cyclops_control PUBLIC cyclops_interfaces cyclops_common)
 cyclops_set_warnings(cyclops_control)
 
 if(BUILD_TESTING)

@@ -9,5 +9,6 @@ set(CYCLOPS_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 add_subdirectory(calibration)
 add_subdirectory(camera_health)
+add_subdirectory(image)
 add_subdirectory(lane)
 add_subdirectory(lidar)

@@ -31,6 +31,10 @@ if(BUILD_TESTING)
     SOURCES test/truck_stack_test.cpp
     LIBS cyclops_truck_stack cyclops_sim_world
     LABELS unit)
+  cyclops_add_gtest(truck_perception_test
+    SOURCES test/truck_perception_test.cpp
+    LIBS cyclops_truck_perception cyclops_sim_sensors
+    LABELS unit)
   cyclops_add_gtest(truck_recording_test
     SOURCES test/recording_test.cpp test/replay_test.cpp
     LIBS cyclops_truck_program cyclops_sim_world opencv_imgcodecs

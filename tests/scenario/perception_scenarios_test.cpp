@@ -113,7 +113,7 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
     EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
     EXPECT_TRUE(m.collisions_s.empty()) << m.name;
     EXPECT_LT(mitigated.samples[i].back().speed_mps, 0.01) << m.name;
-    EXPECT_NE(mitigated.samples[i].back().mode, truck::Mode::kNormal) << m.name;
+    EXPECT_NE(mitigated.samples[i].back().mode, Mode::kNormal) << m.name;
     EXPECT_LT(m.decel_max_mps2, 0.8) << m.name;  // the controlled stop's 0.5, and lag
     if (i > 0) {
       EXPECT_GT(m.min_gap_m, 0.2) << m.name;
@@ -122,12 +122,12 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
   EXPECT_LT(fv1.lateral_error_max_m, 0.04);
   // FV1 on the trailer follower; the leader stops the platoon within a V2V delivery.
   ASSERT_EQ(fv1.mode_changes.size(), 2u);
-  EXPECT_EQ(fv1.mode_changes[1].to, truck::Mode::kDegraded);
-  EXPECT_NE(fv1.mode_changes[1].cause & truck::kFaultCameraUnhealthy, 0u);
+  EXPECT_EQ(fv1.mode_changes[1].to, Mode::kDegraded);
+  EXPECT_NE(fv1.mode_changes[1].cause & kFaultCameraUnhealthy, 0u);
   const TruckMetrics& lv = mitigated.trucks[0];
   ASSERT_EQ(lv.mode_changes.size(), 2u);
-  EXPECT_EQ(lv.mode_changes[1].to, truck::Mode::kSafeStop);
-  EXPECT_EQ(lv.mode_changes[1].cause, truck::kFaultPlatoonStop);
+  EXPECT_EQ(lv.mode_changes[1].to, Mode::kSafeStop);
+  EXPECT_EQ(lv.mode_changes[1].cause, kFaultPlatoonStop);
   EXPECT_LT(lv.mode_changes[1].t_s - fv1.mode_changes[1].t_s, 0.1);
   // Stopped, it stays stopped: the frozen camera is not forgotten at standstill.
   EXPECT_LT(fv1.mode_changes.back().t_s, 33.0);
@@ -155,10 +155,10 @@ TEST(PerceptionScenarios, V2vLossOnFv1) {
   for (std::size_t i = 1; i < run.trucks.size(); ++i) {
     const TruckMetrics& m = run.trucks[i];
     ASSERT_EQ(m.mode_changes.size(), 3u) << m.name;
-    EXPECT_EQ(m.mode_changes[1].to, truck::Mode::kDegraded) << m.name;
-    EXPECT_NE(m.mode_changes[1].cause & truck::kFaultPredecessorLost, 0u) << m.name;
+    EXPECT_EQ(m.mode_changes[1].to, Mode::kDegraded) << m.name;
+    EXPECT_NE(m.mode_changes[1].cause & kFaultPredecessorLost, 0u) << m.name;
     EXPECT_NEAR(m.mode_changes[1].t_s, 20.5, 0.3) << m.name;
-    EXPECT_EQ(m.mode_changes[2].to, truck::Mode::kNormal) << m.name;
+    EXPECT_EQ(m.mode_changes[2].to, Mode::kNormal) << m.name;
     EXPECT_NEAR(m.mode_changes[2].t_s, 25.1, 0.3) << m.name;
     double widest_reference_m = 0.0;
     double widest_gap_m = 0.0;

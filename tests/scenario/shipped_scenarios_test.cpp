@@ -66,9 +66,9 @@ TEST(ShippedScenarios, V2vLossWidensTheGapThenRecovers) {
   ASSERT_GE(fv1.mode_changes.size(), 2u);
   const ModeChange& down = fv1.mode_changes[fv1.mode_changes.size() - 2];
   const ModeChange& up = fv1.mode_changes.back();
-  EXPECT_EQ(down.to, truck::Mode::kDegraded);
+  EXPECT_EQ(down.to, Mode::kDegraded);
   EXPECT_NEAR(down.t_s, 15.5, 0.1);  // the 500 ms V2V timeout
-  EXPECT_EQ(up.to, truck::Mode::kNormal);
+  EXPECT_EQ(up.to, Mode::kNormal);
   EXPECT_NEAR(up.t_s, 20.0, 0.1);
   // The gap opens towards the wider sensor-only reference during the loss.
   double widest = 0.0;
@@ -79,7 +79,7 @@ TEST(ShippedScenarios, V2vLossWidensTheGapThenRecovers) {
   }
   EXPECT_GT(widest, 0.95);
   EXPECT_NEAR(run.samples[1].back().gap_m, 0.8, 0.03);
-  EXPECT_EQ(run.samples[1].back().mode, truck::Mode::kNormal);
+  EXPECT_EQ(run.samples[1].back().mode, Mode::kNormal);
 }
 
 // A lossy network, never silent for the 500 ms timeout: each follower reports its link lossy
@@ -92,12 +92,12 @@ TEST(ShippedScenarios, TwentyPercentV2vLossIsReportedAndDrivenOnAWiderGap) {
   });
   ExpectSafe(run);
   EXPECT_EQ(run.trucks[0].mode_changes.size(), 1u);  // booted to NORMAL, and stayed
-  EXPECT_EQ(run.samples[0].back().mode, truck::Mode::kNormal);
+  EXPECT_EQ(run.samples[0].back().mode, Mode::kNormal);
   for (std::size_t i = 1; i < run.trucks.size(); ++i) {
     const TruckMetrics& m = run.trucks[i];
     ASSERT_EQ(m.mode_changes.size(), 2u) << m.name;  // boot, then degraded for good
-    EXPECT_EQ(m.mode_changes[1].to, truck::Mode::kDegraded) << m.name;
-    EXPECT_EQ(m.mode_changes[1].cause, truck::kFaultV2vLossy) << m.name;
+    EXPECT_EQ(m.mode_changes[1].to, Mode::kDegraded) << m.name;
+    EXPECT_EQ(m.mode_changes[1].cause, kFaultV2vLossy) << m.name;
     EXPECT_LT(m.mode_changes[1].t_s, 2.0) << m.name;
     EXPECT_GT(m.min_gap_m, 0.75) << m.name;
     EXPECT_NEAR(run.samples[i].back().gap_m, 0.8 * 1.5, 0.05) << m.name;
@@ -113,7 +113,7 @@ void ExpectPlatoonStopped(const RunRecord& run, std::size_t faulty) {
   for (std::size_t i = 0; i < run.trucks.size(); ++i) {
     const TruckMetrics& m = run.trucks[i];
     EXPECT_LT(run.samples[i].back().speed_mps, 0.02) << m.name;
-    EXPECT_NE(run.samples[i].back().mode, truck::Mode::kNormal) << m.name;
+    EXPECT_NE(run.samples[i].back().mode, Mode::kNormal) << m.name;
     if (i > 0) {
       EXPECT_GT(m.min_gap_m, 0.2) << m.name;
     }
@@ -135,13 +135,13 @@ TEST(ShippedScenarios, ALidarDropoutOnFv2IsAnEmergencyStopAndThePlatoonStops) {
   const RunRecord run = RunShipped("lidar_dropout_fv2.yaml");
   ExpectPlatoonStopped(run, 2);
   const ModeChange& fv2 = FirstFault(run.trucks[2]);
-  EXPECT_EQ(fv2.to, truck::Mode::kEmergencyStop);
-  EXPECT_NE(fv2.cause & truck::kFaultLidarLost, 0u);
+  EXPECT_EQ(fv2.to, Mode::kEmergencyStop);
+  EXPECT_NE(fv2.cause & kFaultLidarLost, 0u);
   EXPECT_NEAR(fv2.t_s, 20.35, 0.1);  // the 350 ms lidar timeout
   for (std::size_t i = 0; i < 2; ++i) {
     const ModeChange& c = FirstFault(run.trucks[i]);
-    EXPECT_EQ(c.to, truck::Mode::kSafeStop) << i;
-    EXPECT_EQ(c.cause, truck::kFaultPlatoonStop) << i;
+    EXPECT_EQ(c.to, Mode::kSafeStop) << i;
+    EXPECT_EQ(c.cause, kFaultPlatoonStop) << i;
     EXPECT_LT(c.t_s - fv2.t_s, 0.1) << i;
   }
 }
@@ -154,11 +154,11 @@ TEST_P(LinkLoss, TheFirmwareStopsTheTruckAndThePlatoonStops) {
   const std::size_t faulty = who == "lv" ? 0 : who == "fv1" ? 1 : 2;
   ExpectPlatoonStopped(run, faulty);
   const ModeChange& cut = FirstFault(run.trucks[faulty]);
-  EXPECT_EQ(cut.to, truck::Mode::kSafeStop);
-  EXPECT_NE(cut.cause & truck::kFaultFirmwareLink, 0u);
+  EXPECT_EQ(cut.to, Mode::kSafeStop);
+  EXPECT_NE(cut.cause & kFaultFirmwareLink, 0u);
   for (std::size_t i = 0; i < run.trucks.size(); ++i) {
     if (i != faulty) {
-      EXPECT_EQ(FirstFault(run.trucks[i]).cause, truck::kFaultPlatoonStop) << i;
+      EXPECT_EQ(FirstFault(run.trucks[i]).cause, kFaultPlatoonStop) << i;
     }
   }
 }
@@ -186,8 +186,8 @@ TEST(ShippedScenarios, AnObstacleAppearingCloseIsAnEmergencyStopShortOfIt) {
   const RunRecord run = RunShipped("obstacle_sudden_lv.yaml");
   ExpectSafe(run);
   const ModeChange& lv = FirstFault(run.trucks[0]);
-  EXPECT_EQ(lv.to, truck::Mode::kEmergencyStop);
-  EXPECT_EQ(lv.cause, truck::kFaultObstacle);
+  EXPECT_EQ(lv.to, Mode::kEmergencyStop);
+  EXPECT_EQ(lv.cause, kFaultObstacle);
   EXPECT_NEAR(lv.t_s, 19.6, 0.15);  // the next scan and cycle
   for (std::size_t i = 0; i < run.trucks.size(); ++i) {
     EXPECT_LT(run.samples[i].back().speed_mps, 0.02) << i;

@@ -17,7 +17,7 @@ Duration SecondsToDuration(double s) {
 
 const char* ModeName(std::uint8_t mode) {
   const auto m = ModeFromWire(mode);
-  return m.ok() ? truck::ToString(*m) : "UNKNOWN";
+  return m.ok() ? ToString(*m) : "UNKNOWN";
 }
 
 }  // namespace
@@ -77,7 +77,7 @@ std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns
   }
   if (!next_publish_ || now >= *next_publish_) {
     next_publish_ = now + SecondsToDuration(1.0 / config_.rate_hz);
-    truck::CenterCommand c;
+    CenterCommand c;
     c.sequence = ++sequence_;
     c.target_speed_mps = speed_mps_;
     c.target_gap_m = gap_m_;
@@ -104,7 +104,7 @@ std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns
                        {"stamp_ns", e.stamp_ns},
                        {"mode", ModeName(e.mode)},
                        {"previous_mode", ModeName(e.previous_mode)},
-                       {"cause", truck::FaultNames(e.cause)},
+                       {"cause", FaultNames(e.cause)},
                        {"text", texts.back()}});
     ++events_total_;
     if (events_.size() > kEventsKept) {
@@ -122,8 +122,8 @@ nlohmann::json CenterService::Snapshot(TimePoint now) const {
     trucks.push_back({{"name", TruckName(p.truck_id)},
                       {"truck_id", p.truck_id},
                       {"mode", ModeName(s.mode)},
-                      {"faults", truck::FaultNames(s.faults)},
-                      {"cause", truck::FaultNames(s.cause)},
+                      {"faults", FaultNames(s.faults)},
+                      {"cause", FaultNames(s.cause)},
                       {"speed_mps", s.speed_mps},
                       {"reference_mps", s.reference_mps},
                       {"gap_m", s.gap_m},

@@ -15,6 +15,7 @@
 #include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_node.hpp"
 #include "cyclops/comms/platoon/peer_table.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::apps {
 
@@ -23,7 +24,8 @@ struct CenterConfig {
   double rate_hz = 10.0;
   double speed_mps = 0.0;
   double gap_m = 1.2;
-  double max_speed_mps = 1.5;  // the trucks' limit (paper: V_r^max 1.4 m/s)
+  // The highest target it sends: the platform's envelope (the trucks saturate at V_r^max).
+  double max_speed_mps = PlatoonLimits{}.envelope_speed_mps;
   double min_gap_m = 0.2;
   double max_gap_m = 5.0;
   // A truck unheard for this long is shown stale.

@@ -45,14 +45,14 @@ void LivePlatoon::Pace(double sim_s) {
   pacer_.Pace(sim_s);
 }
 
-void LivePlatoon::OnState(std::size_t truck, const truck::PlatoonState& state) {
+void LivePlatoon::OnState(std::size_t truck, const PlatoonState& state) {
   if (truck < trucks_.size()) {
     trucks_[truck]->Publish(state);
   }
 }
 
-std::optional<truck::CenterCommand> LivePlatoon::TakeCommand() {
-  std::optional<truck::CenterCommand> newest;
+std::optional<CenterCommand> LivePlatoon::TakeCommand() {
+  std::optional<CenterCommand> newest;
   for (const auto& r : node_->TakeCommands()) {
     if (r.data.stamp_ns <= newest_command_ns_) {
       continue;

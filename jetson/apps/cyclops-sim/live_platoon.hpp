@@ -27,8 +27,8 @@ class LivePlatoon final : public sim::LiveLink {
                                                      const std::string& credentials = "");
 
   void Pace(double sim_s) override;
-  void OnState(std::size_t truck, const truck::PlatoonState& state) override;
-  std::optional<truck::CenterCommand> TakeCommand() override;
+  void OnState(std::size_t truck, const PlatoonState& state) override;
+  std::optional<CenterCommand> TakeCommand() override;
 
   std::uint64_t commands_taken() const { return commands_taken_; }
 

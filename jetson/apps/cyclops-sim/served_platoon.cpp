@@ -204,7 +204,7 @@ void ServedPlatoon::OnWorld(const sim::World& world, const std::vector<bool>& li
     if (truck == trucks_.end()) {
       continue;  // not a truck of this scenario
     }
-    Result<truck::PlatoonState> state = comms::platoon::FromWire(r.data, now);
+    Result<PlatoonState> state = comms::platoon::FromWire(r.data, now);
     if (!state.ok()) {
       ++states_refused_;
       continue;
@@ -216,7 +216,7 @@ void ServedPlatoon::OnWorld(const sim::World& world, const std::vector<bool>& li
   (void)node_->TakeEvents();
 }
 
-void ServedPlatoon::OnCenter(const truck::CenterCommand& command) {
+void ServedPlatoon::OnCenter(const CenterCommand& command) {
   const comms::platoon::WireCommand wire = comms::platoon::ToWire(command, kIssuer, WallNs());
   // A command that could not go out is the trucks' to notice (the leader's centre timeout),
   // and the run's summary counts it.
@@ -228,7 +228,7 @@ void ServedPlatoon::OnCenter(const truck::CenterCommand& command) {
   }
 }
 
-std::optional<truck::PlatoonState> ServedPlatoon::Reported(std::size_t truck) const {
+std::optional<PlatoonState> ServedPlatoon::Reported(std::size_t truck) const {
   return trucks_[truck].reported;
 }
 

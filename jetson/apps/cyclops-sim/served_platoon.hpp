@@ -64,8 +64,8 @@ class ServedPlatoon final : public sim::TruckHost {
   void Exchange(std::size_t truck, ByteStream& link) override;
   void OnFrame(std::size_t truck, const cv::Mat& frame, double sim_s) override;
   void OnWorld(const sim::World& world, const std::vector<bool>& lidar_out) override;
-  void OnCenter(const truck::CenterCommand& command) override;
-  std::optional<truck::PlatoonState> Reported(std::size_t truck) const override;
+  void OnCenter(const CenterCommand& command) override;
+  std::optional<PlatoonState> Reported(std::size_t truck) const override;
 
   // One line per truck: its endpoints, for the processes to be pointed at.
   std::vector<std::string> Endpoints() const;
@@ -87,7 +87,7 @@ class ServedPlatoon final : public sim::TruckHost {
     std::unique_ptr<drivers::rplidar::emulator::PtyLink> lidar_pty;
     PtyQueue to_lidar_host;
     std::unique_ptr<FrameServer> camera;
-    std::optional<truck::PlatoonState> reported;
+    std::optional<PlatoonState> reported;
     std::uint64_t states_heard = 0;
   };
 

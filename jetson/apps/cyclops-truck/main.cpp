@@ -26,10 +26,11 @@
 #include "cyclops/comms/platoon/dds_transport.hpp"
 #include "cyclops/drivers/camera.hpp"
 #include "cyclops/drivers/serial_port.hpp"
+#include "cyclops/interfaces/sources.hpp"
+#include "cyclops/perception/mat_image.hpp"
 #include "cyclops/truck/file_record_sink.hpp"
 #include "cyclops/truck/recording.hpp"
 #include "cyclops/truck/replay.hpp"
-#include "cyclops/truck/sources.hpp"
 #include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_program.hpp"
 #include "cyclops/truck/truck_stack.hpp"
@@ -286,7 +287,7 @@ int Run(const Options& o) {
   }
   // The lidar's revolutions count their time from here, as the frames do.
   const TimePoint start = clock.Now();
-  std::unique_ptr<truck::LidarSource> lidar;
+  std::unique_ptr<cyclops::LidarSource> lidar;
   const cyclops::apps::RplidarSource* rplidar = nullptr;
   if (config.lidar_driver == "rplidar") {
     auto opened = cyclops::apps::RplidarSource::Open(config.lidar_port, config.rplidar, clock,
@@ -298,10 +299,10 @@ int Run(const Options& o) {
     rplidar = opened->get();
     lidar = std::move(opened).value();
   } else {
-    lidar = std::make_unique<truck::NoLidar>();
+    lidar = std::make_unique<cyclops::NoLidar>();
   }
   std::unique_ptr<cyclops::comms::platoon::PlatoonNode> dds_node;
-  std::unique_ptr<truck::PlatoonTransport> platoon_transport;
+  std::unique_ptr<cyclops::PlatoonTransport> platoon_transport;
   const cyclops::comms::platoon::DdsPlatoonTransport* dds = nullptr;
   if (config.platoon_transport == "dds") {
     std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
@@ -327,9 +328,9 @@ int Run(const Options& o) {
     dds = transport.get();
     platoon_transport = std::move(transport);
   } else {
-    platoon_transport = std::make_unique<truck::StandalonePlatoon>(clock, config.local_center);
+    platoon_transport = std::make_unique<cyclops::StandalonePlatoon>(clock, config.local_center);
   }
-  truck::PlatoonTransport& platoon = *platoon_transport;
+  cyclops::PlatoonTransport& platoon = *platoon_transport;
   truck::TruckProgram program(config.stack, std::move(perception).value(), **port, clock,
                               recording.get());
   const truck::TruckStack& stack = program.stack();
@@ -419,9 +420,10 @@ int Run(const Options& o) {
       }
     } else if (frame->has_value()) {
       camera_error.clear();
-      (void)program.OnFrame((*frame)->image, t_s, (*frame)->stamp, stack.measured_speed_mps());
+      (void)program.OnFrame(cyclops::perception::MatView((*frame)->image), t_s, (*frame)->stamp,
+                            stack.measured_speed_mps());
     }
-    for (const truck::LidarRevolution& scan : lidar->Take()) {
+    for (const cyclops::LidarRevolution& scan : lidar->Take()) {
       (void)program.OnScan(scan.t_s, scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m,
                            scan.stamp);
     }
@@ -430,11 +432,11 @@ int Run(const Options& o) {
       log.Info("lidar", {{"state", cyclops::drivers::ToString(*lidar_state)},
                          {"detail", rplidar->driver().reason()}});
     }
-    for (const truck::PlatoonMessage& m : platoon.Receive()) {
-      if (const auto* command = std::get_if<truck::CenterCommand>(&m)) {
+    for (const cyclops::PlatoonMessage& m : platoon.Receive()) {
+      if (const auto* command = std::get_if<cyclops::CenterCommand>(&m)) {
         program.OnCenter(*command);
       } else {
-        program.OnPlatoonState(std::get<truck::PlatoonState>(m));
+        program.OnPlatoonState(std::get<cyclops::PlatoonState>(m));
       }
     }
 
@@ -449,16 +451,16 @@ int Run(const Options& o) {
       // The state it boots in, then now and then: a mode that never changes says why too.
       status_at = now + std::chrono::duration_cast<Duration>(
                             std::chrono::duration<double>(o.status_period_s));
-      const truck::CameraCounters frames = (*camera)->counters();
+      const cyclops::CameraCounters frames = (*camera)->counters();
       std::string stop_asked_by;
       for (const std::uint32_t member : stack.stop_requesters()) {
         stop_asked_by += (stop_asked_by.empty() ? "" : ",") + std::to_string(member);
       }
       log.Info(
           "status",
-          {{"mode", truck::ToString(d.mode)},
-           {"cause", truck::FaultNames(d.cause)},
-           {"faults", truck::FaultNames(d.faults)},
+          {{"mode", ToString(d.mode)},
+           {"cause", cyclops::FaultNames(d.cause)},
+           {"faults", cyclops::FaultNames(d.faults)},
            {"stop_asked_by", stop_asked_by.empty() ? "-" : stop_asked_by},
            {"speed_mps", std::to_string(stack.measured_speed_mps())},
            {"lane", cyclops::perception::ToString(program.perception()->lane().state)},
@@ -476,9 +478,9 @@ int Run(const Options& o) {
     const auto& transitions = stack.transitions();
     for (; transitions_logged < transitions.size(); ++transitions_logged) {
       const cyclops::control::ModeTransition& t = transitions[transitions_logged];
-      log.Info("mode", {{"from", truck::ToString(t.from)},
-                        {"to", truck::ToString(t.to)},
-                        {"cause", truck::FaultNames(t.cause)},
+      log.Info("mode", {{"from", ToString(t.from)},
+                        {"to", ToString(t.to)},
+                        {"cause", cyclops::FaultNames(t.cause)},
                         {"speed_mps", std::to_string(stack.measured_speed_mps())}});
     }
   }

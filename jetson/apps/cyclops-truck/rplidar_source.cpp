@@ -45,11 +45,11 @@ RplidarSource::~RplidarSource() {
   driver_->Shutdown();
 }
 
-std::vector<truck::LidarRevolution> RplidarSource::Take() {
+std::vector<LidarRevolution> RplidarSource::Take() {
   driver_->Poll();
-  std::vector<truck::LidarRevolution> out;
+  std::vector<LidarRevolution> out;
   for (drivers::RplidarRevolution& r : driver_->TakeRevolutions()) {
-    truck::LidarRevolution revolution;
+    LidarRevolution revolution;
     revolution.t_s = std::chrono::duration<double>(r.stamp - epoch_).count();
     revolution.angle_min_rad = r.angle_min_rad;
     revolution.angle_increment_rad = r.angle_increment_rad;

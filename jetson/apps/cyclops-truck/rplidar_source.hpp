@@ -11,11 +11,11 @@
 #include "cyclops/common/clock.hpp"
 #include "cyclops/common/status.hpp"
 #include "cyclops/drivers/rplidar.hpp"
-#include "cyclops/truck/sources.hpp"
+#include "cyclops/interfaces/sources.hpp"
 
 namespace cyclops::apps {
 
-class RplidarSource final : public truck::LidarSource {
+class RplidarSource final : public LidarSource {
  public:
   static constexpr int kA3BaudRate = 256000;
 
@@ -36,7 +36,7 @@ class RplidarSource final : public truck::LidarSource {
   RplidarSource& operator=(const RplidarSource&) = delete;
 
   // Polls the driver; the revolutions completed since the last call, oldest first.
-  std::vector<truck::LidarRevolution> Take() override;
+  std::vector<LidarRevolution> Take() override;
 
   // State, reason, counters and device info, for the program's log.
   const drivers::Rplidar& driver() const { return *driver_; }

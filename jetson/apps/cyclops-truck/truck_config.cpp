@@ -28,7 +28,6 @@ Status LoadPerception(const std::string& path, truck::TruckPerceptionConfig& out
   }
   out.camera = *camera;
   out.lane = *lane;
-  out.lidar_forward_m = camera->lidar_forward_m;
   return Status();
 }
 
@@ -45,9 +44,18 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   c.stack = truck::TruckStackConfig::ForTruck(id);
   c.stack.predecessor_id =
       static_cast<std::uint32_t>(r.NumberOr("predecessor_id", id > 0 ? id - 1 : 0, 0, 15));
-  c.stack.LimitSpeed(r.NumberOr("max_speed_mps", c.stack.profile.max_speed_mps,
-                                truck::TruckStackConfig::kLowestSpeedLimitMps,
-                                truck::TruckStackConfig::kHighestSpeedLimitMps));
+  c.stack.limits.max_reference_mps =
+      r.NumberOr("max_speed_mps", c.stack.limits.max_reference_mps,
+                 PlatoonLimits::kLowestReferenceMps, PlatoonLimits::kHighestReferenceMps);
+  if (const auto geometry = r.Child("geometry", false)) {
+    Result<TruckGeometry> parsed = ParseTruckGeometry(*geometry);
+    if (parsed.ok()) {
+      c.stack.geometry = *parsed;
+    } else {
+      r.Absorb(parsed.status());
+    }
+  }
+  c.perception.geometry = c.stack.geometry;
   if (const auto link = r.Child("link", true)) {
     ConfigReader l(*link);
     c.port = l.OptionalString("port").value_or("");
@@ -115,7 +123,7 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   }
   if (const auto center = r.Child("local_center", false)) {
     ConfigReader k(*center);
-    truck::CenterCommand command;
+    CenterCommand command;
     command.target_speed_mps = k.Number("speed_mps", 0.0, 1.5);
     command.target_gap_m = k.NumberOr("gap_m", command.target_gap_m, 0.2, 5.0);
     if (k.ok() && id != 0) {
@@ -136,12 +144,9 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   if (Status s = LoadPerception(perception_file, c.perception); !s.ok()) {
     return Status(s.code(), path + ": perception: " + s.message());
   }
-  c.stack.trailer_follow.lidar_forward_m = c.perception.lidar_forward_m;
   if (id == 0) {
     // The leader brakes for whatever stands in the path it sweeps.
-    perception::SweptPathParams swept;
-    swept.lidar_forward_m = c.perception.lidar_forward_m;
-    c.perception.obstacle_path = swept;
+    c.perception.obstacle_path = perception::SweptPathParams{};
   }
   c.files = {path, perception_file};
   return c;

@@ -33,7 +33,7 @@ struct TruckProgramConfig {
   std::string credentials;                 // a directory (scripts/platoon-credentials.sh)
   double control_rate_hz = 30.0;
   // A leader without the platoon network may command itself (bench runs).
-  std::optional<truck::CenterCommand> local_center;
+  std::optional<CenterCommand> local_center;
   // Every file the configuration was read from (a recording names them, with their CRCs).
   std::vector<std::string> files;
 };

@@ -26,7 +26,7 @@ endif()
 target_compile_definitions(cyclops_platoon PRIVATE
   CYCLOPS_DDS_SECURITY_DIR="${CYCLOPS_DDS_SECURITY_DIR}")
 target_link_libraries(cyclops_platoon
-  PUBLIC cyclops_truck_perception cyclops_common cyclops_platoon_types
+  PUBLIC cyclops_interfaces cyclops_common cyclops_platoon_types
   PRIVATE OpenSSL::Crypto)
 # The loopback configuration is built in, so that an installed program needs no file.
 file(READ "${PROJECT_SOURCE_DIR}/config/dds/loopback.xml" CYCLOPS_LOOPBACK_XML)

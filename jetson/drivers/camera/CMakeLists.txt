@@ -4,7 +4,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs videoio)
 add_library(cyclops_camera STATIC src/camera.cpp src/sim_camera.cpp)
 target_include_directories(cyclops_camera PUBLIC include)
 target_link_libraries(cyclops_camera
-  PUBLIC cyclops_truck_perception cyclops_common opencv_core opencv_videoio
+  PUBLIC cyclops_interfaces cyclops_perception_mat_image cyclops_common opencv_core opencv_videoio
   PRIVATE opencv_imgcodecs)
 cyclops_set_warnings(cyclops_camera)
 

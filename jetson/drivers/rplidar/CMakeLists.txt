@@ -1,5 +1,6 @@
 # The Slamtec RPLidar A3: the protocol codec and sequencing (portable), the driver over a
-# ByteStream, and an emulated device on a pty for tests and bench runs.
+# ByteStream, and the emulated device's byte state machine (the program that serves it on a pty
+# is apps/cyclops-rplidar-emu).
 add_library(cyclops_rplidar_protocol STATIC
   src/rplidar_protocol.cpp src/rplidar_stream.cpp src/rplidar_sequencer.cpp)
 target_include_directories(cyclops_rplidar_protocol PUBLIC include)
@@ -23,12 +24,6 @@ target_include_directories(cyclops_pty_link PUBLIC emulator)
 target_link_libraries(cyclops_pty_link PUBLIC cyclops_common)
 cyclops_set_warnings(cyclops_pty_link)
 
-find_package(CLI11 REQUIRED)
-add_executable(cyclops-rplidar-emu emulator/main.cpp emulator/box_scene.cpp)
-target_link_libraries(cyclops-rplidar-emu PRIVATE cyclops_rplidar_emulator cyclops_pty_link
-  cyclops_sim_sensors CLI11::CLI11)
-cyclops_set_warnings(cyclops-rplidar-emu)
-
 if(BUILD_TESTING)
   cyclops_add_gtest(rplidar_protocol_test
     SOURCES test/rplidar_protocol_test.cpp test/rplidar_sequencer_test.cpp
@@ -48,7 +43,6 @@ if(BUILD_TESTING)
     ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
   # Real-time processes: one at a time (tests/CMakeLists.txt).
   set_tests_properties(rplidar_emulator_test PROPERTIES RESOURCE_LOCK real_time_processes)
-  target_compile_definitions(rplidar_emulator_test PRIVATE
-    CYCLOPS_RPLIDAR_EMU="$<TARGET_FILE:cyclops-rplidar-emu>")
-  add_dependencies(rplidar_emulator_test cyclops-rplidar-emu)
+  # The program is built in apps/cyclops-rplidar-emu (it casts its box scene with the
+  # simulator's lidar, which a driver may not depend on); that folder wires this test to it.
 endif()

@@ -12,7 +12,7 @@ add_library(cyclops_perception_lidar STATIC
   src/swept_path.cpp
   src/track_filter.cpp)
 target_include_directories(cyclops_perception_lidar PUBLIC include)
-target_link_libraries(cyclops_perception_lidar PUBLIC cyclops_common Eigen3::Eigen)
+target_link_libraries(cyclops_perception_lidar PUBLIC cyclops_interfaces cyclops_common Eigen3::Eigen)
 cyclops_set_warnings(cyclops_perception_lidar)
 
 if(BUILD_TESTING)

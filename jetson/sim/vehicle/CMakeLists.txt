@@ -1,6 +1,6 @@
 add_library(cyclops_sim_vehicle STATIC src/tractor_trailer.cpp)
 target_include_directories(cyclops_sim_vehicle PUBLIC include)
-target_link_libraries(cyclops_sim_vehicle PUBLIC cyclops_common)
+target_link_libraries(cyclops_sim_vehicle PUBLIC cyclops_interfaces cyclops_common)
 cyclops_set_warnings(cyclops_sim_vehicle)
 
 if(BUILD_TESTING)

@@ -103,7 +103,6 @@ void Put(PayloadWriter& w, const LaneEstimate& v) {
 void Put(PayloadWriter& w, const TrailerEstimate& v) {
   w.F64(v.gap_m);
   w.F64(v.lateral_m);
-  w.F64(v.closing_mps);
   w.F64(v.confidence);
   w.Time(v.stamp);
 }
@@ -163,7 +162,6 @@ TrailerEstimate GetTrailer(PayloadReader& r) {
   TrailerEstimate v;
   v.gap_m = r.F64();
   v.lateral_m = r.F64();
-  v.closing_mps = r.F64();
   v.confidence = r.F64();
   v.stamp = r.Time();
   return v;

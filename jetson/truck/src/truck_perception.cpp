@@ -1,6 +1,17 @@
 #include "cyclops/truck/truck_perception.hpp"
 
 namespace cyclops::truck {
+namespace {
+
+// The tracker works in the rear-axle frame, from where the geometry mounts the lidar: its lane
+// gate's arc starts at the axle the truck turns about, and its gaps are still the lidar's.
+perception::LidarTrackerParams Mounted(perception::LidarTrackerParams params,
+                                       const TruckGeometry& geometry) {
+  params.mount_offset = Vec2{geometry.lidar_forward_m, 0.0};
+  return params;
+}
+
+}  // namespace
 
 Result<TruckPerception> TruckPerception::Create(const TruckPerceptionConfig& config) {
   Result<perception::BirdsEyeView> view = perception::BirdsEyeView::Create(config.camera);
@@ -13,7 +24,8 @@ Result<TruckPerception> TruckPerception::Create(const TruckPerceptionConfig& con
   TruckPerception p(config);
   if (config.original_detector) {
     p.baseline_.emplace(std::move(view).value(), config.lane.preview_m,
-                        config.lane.roi_mode == perception::RoiMode::kRows);
+                        config.lane.roi_mode == perception::RoiMode::kRows,
+                        config.geometry.lidar_forward_m);
   } else {
     p.lane_.emplace(std::move(view).value(), config.lane);
   }
@@ -21,10 +33,10 @@ Result<TruckPerception> TruckPerception::Create(const TruckPerceptionConfig& con
 }
 
 TruckPerception::TruckPerception(const TruckPerceptionConfig& config)
-    : lidar_(config.lidar),
+    : lidar_(Mounted(config.lidar, config.geometry)),
       min_range_m_(config.lidar_min_range_m),
       max_range_m_(config.lidar_max_range_m),
-      lidar_forward_m_(config.lidar_forward_m),
+      geometry_(config.geometry),
       preview_m_(config.lane.preview_m),
       health_gates_lane_(config.health_gates_lane),
       obstacle_path_(config.obstacle_path) {}
@@ -49,8 +61,9 @@ std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, doubl
   std::optional<perception::Occluder> occluder;
   const perception::TrailerTrack& t = lidar_.target();
   if (t.valid) {
-    occluder = perception::Occluder{lidar_forward_m_ + t.gap_m, t.lateral_m,
-                                    t.width_m > 0.05 ? t.width_m : 0.174};
+    // A face seen too narrow to measure (grazing, partly hidden) is the trailer's own width.
+    occluder = perception::Occluder{geometry_.lidar_forward_m + t.gap_m, t.lateral_m,
+                                    t.width_m > 0.05 ? t.width_m : geometry_.trailer_width_m};
   }
   const perception::LaneDetection& d =
       lane_ ? lane_->Process(frame, t_s, occluder) : baseline_->Process(frame, t_s, occluder);
@@ -83,8 +96,8 @@ std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_
     if (!track.ok()) {
       return std::nullopt;  // a malformed scan: counted by the tracker, nothing seen
     }
-    const std::optional<perception::PathObstacle> obstacle =
-        perception::NearestInSweptPath(lidar_.points(), path_curvature_per_m, *obstacle_path_);
+    const std::optional<perception::PathObstacle> obstacle = perception::NearestInSweptPath(
+        lidar_.points(), path_curvature_per_m, geometry_, *obstacle_path_);
     if (!obstacle) {
       return std::nullopt;
     }
@@ -100,7 +113,6 @@ std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_
   TrailerEstimate est;
   est.gap_m = track->gap_m;
   est.lateral_m = track->lateral_m;
-  est.closing_mps = track->closing_mps;
   est.confidence = track->confidence;
   est.stamp = stamp;
   return est;

@@ -29,22 +29,16 @@ TruckStackConfig TruckStackConfig::ForTruck(std::uint32_t id) {
   return c;
 }
 
-void TruckStackConfig::LimitSpeed(double max_speed_mps) {
-  profile.max_speed_mps = max_speed_mps;
-  gap.max_reference_mps = max_speed_mps;
-  braking.max_speed_mps = std::max(braking.max_speed_mps, max_speed_mps);
-}
-
 TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& clock)
     : config_(std::move(config)),
       clock_(clock),
       link_(link, clock, config_.link),
       lane_keeping_(config_.lane_keeping),
-      trailer_follow_(config_.trailer_follow),
-      path_(config_.path_memory),
-      gap_(config_.gap),
-      profile_(config_.profile),
-      braking_(config_.braking),
+      trailer_follow_(config_.trailer_follow, config_.geometry),
+      path_(config_.path_memory, config_.geometry),
+      gap_(config_.gap, config_.limits),
+      profile_(config_.profile, config_.limits),
+      braking_(config_.braking, config_.limits),
       supervisor_(config_.supervisor),
       predecessor_link_(config_.predecessor_link,
                         std::chrono::duration<double>(config_.predecessor_timeout).count()),
@@ -365,7 +359,7 @@ void TruckStack::ControlStep(double dt_s) {
   state_.target_gap_m = target_gap;
   state_.path_curvature_per_m = decision_.lateral == control::LateralSource::kLaneKeeping
                                     ? lane_->curvature_per_m
-                                    : std::tan(steer_rad_) / config_.trailer_follow.wheelbase_m;
+                                    : std::tan(steer_rad_) / config_.geometry.wheelbase_m;
   state_.stop_platoon = decision_.request_platoon_stop;
 }
 

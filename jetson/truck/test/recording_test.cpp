@@ -247,7 +247,7 @@ TEST(RecordPayloadsTest, MessagesRoundTripBitForBit) {
 
   LidarReport report;
   report.stamp = TimePoint(Duration(5));
-  report.ahead = TrailerEstimate{0.8, -0.01, 0.02, 0.9, TimePoint(Duration(4))};
+  report.ahead = TrailerEstimate{0.8, -0.01, 0.9, TimePoint(Duration(4))};
   PayloadWriter lw;
   Put(lw, report);
   PayloadReader lr(lw.bytes());

@@ -31,10 +31,10 @@ TEST(CenterService, RepublishesItsTargetsAndTheEstopUntilCleared) {
   ASSERT_TRUE(centre.SetTargets(0.8, 1.0).ok());
 
   // Ticks 10 ms apart over 0.5 s: a command every 100 ms, so 5 reach the leader.
-  std::vector<truck::CenterCommand> heard;
+  std::vector<CenterCommand> heard;
   const auto hear = [&] {  // always true, so that it can lead a condition
     for (auto& m : lv.Receive()) {
-      heard.push_back(std::get<truck::CenterCommand>(m));
+      heard.push_back(std::get<CenterCommand>(m));
     }
     return true;
   };
@@ -95,9 +95,9 @@ TEST(CenterService, ShowsEveryTruckAndItsEvents) {
   FixedClock clock;
   comms::platoon::DdsPlatoonTransport fv1(*fv1_node, clock, 1);
   ASSERT_TRUE(WaitFor([&] { return fv1_node->matched().state_readers >= 1; }));
-  truck::PlatoonState s;
-  s.mode = truck::Mode::kDegraded;
-  s.cause = truck::kFaultCameraUnhealthy;
+  PlatoonState s;
+  s.mode = Mode::kDegraded;
+  s.cause = kFaultCameraUnhealthy;
   s.speed_mps = 0.7;
   s.gap_m = 0.9;
   fv1.Publish(s);

@@ -10,6 +10,7 @@
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/drivers/sim_camera.hpp"
+#include "cyclops/perception/mat_image.hpp"
 #include "cyclops/sim/world.hpp"
 #include "frame_server.hpp"
 #include "world_scan_source.hpp"
@@ -24,7 +25,7 @@ std::string TempSocket(const std::string& name) {
 }
 
 // Grabs until a frame comes or a second has passed.
-std::optional<truck::CameraFrame> GrabOne(drivers::SimCamera& camera, FrameServer& server) {
+std::optional<CameraFrame> GrabOne(drivers::SimCamera& camera, FrameServer& server) {
   for (int k = 0; k < 200; ++k) {
     server.Flush();
     auto got = camera.Grab();
@@ -57,7 +58,7 @@ TEST(FrameServer, CarriesFramesToTheTrucksSimCameraAndDropsWhatItCannotSendAtOnc
   (*server)->Offer(frame, 2);
   const auto got = GrabOne(**camera, **server);
   ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(cv::norm(got->image, frame, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(perception::MatView(got->image), frame, cv::NORM_INF), 0.0);
   EXPECT_EQ((*server)->counters().sent, 1u);
   (*server)->Offer(frame, 3);
   ASSERT_TRUE(GrabOne(**camera, **server).has_value());
@@ -83,7 +84,7 @@ sim::World TwoTrucksInLine() {
   sim::TruckSpec follower = sim::TruckSpec::ForTruck(1, "FV1");
   const auto& g = lead.geometry;
   const double trailer_rear_x = 10.0 - (g.trailer_length_m + g.hitch_offset_m + g.trailer_rear_m);
-  follower.start.rear_axle = {trailer_rear_x - 1.5 - follower.lidar_forward_m, 0.0};
+  follower.start.rear_axle = {trailer_rear_x - 1.5 - follower.geometry.lidar_forward_m, 0.0};
   specs.push_back(follower);
   return sim::World(sim::Track("straight", {sim::StraightRoad(40.0)}), specs, 1);
 }

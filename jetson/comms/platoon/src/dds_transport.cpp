@@ -27,7 +27,7 @@ TimePoint DdsPlatoonTransport::SentAt(std::int64_t source_ns, std::int64_t wall_
   return now - Duration(std::max<std::int64_t>(0, wall_now_ns - source_ns));
 }
 
-void DdsPlatoonTransport::Publish(const truck::PlatoonState& state) {
+void DdsPlatoonTransport::Publish(const PlatoonState& state) {
   const std::int64_t now_ns = wall_();
   WireState wire = ToWire(state, now_ns);
   wire.truck_id = truck_id_;
@@ -41,7 +41,7 @@ void DdsPlatoonTransport::Publish(const truck::PlatoonState& state) {
   }
   if (!published_ || state.mode != last_mode_) {
     // The first state is an event too: a centre started late learns every truck's mode.
-    const truck::Mode from = published_ ? last_mode_ : state.mode;
+    const Mode from = published_ ? last_mode_ : state.mode;
     WireEvent event = ModeChangeEvent(truck_id_, ++event_sequence_, now_ns, from, state);
     if (credentials_) {
       SignInPlace(*credentials_, event);
@@ -56,8 +56,8 @@ void DdsPlatoonTransport::Publish(const truck::PlatoonState& state) {
   }
 }
 
-std::vector<truck::PlatoonMessage> DdsPlatoonTransport::Receive() {
-  std::vector<truck::PlatoonMessage> out;
+std::vector<PlatoonMessage> DdsPlatoonTransport::Receive() {
+  std::vector<PlatoonMessage> out;
   const TimePoint now = clock_.Now();
   const std::int64_t wall_now = wall_();
   for (const Received<WireState>& r : node_.TakeStates()) {

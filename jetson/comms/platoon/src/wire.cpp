@@ -32,14 +32,14 @@ std::string WireString(const char* chars, std::size_t capacity) {
   return {chars, end != nullptr ? static_cast<std::size_t>(end - chars) : capacity};
 }
 
-Result<truck::Mode> ModeFromWire(std::uint8_t mode) {
+Result<Mode> ModeFromWire(std::uint8_t mode) {
   if (mode >= kModeCount) {
     return Status{StatusCode::kInvalidArgument, "mode " + std::to_string(mode) + " is unknown"};
   }
-  return static_cast<truck::Mode>(mode);
+  return static_cast<Mode>(mode);
 }
 
-WireState ToWire(const truck::PlatoonState& state, std::int64_t stamp_ns) {
+WireState ToWire(const PlatoonState& state, std::int64_t stamp_ns) {
   WireState w{};
   w.truck_id = state.truck_id;
   w.sequence_number = state.sequence;
@@ -59,7 +59,7 @@ WireState ToWire(const truck::PlatoonState& state, std::int64_t stamp_ns) {
   return w;
 }
 
-Result<truck::PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) {
+Result<PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) {
   const auto mode = ModeFromWire(w.mode);
   if (!mode.ok()) {
     return Status{StatusCode::kInvalidArgument, "truck state: " + mode.status().message()};
@@ -78,7 +78,7 @@ Result<truck::PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) 
       return NotFinite("truck state", field);
     }
   }
-  truck::PlatoonState s;
+  PlatoonState s;
   s.truck_id = w.truck_id;
   s.sequence = w.sequence_number;
   s.stamp = local_stamp;
@@ -97,8 +97,7 @@ Result<truck::PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) 
   return s;
 }
 
-WireCommand ToWire(const truck::CenterCommand& command, std::string_view issuer,
-                   std::int64_t stamp_ns) {
+WireCommand ToWire(const CenterCommand& command, std::string_view issuer, std::int64_t stamp_ns) {
   WireCommand w{};
   w.sequence_number = command.sequence;
   w.stamp_ns = stamp_ns;
@@ -110,8 +109,8 @@ WireCommand ToWire(const truck::CenterCommand& command, std::string_view issuer,
   return w;
 }
 
-Result<truck::CenterCommand> FromWire(const WireCommand& w, std::uint32_t local_sequence,
-                                      TimePoint local_stamp) {
+Result<CenterCommand> FromWire(const WireCommand& w, std::uint32_t local_sequence,
+                               TimePoint local_stamp) {
   if (!std::isfinite(w.target_speed_mps)) {
     return NotFinite("platoon command", "target_speed_mps");
   }
@@ -122,7 +121,7 @@ Result<truck::CenterCommand> FromWire(const WireCommand& w, std::uint32_t local_
     return Status{StatusCode::kInvalidArgument,
                   "platoon command: a target speed below 0 or a gap not above 0"};
   }
-  truck::CenterCommand c;
+  CenterCommand c;
   c.sequence = local_sequence;
   c.stamp = local_stamp;
   c.target_speed_mps = w.target_speed_mps;
@@ -133,7 +132,7 @@ Result<truck::CenterCommand> FromWire(const WireCommand& w, std::uint32_t local_
 }
 
 WireEvent ModeChangeEvent(std::uint32_t truck_id, std::uint32_t sequence, std::int64_t stamp_ns,
-                          truck::Mode from, const truck::PlatoonState& now) {
+                          Mode from, const PlatoonState& now) {
   WireEvent e{};
   e.truck_id = truck_id;
   e.sequence_number = sequence;
@@ -143,11 +142,11 @@ WireEvent ModeChangeEvent(std::uint32_t truck_id, std::uint32_t sequence, std::i
   e.faults = now.faults;
   e.cause = now.cause;
   // From a mode to itself: the truck's first state, which says where it starts.
-  std::string text = from == now.mode ? TruckName(truck_id) + " in " + truck::ToString(now.mode)
-                                      : TruckName(truck_id) + " " + truck::ToString(from) + " -> " +
-                                            truck::ToString(now.mode);
-  if (now.cause != truck::kFaultNone) {
-    text += " (" + truck::FaultNames(now.cause) + ")";
+  std::string text = from == now.mode
+                         ? TruckName(truck_id) + " in " + ToString(now.mode)
+                         : TruckName(truck_id) + " " + ToString(from) + " -> " + ToString(now.mode);
+  if (now.cause != kFaultNone) {
+    text += " (" + FaultNames(now.cause) + ")";
   }
   CopyString(e.text, text);
   return e;

@@ -36,7 +36,7 @@ class Credentials : public ::testing::Test {
 fs::path Credentials::root_;
 
 WireState SomeState(std::uint32_t id) {
-  truck::PlatoonState s;
+  PlatoonState s;
   s.truck_id = id;
   s.sequence = 3;
   s.speed_mps = 0.9;
@@ -66,19 +66,19 @@ TEST_F(Credentials, ATruckSignsItsOwnStateOnly) {
 TEST_F(Credentials, AnEventIsItsTrucksToo) {
   const auto fv1 = Load("ours", "FV1");
   const auto centre = Load("ours", "center");
-  truck::PlatoonState now;
+  PlatoonState now;
   now.truck_id = 1;
-  now.mode = truck::Mode::kDegraded;
-  WireEvent e = ModeChangeEvent(1, 4, 777, truck::Mode::kNormal, now);
+  now.mode = Mode::kDegraded;
+  WireEvent e = ModeChangeEvent(1, 4, 777, Mode::kNormal, now);
   SignInPlace(*fv1, e);
   EXPECT_TRUE(Authentic(*centre, e));
-  WireEvent posing = ModeChangeEvent(2, 4, 777, truck::Mode::kNormal, now);
+  WireEvent posing = ModeChangeEvent(2, 4, 777, Mode::kNormal, now);
   SignInPlace(*fv1, posing);
   EXPECT_FALSE(Authentic(*centre, posing));
   // A state's signature does not pass for an event's.
   WireState s = SomeState(1);
   SignInPlace(*fv1, s);
-  WireEvent copied = ModeChangeEvent(1, 4, 777, truck::Mode::kNormal, now);
+  WireEvent copied = ModeChangeEvent(1, 4, 777, Mode::kNormal, now);
   std::memcpy(copied.signature, s.signature, sizeof s.signature);
   EXPECT_FALSE(Authentic(*centre, copied));
 }

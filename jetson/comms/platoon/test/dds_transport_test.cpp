@@ -21,8 +21,8 @@ class FixedClock final : public Clock {
 };
 
 // Everything a transport hands over within the wait.
-std::vector<truck::PlatoonMessage> ReceiveSome(DdsPlatoonTransport& t, std::size_t count) {
-  std::vector<truck::PlatoonMessage> got;
+std::vector<PlatoonMessage> ReceiveSome(DdsPlatoonTransport& t, std::size_t count) {
+  std::vector<PlatoonMessage> got;
   WaitFor([&] {
     for (auto& m : t.Receive()) {
       got.push_back(m);
@@ -43,14 +43,14 @@ TEST(DdsPlatoonTransport, TrucksHearEachOtherRenumberedAndStampedOnTheirOwnClock
   DdsPlatoonTransport fv1(*node_fv1, clock, 1, nullptr, wall);
   ASSERT_TRUE(WaitFor([&] { return node_lv->matched().state_readers >= 1; }));
 
-  truck::PlatoonState s;
+  PlatoonState s;
   s.sequence = 500;  // the leader's own numbering
   s.speed_mps = 0.6;
   s.target_gap_m = 1.2;
   lv.Publish(s);
   auto got = ReceiveSome(fv1, 1);
   ASSERT_EQ(got.size(), 1u);
-  auto* state = std::get_if<truck::PlatoonState>(&got[0]);
+  auto* state = std::get_if<PlatoonState>(&got[0]);
   ASSERT_NE(state, nullptr);
   EXPECT_EQ(state->truck_id, 0u);
   EXPECT_EQ(state->sequence, 1u);
@@ -63,7 +63,7 @@ TEST(DdsPlatoonTransport, TrucksHearEachOtherRenumberedAndStampedOnTheirOwnClock
   wall_ns += 20'000'000;
   got = ReceiveSome(fv1, 1);
   ASSERT_EQ(got.size(), 1u);
-  state = std::get_if<truck::PlatoonState>(&got[0]);
+  state = std::get_if<PlatoonState>(&got[0]);
   ASSERT_NE(state, nullptr);
   EXPECT_EQ(state->sequence, 2u);
   EXPECT_EQ(state->stamp, clock.now - std::chrono::milliseconds(20));
@@ -75,7 +75,7 @@ TEST(DdsPlatoonTransport, TrucksHearEachOtherRenumberedAndStampedOnTheirOwnClock
   lv.Publish(s);
   got = ReceiveSome(fv1, 1);
   ASSERT_EQ(got.size(), 1u);
-  state = std::get_if<truck::PlatoonState>(&got[0]);
+  state = std::get_if<PlatoonState>(&got[0]);
   ASSERT_NE(state, nullptr);
   EXPECT_EQ(state->sequence, 5u);
 
@@ -88,8 +88,8 @@ TEST(DdsPlatoonTransport, TrucksHearEachOtherRenumberedAndStampedOnTheirOwnClock
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // loopback: both arrived
   got = fv1.Receive();
   ASSERT_EQ(got.size(), 2u);
-  EXPECT_EQ(std::get<truck::PlatoonState>(got[0]).sequence, 6u);
-  EXPECT_EQ(std::get<truck::PlatoonState>(got[1]).sequence, 7u);
+  EXPECT_EQ(std::get<PlatoonState>(got[0]).sequence, 6u);
+  EXPECT_EQ(std::get<PlatoonState>(got[1]).sequence, 7u);
 }
 
 TEST(DdsPlatoonTransport, ModeChangesArePublishedAsEvents) {
@@ -98,12 +98,12 @@ TEST(DdsPlatoonTransport, ModeChangesArePublishedAsEvents) {
   ASSERT_TRUE(node && observer);
   FixedClock clock;
   DdsPlatoonTransport fv2(*node, clock, 2);
-  truck::PlatoonState s;
-  s.mode = truck::Mode::kNormal;
+  PlatoonState s;
+  s.mode = Mode::kNormal;
   fv2.Publish(s);
   fv2.Publish(s);
-  s.mode = truck::Mode::kEmergencyStop;
-  s.cause = truck::kFaultLidarLost;
+  s.mode = Mode::kEmergencyStop;
+  s.cause = kFaultLidarLost;
   fv2.Publish(s);
   EXPECT_EQ(fv2.counters().events_published, 2u);
   std::vector<Received<WireEvent>> events;
@@ -116,7 +116,7 @@ TEST(DdsPlatoonTransport, ModeChangesArePublishedAsEvents) {
   ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(WireString(events[0].data.text, sizeof events[0].data.text), "FV2 in NORMAL");
   EXPECT_EQ(WireString(events[1].data.text, sizeof events[1].data.text),
-            "FV2 NORMAL -> EMERGENCY_STOP (" + truck::FaultNames(truck::kFaultLidarLost) + ")");
+            "FV2 NORMAL -> EMERGENCY_STOP (" + FaultNames(kFaultLidarLost) + ")");
 }
 
 TEST(DdsPlatoonTransport, OnlyNewerCommandsReachTheStackAndBadOnesAreCounted) {
@@ -126,14 +126,14 @@ TEST(DdsPlatoonTransport, OnlyNewerCommandsReachTheStackAndBadOnesAreCounted) {
   FixedClock clock;
   DdsPlatoonTransport lv(*node, clock, 0);
   ASSERT_TRUE(WaitFor([&] { return centre->matched().command_readers >= 1; }));
-  truck::CenterCommand c;
+  CenterCommand c;
   c.target_speed_mps = 0.8;
   c.target_gap_m = 1.0;
   const std::int64_t t = WallClockNs();
   ASSERT_TRUE(centre->Write(ToWire(c, "centre", t)).ok());
   auto got = ReceiveSome(lv, 1);
   ASSERT_EQ(got.size(), 1u);
-  const auto* command = std::get_if<truck::CenterCommand>(&got[0]);
+  const auto* command = std::get_if<CenterCommand>(&got[0]);
   ASSERT_NE(command, nullptr);
   EXPECT_EQ(command->sequence, 1u);
   EXPECT_EQ(command->target_speed_mps, 0.8);
@@ -146,7 +146,7 @@ TEST(DdsPlatoonTransport, OnlyNewerCommandsReachTheStackAndBadOnesAreCounted) {
   ASSERT_TRUE(other->Write(ToWire(c, "old-centre", t - 1'000'000)).ok());
   c.target_speed_mps = -1.0;
   ASSERT_TRUE(centre->Write(ToWire(c, "centre", t + 1'000'000)).ok());
-  std::vector<truck::PlatoonMessage> later;
+  std::vector<PlatoonMessage> later;
   ASSERT_TRUE(WaitFor([&] {
     for (auto& m : lv.Receive()) {
       later.push_back(m);

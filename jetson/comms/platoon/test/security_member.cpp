@@ -121,7 +121,7 @@ int Run(const Args& a) {
   if (a.action == "create") {
     std::printf("created\n");
   } else if (a.action == "command") {
-    truck::CenterCommand c;
+    CenterCommand c;
     c.emergency_stop = true;
     c.target_speed_mps = kMarker;
     std::uint64_t written = 0;
@@ -133,7 +133,7 @@ int Run(const Args& a) {
     std::printf("written %llu failed %llu\n", static_cast<unsigned long long>(written),
                 static_cast<unsigned long long>(failed));
   } else if (a.action == "state") {
-    truck::PlatoonState s;
+    PlatoonState s;
     s.truck_id = a.as;
     s.speed_mps = kMarker;
     std::uint64_t written = 0;
@@ -154,9 +154,9 @@ int Run(const Args& a) {
     std::map<std::uint32_t, std::uint64_t> states;
     For(a.seconds, [&] {
       for (const auto& m : transport.Receive()) {
-        if (const auto* c = std::get_if<truck::CenterCommand>(&m)) {
+        if (const auto* c = std::get_if<CenterCommand>(&m)) {
           estops += c->emergency_stop ? 1 : 0;
-        } else if (const auto* s = std::get_if<truck::PlatoonState>(&m)) {
+        } else if (const auto* s = std::get_if<PlatoonState>(&m)) {
           ++states[s->truck_id];
         }
       }

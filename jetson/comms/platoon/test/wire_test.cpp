@@ -8,13 +8,13 @@
 namespace cyclops::comms::platoon {
 namespace {
 
-truck::PlatoonState SomeState() {
-  truck::PlatoonState s;
+PlatoonState SomeState() {
+  PlatoonState s;
   s.truck_id = 2;
   s.sequence = 41;
-  s.mode = truck::Mode::kDegraded;
-  s.faults = truck::kFaultCameraUnhealthy | truck::kFaultLaneLost;
-  s.cause = truck::kFaultCameraUnhealthy;
+  s.mode = Mode::kDegraded;
+  s.faults = kFaultCameraUnhealthy | kFaultLaneLost;
+  s.cause = kFaultCameraUnhealthy;
   s.speed_mps = 0.81;
   s.reference_mps = 0.8;
   s.gap_m = 0.79;
@@ -27,7 +27,7 @@ truck::PlatoonState SomeState() {
 }
 
 TEST(PlatoonWire, StateRoundTripsEveryField) {
-  const truck::PlatoonState s = SomeState();
+  const PlatoonState s = SomeState();
   const WireState w = ToWire(s, 1'700'000'000'123'456'789);
   EXPECT_EQ(w.stamp_ns, 1'700'000'000'123'456'789);
   const TimePoint local(std::chrono::seconds(5));
@@ -36,7 +36,7 @@ TEST(PlatoonWire, StateRoundTripsEveryField) {
   EXPECT_EQ(back->truck_id, 2u);
   EXPECT_EQ(back->sequence, 41u);
   EXPECT_EQ(back->stamp, local);
-  EXPECT_EQ(back->mode, truck::Mode::kDegraded);
+  EXPECT_EQ(back->mode, Mode::kDegraded);
   EXPECT_EQ(back->faults, s.faults);
   EXPECT_EQ(back->cause, s.cause);
   EXPECT_EQ(back->speed_mps, s.speed_mps);
@@ -64,7 +64,7 @@ TEST(PlatoonWire, StateWithAnUnknownModeOrANonFiniteNumberIsRefused) {
 }
 
 TEST(PlatoonWire, CommandTakesTheReceiversSequenceAndIsChecked) {
-  truck::CenterCommand c;
+  CenterCommand c;
   c.sequence = 900;
   c.target_speed_mps = 1.0;
   c.target_gap_m = 0.6;
@@ -91,22 +91,22 @@ TEST(PlatoonWire, CommandTakesTheReceiversSequenceAndIsChecked) {
 }
 
 TEST(PlatoonWire, ModeChangeEventSaysWhoWhatAndWhy) {
-  const WireEvent e = ModeChangeEvent(1, 5, 99, truck::Mode::kNormal, SomeState());
+  const WireEvent e = ModeChangeEvent(1, 5, 99, Mode::kNormal, SomeState());
   EXPECT_EQ(e.truck_id, 1u);
   EXPECT_EQ(e.sequence_number, 5u);
-  EXPECT_EQ(e.mode, static_cast<std::uint8_t>(truck::Mode::kDegraded));
-  EXPECT_EQ(e.previous_mode, static_cast<std::uint8_t>(truck::Mode::kNormal));
+  EXPECT_EQ(e.mode, static_cast<std::uint8_t>(Mode::kDegraded));
+  EXPECT_EQ(e.previous_mode, static_cast<std::uint8_t>(Mode::kNormal));
   EXPECT_EQ(WireString(e.text, sizeof e.text),
-            "FV1 NORMAL -> DEGRADED (" + truck::FaultNames(truck::kFaultCameraUnhealthy) + ")");
+            "FV1 NORMAL -> DEGRADED (" + FaultNames(kFaultCameraUnhealthy) + ")");
 }
 
 TEST(PlatoonWire, TheFirstStateSaysWhereTheTruckStarts) {
-  truck::PlatoonState s;
-  s.mode = truck::Mode::kSafeStop;
-  s.cause = truck::kFaultFirmwareLink;
-  const WireEvent e = ModeChangeEvent(0, 1, 0, truck::Mode::kSafeStop, s);
+  PlatoonState s;
+  s.mode = Mode::kSafeStop;
+  s.cause = kFaultFirmwareLink;
+  const WireEvent e = ModeChangeEvent(0, 1, 0, Mode::kSafeStop, s);
   EXPECT_EQ(WireString(e.text, sizeof e.text),
-            "LV in SAFE_STOP (" + truck::FaultNames(truck::kFaultFirmwareLink) + ")");
+            "LV in SAFE_STOP (" + FaultNames(kFaultFirmwareLink) + ")");
 }
 
 TEST(PlatoonWire, TruckNames) {

@@ -27,7 +27,7 @@ PathMemory::Pose PathMemory::Moved(const Pose& from, double distance_m, double c
 }
 
 void PathMemory::Advance(double distance_m, double steer_rad) {
-  pose_ = Moved(pose_, distance_m, std::tan(steer_rad) / params_.wheelbase_m);
+  pose_ = Moved(pose_, distance_m, std::tan(steer_rad) / wheelbase_m_);
   const double c = std::cos(pose_.heading_rad);
   const double s = std::sin(pose_.heading_rad);
   while (!points_.empty() &&
@@ -107,7 +107,7 @@ double PathMemory::SteerFrom(const Pose& pose) const {
   }
   const double distance = std::max(std::hypot(ahead, left), 1e-6);
   const double sin_alpha = left / distance;
-  const double steer = std::atan(2.0 * params_.wheelbase_m * sin_alpha / distance);
+  const double steer = std::atan(2.0 * wheelbase_m_ * sin_alpha / distance);
   return std::clamp(steer, -params_.max_steer_rad, params_.max_steer_rad);
 }
 
@@ -126,7 +126,7 @@ std::vector<double> PathMemory::StopPath() const {
   for (std::size_t k = 1; k <= params_.plan_points; ++k) {
     const double until = static_cast<double>(k) * params_.plan_step_m;
     while (wheel_m < until) {
-      pose = Moved(pose, params_.rollout_step_m, std::tan(steer) / params_.wheelbase_m);
+      pose = Moved(pose, params_.rollout_step_m, std::tan(steer) / wheelbase_m_);
       // The encoder is on a front wheel, which rolls 1/cos(steering) times the rear axle.
       wheel_m += params_.rollout_step_m / std::cos(steer);
       steer = SteerFrom(pose);

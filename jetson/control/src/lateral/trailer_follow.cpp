@@ -5,10 +5,10 @@
 
 namespace cyclops::control {
 
-double TrailerFollow::OffTracking(double curvature_per_m, const TrailerFollowParams& params) {
-  const double h = params.hitch_offset_m;
-  const double l = params.trailer_length_m;
-  const double r = params.trailer_rear_m;
+double TrailerFollow::OffTracking(double curvature_per_m, const TruckGeometry& geometry) {
+  const double h = geometry.hitch_offset_m;
+  const double l = geometry.trailer_length_m;
+  const double r = geometry.trailer_rear_m;
   // The face is on sqrt(R² + c); R - sqrt(R² + c) = -c / (R + sqrt(R² + c)), times |κ| above
   // and below, stays finite down to a straight and keeps the sign of κ for free. A turn too
   // tight for a steady trailer (R² + c < 0) is clamped to the face at the centre.
@@ -19,16 +19,16 @@ double TrailerFollow::OffTracking(double curvature_per_m, const TrailerFollowPar
 
 TrailerFollowOutput TrailerFollow::Update(const TrailerFollowInput& input, double dt_s) {
   TrailerFollowOutput out;
-  out.offtracking_m = OffTracking(input.path_curvature_per_m, params_);
+  out.offtracking_m = OffTracking(input.path_curvature_per_m, geometry_);
   out.aim_lateral_m = input.lateral_m - out.offtracking_m;
 
-  const double x = params_.lidar_forward_m + input.gap_m;
+  const double x = geometry_.lidar_forward_m + input.gap_m;
   const double y = out.aim_lateral_m;
   const double range_sq = x * x + y * y;
   // An aim point on the axle gives no arc; hold the angle rather than divide by zero.
   double wanted = steer_rad_;
   if (range_sq > 1e-6) {
-    wanted = std::atan(params_.wheelbase_m * 2.0 * y / range_sq);
+    wanted = std::atan(geometry_.wheelbase_m * 2.0 * y / range_sq);
   }
   const double limited = std::clamp(wanted, -params_.max_steer_rad, params_.max_steer_rad);
   const double step = params_.max_steer_rate_rad_per_s * std::max(dt_s, 0.0);

@@ -60,7 +60,7 @@ BrakingDecision EmergencyBraking::Assess(std::optional<double> obstacle_distance
   }
   out.speed_limit_mps = kInf;
   if (obstacle_distance_m) {
-    const double zone_m = StopDistance(std::max(v, p.max_speed_mps), p.comfort_decel_mps2,
+    const double zone_m = StopDistance(std::max(v, zone_speed_mps_), p.comfort_decel_mps2,
                                        p.latency_s, comfort_stop_m);
     if (*obstacle_distance_m < zone_m) {
       out.speed_limit_mps =

@@ -52,7 +52,7 @@ double GapController::Reference(double predecessor_reference_mps) const {
   }
   const double v =
       predecessor_reference_mps - params_.kp_per_s * *error_m_ - params_.kd * error_rate_mps_;
-  return SaturateReference(v, params_.max_reference_mps);
+  return SaturateReference(v, max_reference_mps_);
 }
 
 double GapController::SensedPredecessorReference(double lag_s) const {

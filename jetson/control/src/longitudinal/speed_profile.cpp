@@ -5,7 +5,7 @@
 namespace cyclops::control {
 
 double SpeedProfile::Step(double target_mps, double dt_s) {
-  const double target = std::clamp(target_mps, 0.0, params_.max_speed_mps);
+  const double target = std::clamp(target_mps, 0.0, max_speed_mps_);
   const double up = params_.max_accel_mps2 * dt_s;
   const double down = params_.max_decel_mps2 * dt_s;
   reference_mps_ = std::clamp(target, reference_mps_ - down, reference_mps_ + up);

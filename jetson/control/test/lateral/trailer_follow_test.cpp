@@ -29,7 +29,7 @@ TEST(TrailerFollow, NoOffTrackingOnAStraight) {
 }
 
 TEST(TrailerFollow, TheTrailerCutsTheCornerByThePythagoreanRadii) {
-  const TrailerFollowParams p;
+  const TruckGeometry p;
   const double r = 5.25;
   const double face_radius = std::sqrt(r * r + 0.03 * 0.03 - 0.64 * 0.64 + 0.20 * 0.20);
   const double left = TrailerFollow::OffTracking(1.0 / r, p);
@@ -45,7 +45,7 @@ TEST(TrailerFollow, TheTrailerCutsTheCornerByThePythagoreanRadii) {
 TEST(TrailerFollow, InALeftTurnTheAimPointMovesOutToTheRight) {
   TrailerFollow tf;
   const TrailerFollowOutput out = tf.Update({1.0, 0.10, 1.0 / 5.25}, 0.05);
-  EXPECT_NEAR(out.offtracking_m, TrailerFollow::OffTracking(1.0 / 5.25, tf.params()), 1e-15);
+  EXPECT_NEAR(out.offtracking_m, TrailerFollow::OffTracking(1.0 / 5.25, tf.geometry()), 1e-15);
   EXPECT_NEAR(out.aim_lateral_m, 0.10 - out.offtracking_m, 1e-15);
   EXPECT_LT(out.aim_lateral_m, 0.10);
   TrailerFollow right;
@@ -83,8 +83,8 @@ struct Band {
 };
 
 Band SteadyStateError(bool give_curvature) {
-  const TrailerFollowParams p;
-  TrailerFollow tf(p);
+  const TruckGeometry p;
+  TrailerFollow tf({}, p);
   constexpr double kR = 5.25;
   constexpr double kV = 0.8;
   constexpr double kDt = 0.05;

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cyclops/drivers/sim_camera.hpp"
+#include "cyclops/perception/mat_image.hpp"
 
 namespace cyclops::drivers {
 namespace {
@@ -120,15 +121,15 @@ void VideoCamera::CaptureLoop() {
       dropped = static_cast<std::uint64_t>(std::max<std::int64_t>(periods - 1, 0));
     }
     last_capture_ = stamp;
-    mailbox_.Put(truck::CameraFrame{std::move(image), stamp}, dropped);
+    mailbox_.Put(CameraFrame{perception::ShareMat(std::move(image)), stamp}, dropped);
   }
 }
 
-Result<std::optional<truck::CameraFrame>> VideoCamera::Grab() {
+Result<std::optional<CameraFrame>> VideoCamera::Grab() {
   return mailbox_.Grab();
 }
 
-truck::CameraCounters VideoCamera::counters() const {
+CameraCounters VideoCamera::counters() const {
   return mailbox_.counters();
 }
 
@@ -168,22 +169,22 @@ ImageSequenceCamera::ImageSequenceCamera(std::vector<cv::Mat> frames, Duration p
                                          const Clock& clock)
     : frames_(std::move(frames)), period_(period), clock_(clock) {}
 
-Result<std::optional<truck::CameraFrame>> ImageSequenceCamera::Grab() {
+Result<std::optional<CameraFrame>> ImageSequenceCamera::Grab() {
   const TimePoint now = clock_.Now();
   if (last_ && now - *last_ < period_) {
-    return std::optional<truck::CameraFrame>();
+    return std::optional<CameraFrame>();
   }
   last_ = now;
   ++counters_.captured;
   ++counters_.delivered;
-  truck::CameraFrame frame{frames_[next_].clone(), now};
+  CameraFrame frame{perception::ShareMat(frames_[next_].clone()), now};
   next_ = (next_ + 1) % frames_.size();
   return std::optional(std::move(frame));
 }
 
-Result<std::unique_ptr<truck::CameraSource>> OpenCamera(const std::string& source,
-                                                        const CaptureOptions& options,
-                                                        const Clock& clock) {
+Result<std::unique_ptr<CameraSource>> OpenCamera(const std::string& source,
+                                                 const CaptureOptions& options,
+                                                 const Clock& clock) {
   constexpr std::string_view kImages = "images:";
   if (source.starts_with(kImages)) {
     if (!(options.fps > 0.0)) {
@@ -196,7 +197,7 @@ Result<std::unique_ptr<truck::CameraSource>> OpenCamera(const std::string& sourc
     if (!camera.ok()) {
       return camera.status();
     }
-    return std::unique_ptr<truck::CameraSource>(std::move(camera).value());
+    return std::unique_ptr<CameraSource>(std::move(camera).value());
   }
   constexpr std::string_view kSim = "sim:";
   if (source.starts_with(kSim)) {
@@ -205,13 +206,13 @@ Result<std::unique_ptr<truck::CameraSource>> OpenCamera(const std::string& sourc
     if (!camera.ok()) {
       return camera.status();
     }
-    return std::unique_ptr<truck::CameraSource>(std::move(camera).value());
+    return std::unique_ptr<CameraSource>(std::move(camera).value());
   }
   auto camera = VideoCamera::Open(source, options, clock);
   if (!camera.ok()) {
     return camera.status();
   }
-  return std::unique_ptr<truck::CameraSource>(std::move(camera).value());
+  return std::unique_ptr<CameraSource>(std::move(camera).value());
 }
 
 }  // namespace cyclops::drivers

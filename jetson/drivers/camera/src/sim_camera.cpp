@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "cyclops/common/frame_wire.hpp"
+#include "cyclops/perception/mat_image.hpp"
 
 namespace cyclops::drivers {
 namespace {
@@ -157,15 +158,15 @@ Status SimCamera::ReadFrame() {
     dropped = header->sequence - *last_sequence_ - 1;
   }
   last_sequence_ = header->sequence;
-  mailbox_.Put(truck::CameraFrame{std::move(image), stamp}, dropped);
+  mailbox_.Put(CameraFrame{perception::ShareMat(std::move(image)), stamp}, dropped);
   return Status::Ok();
 }
 
-Result<std::optional<truck::CameraFrame>> SimCamera::Grab() {
+Result<std::optional<CameraFrame>> SimCamera::Grab() {
   return mailbox_.Grab();
 }
 
-truck::CameraCounters SimCamera::counters() const {
+CameraCounters SimCamera::counters() const {
   return mailbox_.counters();
 }
 

@@ -8,6 +8,8 @@
 #include <opencv2/videoio.hpp>
 #include <thread>
 
+#include "cyclops/perception/mat_image.hpp"
+
 namespace cyclops::drivers {
 namespace {
 
@@ -45,7 +47,7 @@ TEST_F(ImageDir, PlaysTheImagesInNameOrderAtItsPeriodAndLoops) {
     ASSERT_TRUE(frame.ok());
     if (frame->has_value()) {
       EXPECT_EQ((*frame)->stamp, clock_.Now());
-      levels.push_back((*frame)->image.at<std::uint8_t>(0, 0));
+      levels.push_back(perception::MatView((*frame)->image).at<std::uint8_t>(0, 0));
     }
     clock_.Advance(milliseconds(50));
   }
@@ -88,8 +90,8 @@ class VideoFile : public ImageDir {
     return path;
   }
   // Grabs every `poll` until the file ends; the frames taken.
-  static std::vector<truck::CameraFrame> Drain(truck::CameraSource& camera, milliseconds poll) {
-    std::vector<truck::CameraFrame> frames;
+  static std::vector<CameraFrame> Drain(CameraSource& camera, milliseconds poll) {
+    std::vector<CameraFrame> frames;
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (std::chrono::steady_clock::now() < give_up) {
       auto frame = camera.Grab();
@@ -111,8 +113,8 @@ TEST_F(VideoFile, PlaysAtTheFrameRateWithCaptureStampsAndCountsEveryFrame) {
   const std::string path = Make(12);
   auto camera = OpenCamera(path, {64, 48, 60.0, ""}, steady_);
   ASSERT_TRUE(camera.ok()) << camera.status().message();
-  const std::vector<truck::CameraFrame> frames = Drain(**camera, milliseconds(2));
-  const truck::CameraCounters c = (*camera)->counters();
+  const std::vector<CameraFrame> frames = Drain(**camera, milliseconds(2));
+  const CameraCounters c = (*camera)->counters();
   EXPECT_EQ(c.captured, 12u);
   EXPECT_EQ(c.delivered, frames.size());
   EXPECT_EQ(c.delivered + c.skipped, c.captured);
@@ -121,7 +123,8 @@ TEST_F(VideoFile, PlaysAtTheFrameRateWithCaptureStampsAndCountsEveryFrame) {
     EXPECT_GT(frames[k].stamp, frames[k - 1].stamp);
     // Paced, not read as fast as the disk allows.
     EXPECT_GE(frames[k].stamp - frames[k - 1].stamp, milliseconds(10));
-    EXPECT_GT(frames[k].image.at<cv::Vec3b>(0, 0)[0], frames[k - 1].image.at<cv::Vec3b>(0, 0)[0]);
+    EXPECT_GT(perception::MatView(frames[k].image).at<cv::Vec3b>(0, 0)[0],
+              perception::MatView(frames[k - 1].image).at<cv::Vec3b>(0, 0)[0]);
   }
 }
 
@@ -129,14 +132,14 @@ TEST_F(VideoFile, AProgramSlowerThanTheCameraGetsTheNewestFrameAndTheRestAreCoun
   const std::string path = Make(10);
   auto camera = OpenCamera(path, {64, 48, 100.0, ""}, steady_);
   ASSERT_TRUE(camera.ok()) << camera.status().message();
-  const std::vector<truck::CameraFrame> frames = Drain(**camera, milliseconds(45));
-  const truck::CameraCounters c = (*camera)->counters();
+  const std::vector<CameraFrame> frames = Drain(**camera, milliseconds(45));
+  const CameraCounters c = (*camera)->counters();
   EXPECT_EQ(c.captured, 10u);
   EXPECT_GT(c.skipped, 0u);
   EXPECT_EQ(c.delivered + c.skipped, 10u);
   ASSERT_FALSE(frames.empty());
   // The last frame of the file is never lost to its end.
-  EXPECT_NEAR(frames.back().image.at<cv::Vec3b>(0, 0)[0], 90, 4);
+  EXPECT_NEAR(perception::MatView(frames.back().image).at<cv::Vec3b>(0, 0)[0], 90, 4);
 }
 
 TEST_F(VideoFile, RefusesFramesOfAnotherSizeThanTheCalibrations) {

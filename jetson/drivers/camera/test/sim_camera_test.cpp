@@ -14,6 +14,7 @@
 
 #include "cyclops/common/frame_wire.hpp"
 #include "cyclops/drivers/camera.hpp"
+#include "cyclops/perception/mat_image.hpp"
 
 namespace cyclops::drivers {
 namespace {
@@ -115,7 +116,7 @@ class SimServer : public ::testing::Test {
     return true;
   }
   // The error Grab() comes to, after any frames before it.
-  static std::string ErrorOf(truck::CameraSource& camera) {
+  static std::string ErrorOf(CameraSource& camera) {
     std::string error;
     EXPECT_TRUE(Eventually([&] {
       const auto frame = camera.Grab();
@@ -151,12 +152,12 @@ TEST_F(SimServer, FramesArriveWithTheirPixelsIntactAndGrabReturnsTheNewest) {
   const auto frame = (*camera)->Grab();
   ASSERT_TRUE(frame.ok()) << frame.status().message();
   ASSERT_TRUE(frame->has_value());
-  EXPECT_EQ((*frame)->image.type(), CV_8UC1);
-  EXPECT_TRUE(Same((*frame)->image, Pattern(64, 48, 1, 2)));
+  EXPECT_EQ(perception::MatView((*frame)->image).type(), CV_8UC1);
+  EXPECT_TRUE(Same(perception::MatView((*frame)->image), Pattern(64, 48, 1, 2)));
   // Stamped on arrival, on the camera's clock.
   EXPECT_GE((*frame)->stamp, before);
   EXPECT_LE((*frame)->stamp, steady_.Now());
-  const truck::CameraCounters c = (*camera)->counters();
+  const CameraCounters c = (*camera)->counters();
   EXPECT_EQ(c.captured, 3u);
   EXPECT_EQ(c.delivered, 1u);
   EXPECT_EQ(c.skipped, 2u);
@@ -167,15 +168,15 @@ TEST_F(SimServer, ABgrFrameIsAThreeChannelImage) {
   auto camera = Connect();
   ASSERT_NE(camera, nullptr);
   Send(Pattern(64, 48, 3, 0), 0);
-  std::optional<truck::CameraFrame> frame;
+  std::optional<CameraFrame> frame;
   ASSERT_TRUE(Eventually([&] {
     auto grabbed = camera->Grab();
     EXPECT_TRUE(grabbed.ok()) << grabbed.status().message();
     frame = grabbed.ok() ? std::move(*grabbed) : std::nullopt;
     return frame.has_value();
   }));
-  EXPECT_EQ(frame->image.type(), CV_8UC3);
-  EXPECT_TRUE(Same(frame->image, Pattern(64, 48, 3, 0)));
+  EXPECT_EQ(perception::MatView(frame->image).type(), CV_8UC3);
+  EXPECT_TRUE(Same(perception::MatView(frame->image), Pattern(64, 48, 3, 0)));
 }
 
 TEST_F(SimServer, AJumpInTheSequenceCountsTheFramesTheSimulatorDropped) {

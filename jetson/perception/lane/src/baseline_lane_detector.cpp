@@ -42,8 +42,12 @@ constexpr double kTrustOfLidarM = kOriginalFarOfLidarM - 320.0 / kOriginalRowPxP
 
 }  // namespace
 
-BaselineLaneDetector::BaselineLaneDetector(BirdsEyeView view, double preview_m, bool row_cut_roi)
-    : view_(std::move(view)), preview_m_(preview_m), row_cut_roi_(row_cut_roi) {
+BaselineLaneDetector::BaselineLaneDetector(BirdsEyeView view, double preview_m, bool row_cut_roi,
+                                           double lidar_forward_m)
+    : view_(std::move(view)),
+      preview_m_(preview_m),
+      lidar_forward_m_(lidar_forward_m),
+      row_cut_roi_(row_cut_roi) {
   const int w = view_.width_px();
   column_begin_ =
       std::clamp(static_cast<int>(std::ceil(view_.ColumnOfLeft(kOriginalHalfWidthM) - 1e-9)), 0, w);
@@ -59,7 +63,7 @@ const LaneDetection& BaselineLaneDetector::Process(const cv::Mat& frame, double 
   detection_.stamp_s = stamp_s;
   detection_.age_s = last_fit_s_ ? stamp_s - *last_fit_s_ : std::numeric_limits<double>::infinity();
   Binarise(frame);
-  const double lidar_m = view_.calibration().lidar_forward_m;
+  const double lidar_m = lidar_forward_m_;
   const double near_m = lidar_m + kOriginalNearOfLidarM;
   double far_m = lidar_m + kOriginalFarOfLidarM;
   if (row_cut_roi_ && occluder) {
@@ -124,7 +128,7 @@ BaselineLaneDetector::Rows BaselineLaneDetector::RowsBetween(double near_m, doub
 std::optional<int> BaselineLaneDetector::FindBase(bool left, double near_m) {
   // The histogram ignores the dynamic ROI, as the original's did: a trailer closer than the
   // histogram's far edge still votes.
-  const double lidar_m = view_.calibration().lidar_forward_m;
+  const double lidar_m = lidar_forward_m_;
   const Rows rows = RowsBetween(near_m, lidar_m + kHistogramFarOfLidarM);
   if (rows.end <= rows.begin) {
     return std::nullopt;
@@ -236,7 +240,7 @@ void BaselineLaneDetector::Evaluate() {
   d.confidence = 1.0;
   // The original's e1 takes the chord from its preview row to its trust row (0.59 m ahead of
   // the lidar), not the tangent at the preview.
-  const double trust_m = view_.calibration().lidar_forward_m + kTrustOfLidarM;
+  const double trust_m = lidar_forward_m_ + kTrustOfLidarM;
   const double slope = (d.centre.At(preview_m_) - d.centre.At(trust_m)) / (preview_m_ - trust_m);
   const double offset = d.centre.At(preview_m_);
   d.preview_error_m = -offset * std::cos(std::atan(slope));

@@ -86,7 +86,6 @@ Result<BirdsEyeCalibration> ParseBirdsEyeCalibration(const ConfigNode& root) {
     const double scale = v.NumberOr("px_per_m", 0.0, 0.0, 5000.0);
     c.px_per_m_forward = v.NumberOr("px_per_m_forward", scale, 0.1, 5000.0);
     c.px_per_m_lateral = v.NumberOr("px_per_m_lateral", scale, 0.1, 5000.0);
-    c.lidar_forward_m = v.NumberOr("lidar_forward_m", c.lidar_forward_m, -5.0, 5.0);
     if (v.ok() && (c.px_per_m_forward <= 0.0 || c.px_per_m_lateral <= 0.0)) {
       v.Fail("px_per_m", "required (or px_per_m_forward and px_per_m_lateral)");
     }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "sim_scene.hpp"
 
 namespace cyclops::perception {
@@ -26,7 +27,7 @@ BaselineLaneDetector MakeDetector(const SimScene& scene, bool row_cut_roi) {
     EXPECT_TRUE(created.ok()) << created.status().message();
     return std::move(created).value();
   }();
-  return BaselineLaneDetector(view, kPreviewM, row_cut_roi);
+  return BaselineLaneDetector(view, kPreviewM, row_cut_roi, TruckGeometry{}.lidar_forward_m);
 }
 
 TEST(BaselineLaneDetector, FindsBothLinesOfAStraightLane) {

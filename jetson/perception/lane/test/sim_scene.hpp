@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/lane_detector.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
@@ -38,7 +39,7 @@ struct Truth {
 
 class SimScene {
  public:
-  static constexpr double kLidarForwardM = 0.30;
+  static constexpr double kLidarForwardM = TruckGeometry{}.lidar_forward_m;
   static constexpr double kTrailerLengthM = 0.89;
 
   explicit SimScene(sim::CameraConfig camera = {}, std::uint64_t seed = 7,
@@ -67,8 +68,8 @@ class SimScene {
     const double s_face = s_m + kLidarForwardM + gap_m;
     const double s_mid = s_face + 0.5 * kTrailerLengthM;
     const Pose2 mid = road().PoseAt(s_mid);
-    return {{road().PointAt(s_mid, lane().offset_m), mid.heading_rad, kTrailerLengthM, 0.174, 0.06,
-             0.245, 230.0}};
+    return {{road().PointAt(s_mid, lane().offset_m), mid.heading_rad, kTrailerLengthM,
+             TruckGeometry{}.trailer_width_m, 0.06, 0.245, 230.0}};
   }
 
   // The trailer's face centre in the truck's vehicle frame (off the lane's arc in a curve: the
@@ -77,7 +78,8 @@ class SimScene {
     const sim::SceneBox box = TrailerAhead(s_m, gap_m).front();
     const Vec2 face = box.centre - 0.5 * box.length_m * UnitVector(box.heading_rad);
     const Vec2 d = face - truck.position;
-    return {d.Dot(UnitVector(truck.heading_rad)), d.Dot(LeftNormal(truck.heading_rad)), 0.174};
+    return {d.Dot(UnitVector(truck.heading_rad)), d.Dot(LeftNormal(truck.heading_rad)),
+            TruckGeometry{}.trailer_width_m};
   }
 
   Truth TruthAt(const Pose2& truck, double preview_m) const {

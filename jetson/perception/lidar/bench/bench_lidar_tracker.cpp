@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "cyclops/perception/lidar_tracker.hpp"
 
 namespace {
@@ -56,10 +57,11 @@ void AddBox(std::vector<Wall>& world, Vec2 rear_centre, double width_m, double l
 }
 
 std::vector<float> MakeScan(int beams, std::uint64_t seed) {
+  const double trailer_width_m = TruckGeometry{}.trailer_width_m;
   std::vector<Wall> world;
-  AddBox(world, {0.8, 0.0}, 0.174, 0.6);           // the trailer
-  AddBox(world, {0.5, 0.35}, 0.174, 0.6);          // a truck in the next lane
-  world.push_back({{-3.0, -0.55}, {6.0, -0.55}});  // barriers
+  AddBox(world, {0.8, 0.0}, trailer_width_m, 0.6);   // the trailer
+  AddBox(world, {0.5, 0.35}, trailer_width_m, 0.6);  // a truck in the next lane
+  world.push_back({{-3.0, -0.55}, {6.0, -0.55}});    // barriers
   world.push_back({{-3.0, 0.9}, {6.0, 0.9}});
   world.push_back({{6.0, -3.0}, {6.0, 3.0}});  // far wall
   AddBox(world, {2.5, -0.3}, 0.05, 0.05);      // a cone

@@ -22,11 +22,12 @@ double ArcLength(double x_m, double y_m, double k) {
 
 std::optional<PathObstacle> NearestInSweptPath(std::span<const ScanPoint> points,
                                                double path_curvature_per_m,
+                                               const TruckGeometry& geometry,
                                                const SweptPathParams& params) {
   const double k = path_curvature_per_m;
   const double off_tracking =
-      0.5 * params.trailer_length_m * params.trailer_length_m * std::fabs(k);
-  const double outer = params.half_width_m + params.margin_m;
+      0.5 * geometry.trailer_length_m * geometry.trailer_length_m * std::fabs(k);
+  const double outer = 0.5 * geometry.tractor_width_m + params.margin_m;
   const double inner = outer + off_tracking;
   // The inside of a left bend (k > 0) is its left.
   const double left_limit = k >= 0.0 ? inner : outer;
@@ -34,9 +35,9 @@ std::optional<PathObstacle> NearestInSweptPath(std::span<const ScanPoint> points
   // A handful of returns at most pass; reused storage is not worth a member for it.
   std::vector<PathObstacle> inside;
   for (const ScanPoint& p : points) {
-    const double x = p.position.x_m + params.lidar_forward_m;
+    const double x = p.position.x_m;
     const double y = p.position.y_m;
-    const double s = ArcLength(x, y, k) - params.lidar_forward_m;
+    const double s = ArcLength(x, y, k) - geometry.lidar_forward_m;
     if (s <= 0.0 || s > params.max_distance_m) {
       continue;
     }

@@ -8,12 +8,13 @@
 #include <numbers>
 #include <vector>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "cyclops/perception/lidar_types.hpp"
 #include "cyclops/sim/lidar.hpp"
 
 namespace cyclops::perception::lidar_test {
 
-inline constexpr double kTrailerWidthM = 0.174;  // 1/14 of a 2.438 m container
+inline const double kTrailerWidthM = TruckGeometry{}.trailer_width_m;
 inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A trailer body seen from behind: the rear face centred at `rear_centre`, the body extending

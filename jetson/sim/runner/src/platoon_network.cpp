@@ -38,8 +38,7 @@ void PlatoonNetwork::Send(std::size_t from, std::size_t to, const Message& messa
   queue_.push({now_s + delay, order_++, {to, message}});
 }
 
-void PlatoonNetwork::BroadcastState(std::size_t from, const truck::PlatoonState& state,
-                                    double now_s) {
+void PlatoonNetwork::BroadcastState(std::size_t from, const PlatoonState& state, double now_s) {
   for (std::size_t to = 0; to < isolated_.size(); ++to) {
     if (to != from) {
       Send(from, to, state, now_s);
@@ -47,7 +46,7 @@ void PlatoonNetwork::BroadcastState(std::size_t from, const truck::PlatoonState&
   }
 }
 
-void PlatoonNetwork::SendCommand(const truck::CenterCommand& command, double now_s) {
+void PlatoonNetwork::SendCommand(const CenterCommand& command, double now_s) {
   Send(kCenter, 0, command, now_s);
 }
 

@@ -58,9 +58,9 @@ Status WriteCsv(const RunRecord& record, const std::string& dir) {
       Field(line, s.steer_cmd_rad, 5);
       Field(line, s.steer_rad, 5);
       line += ',';
-      line += truck::ToString(s.mode);
+      line += ToString(s.mode);
       line += ',';
-      line += truck::FaultNames(s.faults);
+      line += FaultNames(s.faults);
       line += s.in_curve ? ",1\n" : ",0\n";
       text += line;
     }
@@ -79,9 +79,9 @@ std::string SummaryJson(const RunRecord& record) {
     json changes = json::array();
     for (const ModeChange& c : m.mode_changes) {
       changes.push_back({{"t_s", c.t_s},
-                         {"from", truck::ToString(c.from)},
-                         {"to", truck::ToString(c.to)},
-                         {"cause", truck::FaultNames(c.cause)}});
+                         {"from", ToString(c.from)},
+                         {"to", ToString(c.to)},
+                         {"cause", FaultNames(c.cause)}});
     }
     const bool follower = i > 0;
     trucks[m.name] = {

@@ -51,16 +51,6 @@ CameraConfig CameraConfigFor(const Scenario& scenario, std::size_t i) {
   return config;
 }
 
-// The leader's emergency braking corridor: its tractor's half width, its trailer's
-// off-tracking, its lidar's place.
-perception::SweptPathParams LeaderSweptPath(const TruckSpec& spec) {
-  perception::SweptPathParams p;
-  p.half_width_m = 0.5 * spec.geometry.tractor_width_m;
-  p.trailer_length_m = spec.geometry.trailer_length_m;
-  p.lidar_forward_m = spec.lidar_forward_m;
-  return p;
-}
-
 // The truck's perception for its simulated camera (perfectly calibrated: the detector's
 // calibration is the renderer's) and lidar.
 truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const CameraConfig& camera,
@@ -70,16 +60,15 @@ truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const Camera
   c.camera.intrinsics = camera.intrinsics;
   const auto& m = camera.mount;
   c.camera.pose = {m.forward_m, m.left_m, m.height_m, m.pitch_down_rad, m.yaw_rad, m.roll_rad};
-  c.camera.lidar_forward_m = spec.lidar_forward_m;
-  c.lane.preview_m = spec.lidar_forward_m + kPreviewAheadOfLidarM;
+  c.lane.preview_m = spec.geometry.lidar_forward_m + kPreviewAheadOfLidarM;
   c.lane.roi_mode = RoiModeOf(scenario.perception.roi);
-  c.lidar_forward_m = spec.lidar_forward_m;
+  c.geometry = spec.geometry;
   c.lidar_min_range_m = spec.lidar.min_range_m;
   c.lidar_max_range_m = spec.lidar.max_range_m;
   c.health_gates_lane = scenario.perception.camera_health;
   c.original_detector = scenario.perception.detector == "original";
   if (leader) {
-    c.obstacle_path = LeaderSweptPath(spec);
+    c.obstacle_path = perception::SweptPathParams{};
   }
   return c;
 }
@@ -96,7 +85,7 @@ std::vector<double> StartArcLengths(const Scenario& sc) {
           TruckSpec::ForTruck(sc.trucks[i - 1].id, sc.trucks[i - 1].name).geometry;
       const double rear_overhang = g.trailer_length_m + g.hitch_offset_m + g.trailer_rear_m;
       s -= rear_overhang + sc.initial_gap_m +
-           TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name).lidar_forward_m;
+           TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name).geometry.lidar_forward_m;
     }
     starts.push_back(s);
   }
@@ -130,7 +119,7 @@ class Run {
         world_(std::move(track), Specs(scenario, road, lane), scenario.seed),
         network_(scenario.network, scenario.trucks.size(), scenario.seed),
         host_(options.host),
-        schedule_(scenario, TruckSpec::ForTruck(0, "").lidar_forward_m,
+        schedule_(scenario, TruckSpec::ForTruck(0, "").geometry.lidar_forward_m,
                   road.closed() ? road.length_m() : 0.0, ObstaclePlaces(scenario, road, lane)),
         progress_(scenario.trucks.size()),
         unwrappers_(Unwrappers(scenario, road)) {
@@ -204,7 +193,7 @@ class Run {
     record_.seed = scenario.seed;
     record_.samples.resize(n);
     record_.trucks.resize(n);
-    last_mode_.assign(n, truck::Mode::kNormal);
+    last_mode_.assign(n, Mode::kNormal);
     colliding_.assign(n, false);
     departed_.assign(n, false);
     sums_.resize(n);
@@ -333,7 +322,7 @@ class Run {
 
   // What the report needs of a truck's program.
   struct ProgramView {
-    truck::Mode mode = truck::Mode::kSafeStop;
+    Mode mode = Mode::kSafeStop;
     double reference_mps = 0.0;
     double gap_reference_m = 0.0;
     double steer_rad = kNan;  // not on the platoon network: unknown for a served truck
@@ -344,7 +333,7 @@ class Run {
   // Nothing while the truck runs no program (crashed, or not heard from yet).
   std::optional<ProgramView> View(std::size_t i) const {
     if (host_ != nullptr) {
-      const std::optional<truck::PlatoonState> s = host_->Reported(i);
+      const std::optional<PlatoonState> s = host_->Reported(i);
       if (!s) {
         return std::nullopt;
       }
@@ -451,7 +440,7 @@ class Run {
   const FaultState& faults() const { return schedule_.state(); }
 
   void SendCenterCommand(double t) {
-    truck::CenterCommand c;
+    CenterCommand c;
     if (outside_command_) {
       c = *outside_command_;  // a live run's centre, renumbered and stamped on the sim's clock
       c.sequence = ++center_sequence_;
@@ -480,17 +469,17 @@ class Run {
       if (program == nullptr) {
         continue;  // a crashed truck hears nothing
       }
-      if (const auto* command = std::get_if<truck::CenterCommand>(&d.message)) {
+      if (const auto* command = std::get_if<CenterCommand>(&d.message)) {
         program->OnCenter(*command);
       } else {
-        program->OnPlatoonState(std::get<truck::PlatoonState>(d.message));
+        program->OnPlatoonState(std::get<PlatoonState>(d.message));
       }
     }
   }
 
   Pose2 PreviewPoint(std::size_t i) const {
     const SimTruck& t = world_.truck(i);
-    const double ahead = t.spec().lidar_forward_m + kPreviewAheadOfLidarM;
+    const double ahead = t.spec().geometry.lidar_forward_m + kPreviewAheadOfLidarM;
     const auto& s = t.state();
     return {s.rear_axle + ahead * UnitVector(s.tractor_heading_rad), s.tractor_heading_rad};
   }
@@ -558,8 +547,8 @@ class Run {
       return;
     }
     const LanePoint p = road_.LocateInLane(PreviewPoint(i), lane_);
-    truck::LaneEstimate lane;
-    lane.preview_m = world_.truck(i).spec().lidar_forward_m + kPreviewAheadOfLidarM;
+    LaneEstimate lane;
+    lane.preview_m = world_.truck(i).spec().geometry.lidar_forward_m + kPreviewAheadOfLidarM;
     lane.preview_error_m = p.lateral_error_m;
     lane.heading_error_rad = p.heading_error_rad;
     lane.curvature_per_m = p.curvature_per_m;
@@ -570,7 +559,7 @@ class Run {
   void FeedPerceivedLane(std::size_t i, double t) {
     const double speed = static_cast<double>(world_.truck(i).plant().speed_mps());
     truck::TruckProgram& program = *programs_[i];
-    const std::optional<truck::LaneEstimate> lane = program.OnFrame(
+    const std::optional<LaneEstimate> lane = program.OnFrame(
         frames_[i], world_.time_s(), world_.clock().Now(), speed, !faults().lane_out[i]);
     PerceptionMetrics& m = *record_.trucks[i].perception;
     PerceptionSums& sum = perception_sums_[i];
@@ -601,7 +590,7 @@ class Run {
     ++m.scans;
     truck::TruckProgram& program = *programs_[i];
     const std::uint64_t rejected = program.perception()->scans_rejected();
-    const std::optional<truck::TrailerEstimate> est = program.OnScan(
+    const std::optional<TrailerEstimate> est = program.OnScan(
         scan.start_time_s, 0.0, scan.angle_step_rad, scan.ranges_m, world_.clock().Now());
     m.scans_rejected += program.perception()->scans_rejected() - rejected;
     if (i == 0 || !est) {
@@ -622,11 +611,11 @@ class Run {
   }
 
   // A perfect tracker's verdict on the preceding trailer.
-  truck::TrailerEstimate TruePredecessor(std::size_t i) const {
+  TrailerEstimate TruePredecessor(std::size_t i) const {
     const SimTruck& ahead = world_.truck(i - 1);
     const Pose2 lidar = world_.truck(i).LidarPose();
     const Vec2 face = ahead.body().TrailerRearFaceCentre(ahead.state()) - lidar.position;
-    truck::TrailerEstimate est;
+    TrailerEstimate est;
     est.gap_m = face.Dot(UnitVector(lidar.heading_rad));
     est.lateral_m = face.Dot(LeftNormal(lidar.heading_rad));
     est.stamp = world_.clock().Now();
@@ -635,8 +624,9 @@ class Run {
 
   // A perfect lidar's verdict on the leader's path: every obstacle's outline, seen whole, in
   // the swept path its perception would search (the curvature it drives, from its stack).
-  std::optional<truck::TrailerEstimate> TrueObstacleAhead(std::size_t i) const {
+  std::optional<TrailerEstimate> TrueObstacleAhead(std::size_t i) const {
     const Pose2 lidar = world_.truck(i).LidarPose();
+    const double lidar_forward_m = world_.truck(i).spec().geometry.lidar_forward_m;
     constexpr int kPointsPerEdge = 32;
     outline_.clear();
     for (const Box2& box : world_.ActiveObstacles()) {
@@ -647,18 +637,20 @@ class Run {
         const double f = static_cast<double>(k % kPointsPerEdge) / kPointsPerEdge;
         const Vec2 r = a + f * (b - a) - lidar.position;
         perception::ScanPoint p;
-        p.position = {r.Dot(UnitVector(lidar.heading_rad)), r.Dot(LeftNormal(lidar.heading_rad))};
+        // In the rear-axle frame, as the tracker holds its returns.
+        p.position = {r.Dot(UnitVector(lidar.heading_rad)) + lidar_forward_m,
+                      r.Dot(LeftNormal(lidar.heading_rad))};
         outline_.push_back(p);
       }
     }
     const double curvature =
         programs_[i] != nullptr ? programs_[i]->stack().state().path_curvature_per_m : 0.0;
-    const std::optional<perception::PathObstacle> found = perception::NearestInSweptPath(
-        outline_, curvature, LeaderSweptPath(world_.truck(i).spec()));
+    const std::optional<perception::PathObstacle> found =
+        perception::NearestInSweptPath(outline_, curvature, world_.truck(i).spec().geometry);
     if (!found) {
       return std::nullopt;
     }
-    truck::TrailerEstimate est;
+    TrailerEstimate est;
     est.gap_m = found->distance_m;
     est.lateral_m = found->offset_m;
     est.stamp = world_.clock().Now();
@@ -680,7 +672,7 @@ class Run {
       if (taken.empty() || faults().lidar_out[i] || programs_[i] == nullptr) {
         continue;
       }
-      truck::LidarReport report;
+      LidarReport report;
       report.stamp = world_.clock().Now();
       report.ahead = i > 0 ? std::optional(TruePredecessor(i)) : TrueObstacleAhead(i);
       programs_[i]->OnLidar(report);
@@ -704,7 +696,7 @@ class Run {
       ready_ = true;
       for (std::size_t i = 0; i < programs_.size(); ++i) {
         const std::optional<ProgramView> view = View(i);
-        ready_ = ready_ && view && view->mode == truck::Mode::kNormal;
+        ready_ = ready_ && view && view->mode == Mode::kNormal;
       }
       if (ready_) {
         record_.startup_s = t;
@@ -765,7 +757,7 @@ class Run {
           }
         }
       }
-      const truck::Mode mode = view ? view->mode : truck::Mode::kSafeStop;
+      const Mode mode = view ? view->mode : Mode::kSafeStop;
       if (sum.n == 1) {
         last_mode_[i] = mode;  // where it starts is not a change
       } else if (mode != last_mode_[i]) {
@@ -793,7 +785,7 @@ class Run {
       s.trailer_lateral_error_m = LateralError(tr.body().TrailerAxle(tr.state()));
       s.steer_cmd_rad = view ? view->steer_rad : 0.0;
       s.steer_rad = static_cast<double>(tr.plant().steering_rad());
-      s.mode = view ? view->mode : truck::Mode::kSafeStop;
+      s.mode = view ? view->mode : Mode::kSafeStop;
       s.faults = view ? view->faults : 0u;
       s.in_curve = road_.LocateInLane({tr.state().rear_axle, 0.0}, lane_).in_curve;
       record_.samples[i].push_back(s);
@@ -905,12 +897,12 @@ class Run {
   std::vector<cv::Mat> frozen_;
   std::optional<cv::RNG> sensor_noise_;
   std::uint32_t center_sequence_ = 0;
-  std::optional<truck::CenterCommand> outside_command_;
+  std::optional<CenterCommand> outside_command_;
   bool ever_stopped_ = false;
   bool ready_ = false;
   std::vector<std::pair<double, double>> manoeuvres_ = Manoeuvres();
   RunRecord record_;
-  std::vector<truck::Mode> last_mode_;
+  std::vector<Mode> last_mode_;
   std::vector<bool> colliding_;
   std::vector<bool> departed_;
   std::vector<double> last_gap_reference_m_ = std::vector<double>(scenario_.trucks.size(), 0.0);
@@ -938,11 +930,12 @@ TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   spec.stack = truck::TruckStackConfig::ForTruck(scenario.trucks[index].id);
   // The truck ahead in the scenario, whatever the ids.
   spec.stack.predecessor_id = index > 0 ? scenario.trucks[index - 1].id : spec.stack.truck_id;
-  spec.stack.LimitSpeed(scenario.max_speed_mps);
+  spec.stack.limits = scenario.limits;
   spec.stack.gap.time_gap_s = scenario.time_gap_s;
+  const TruckSpec truck =
+      TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);
+  spec.stack.geometry = truck.geometry;
   if (scenario.camera.render && scenario.perception.mode == PerceptionMode::kSensors) {
-    const TruckSpec truck =
-        TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);
     spec.perception = PerceptionOf(scenario, CameraConfigFor(scenario, index), truck, index == 0);
   }
   return spec;

@@ -143,9 +143,9 @@ Result<Scenario> Scenario::FromConfig(const ConfigNode& root, const std::string&
   sc.start_s_m = r.NumberOr("start_s_m", 0.0, 0.0, 1e5);
   sc.initial_gap_m = r.NumberOr("initial_gap_m", 1.2, 0.2, 20.0);
   sc.control_rate_hz = r.NumberOr("control_rate_hz", 30.0, 5.0, 200.0);
-  sc.max_speed_mps =
-      r.NumberOr("max_speed_mps", sc.max_speed_mps, truck::TruckStackConfig::kLowestSpeedLimitMps,
-                 truck::TruckStackConfig::kHighestSpeedLimitMps);
+  sc.limits.max_reference_mps =
+      r.NumberOr("max_speed_mps", sc.limits.max_reference_mps, PlatoonLimits::kLowestReferenceMps,
+                 PlatoonLimits::kHighestReferenceMps);
   sc.time_gap_s = r.NumberOr("time_gap_s", 0.0, 0.0, 5.0);
 
   std::set<std::string> names;

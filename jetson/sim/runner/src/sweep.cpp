@@ -154,13 +154,11 @@ Status ApplyOverride(Scenario& s, const std::string& key, double value) {
     }
     (key == "network.delay_ms" ? s.network.delay_s : s.network.jitter_s) = value * 1e-3;
   } else if (key == "max_speed_mps") {
-    if (value < truck::TruckStackConfig::kLowestSpeedLimitMps ||
-        value > truck::TruckStackConfig::kHighestSpeedLimitMps) {
-      return bad(Number(truck::TruckStackConfig::kLowestSpeedLimitMps) + " to " +
-                 Number(truck::TruckStackConfig::kHighestSpeedLimitMps) +
-                 " m/s (the firmware's speed limit)");
+    if (value < PlatoonLimits::kLowestReferenceMps || value > PlatoonLimits::kHighestReferenceMps) {
+      return bad(Number(PlatoonLimits::kLowestReferenceMps) + " to " +
+                 Number(PlatoonLimits::kHighestReferenceMps) + " m/s (the firmware's speed limit)");
     }
-    s.max_speed_mps = value;
+    s.limits.max_reference_mps = value;
   } else if (key == "network.loss") {
     if (value < 0.0 || value > 1.0) {
       return bad("a probability, 0 to 1");

@@ -5,8 +5,8 @@
 namespace cyclops::sim {
 namespace {
 
-truck::PlatoonState State(std::uint32_t id, std::uint32_t sequence) {
-  truck::PlatoonState s;
+PlatoonState State(std::uint32_t id, std::uint32_t sequence) {
+  PlatoonState s;
   s.truck_id = id;
   s.sequence = sequence;
   return s;
@@ -60,7 +60,7 @@ TEST(PlatoonNetwork, TheSameSeedLosesTheSameMessages) {
     for (std::uint32_t k = 0; k < 200; ++k) {
       net.BroadcastState(0, State(0, k), k * 0.001);
       for (const auto& d : net.TakeDue(k * 0.001)) {
-        got.push_back(std::get<truck::PlatoonState>(d.message).sequence);
+        got.push_back(std::get<PlatoonState>(d.message).sequence);
       }
     }
     return got;

@@ -55,7 +55,7 @@ TEST(Runner, ThreeTrucksPlatoonOnTheOval) {
   EXPECT_NEAR(lv.speed_mps, 0.8, 0.05);
   const Sample& fv2 = run->samples[2].back();
   EXPECT_NEAR(fv2.gap_m, 1.2, 0.05);
-  EXPECT_EQ(fv2.mode, truck::Mode::kNormal);
+  EXPECT_EQ(fv2.mode, Mode::kNormal);
   EXPECT_EQ(run->string_stability_ratios.size(), 1u);
 }
 
@@ -65,7 +65,7 @@ TEST(Runner, TheScenariosSpeedLimitCapsTheLeaderAndTheFollowers) {
   Scenario capped = Short(14.0);
   capped.schedule.front().speed_mps = 1.5;
   Scenario raised = capped;
-  raised.max_speed_mps = 1.7;
+  raised.limits.max_reference_mps = 1.7;
   const Result<RunRecord> at_cap = RunScenario(capped);
   const Result<RunRecord> above = RunScenario(raised);
   ASSERT_TRUE(at_cap.ok()) << at_cap.status().message();
@@ -107,19 +107,19 @@ TEST(Runner, ALaneLossOnAFollowerStopsThePlatoon) {
     EXPECT_TRUE(run->trucks[i].collisions_s.empty()) << i;
     EXPECT_TRUE(run->trucks[i].lane_departures_s.empty()) << i;
   }
-  EXPECT_EQ(run->samples[0].back().mode, truck::Mode::kSafeStop);
-  EXPECT_EQ(run->samples[1].back().mode, truck::Mode::kDegraded);
-  EXPECT_EQ(run->samples[2].back().mode, truck::Mode::kSafeStop);
+  EXPECT_EQ(run->samples[0].back().mode, Mode::kSafeStop);
+  EXPECT_EQ(run->samples[1].back().mode, Mode::kDegraded);
+  EXPECT_EQ(run->samples[2].back().mode, Mode::kSafeStop);
   EXPECT_GT(run->trucks[2].min_gap_m, 0.5);
   ASSERT_FALSE(run->trucks[1].mode_changes.empty());
   const ModeChange& fv1 = run->trucks[1].mode_changes.back();
   EXPECT_NEAR(fv1.t_s, 8.25, 0.05);  // the 250 ms lane timeout
-  EXPECT_EQ(fv1.to, truck::Mode::kDegraded);
-  EXPECT_NE(fv1.cause & truck::kFaultLaneLost, 0u);
+  EXPECT_EQ(fv1.to, Mode::kDegraded);
+  EXPECT_NE(fv1.cause & kFaultLaneLost, 0u);
   ASSERT_FALSE(run->trucks[0].mode_changes.empty());
   const ModeChange& lv = run->trucks[0].mode_changes.back();
-  EXPECT_EQ(lv.to, truck::Mode::kSafeStop);
-  EXPECT_EQ(lv.cause, truck::kFaultPlatoonStop);
+  EXPECT_EQ(lv.to, Mode::kSafeStop);
+  EXPECT_EQ(lv.cause, kFaultPlatoonStop);
   EXPECT_LT(lv.t_s - fv1.t_s, 0.1);  // one V2V delivery and a cycle
 }
 
@@ -181,7 +181,7 @@ TEST(Runner, AnEstopPlacedOnTheLapStartsThereAndTheRunEndsAfterIt) {
     EXPECT_LT(m.final_lane_use, 1.0) << m.name;
     EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
     ASSERT_FALSE(m.mode_changes.empty());
-    EXPECT_EQ(m.mode_changes.back().to, truck::Mode::kEmergencyStop) << m.name;
+    EXPECT_EQ(m.mode_changes.back().to, Mode::kEmergencyStop) << m.name;
   }
   EXPECT_GT(run->trucks[1].min_gap_fraction, 0.8);
 }

@@ -36,7 +36,7 @@ TEST(Scenario, ReadsAMinimalScenarioWithDefaults) {
   EXPECT_EQ(s->trucks.size(), 2u);
   EXPECT_EQ(s->seed, 1u);
   EXPECT_DOUBLE_EQ(s->network.delay_s, 0.005);
-  EXPECT_DOUBLE_EQ(s->max_speed_mps, 1.4);  // the paper's V_r^max
+  EXPECT_DOUBLE_EQ(s->limits.max_reference_mps, 1.4);  // the paper's V_r^max
   EXPECT_TRUE(s->write_csv);
 }
 

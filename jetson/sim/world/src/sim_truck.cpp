@@ -41,8 +41,9 @@ SimTruck::SimTruck(const TruckSpec& spec, const SimClock& clock, std::uint64_t s
 }
 
 Pose2 SimTruck::LidarPose() const {
-  return {state_.rear_axle + spec_.lidar_forward_m * UnitVector(state_.tractor_heading_rad),
-          state_.tractor_heading_rad};
+  return {
+      state_.rear_axle + spec_.geometry.lidar_forward_m * UnitVector(state_.tractor_heading_rad),
+      state_.tractor_heading_rad};
 }
 
 void SimTruck::Step(std::uint64_t dt_us, std::span<const Segment2> obstacles) {

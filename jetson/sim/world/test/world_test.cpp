@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "cyclops/comms/opencr_link.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::sim {
 namespace {
@@ -35,6 +36,13 @@ struct Driver {
   comms::OpencrLink link;
   bool armed = false;
 };
+
+// The Jetson lets a configuration raise V_r^max up to the firmware speed loop's own limit; the
+// two tiers keep separate tables, so this is where they are held to agree.
+TEST(World, TheHighestReferenceTheJetsonAllowsIsTheFirmwaresDefaultSpeedLimit) {
+  EXPECT_DOUBLE_EQ(PlatoonLimits::kHighestReferenceMps,
+                   static_cast<double>(fw::Params{}.speed_max_mps));
+}
 
 TEST(World, TheRealFirmwareDrivesTheTruckAtTheCommandedSpeed) {
   World world(Track("oval", {KTrackOval()}), {OnTheOval(0, 0.5)}, 1);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cyclops/common/clock.hpp"
-#include "cyclops/truck/messages.hpp"
+#include "cyclops/interfaces/messages.hpp"
 
 namespace cyclops::truck {
 

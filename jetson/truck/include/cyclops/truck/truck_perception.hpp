@@ -10,13 +10,14 @@
 #include <optional>
 #include <span>
 
+#include "cyclops/interfaces/messages.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "cyclops/perception/baseline_lane_detector.hpp"
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/camera_health.hpp"
 #include "cyclops/perception/lane_detector.hpp"
 #include "cyclops/perception/lidar_tracker.hpp"
 #include "cyclops/perception/swept_path.hpp"
-#include "cyclops/truck/messages.hpp"
 
 namespace cyclops::truck {
 
@@ -24,7 +25,7 @@ struct TruckPerceptionConfig {
   perception::BirdsEyeCalibration camera;  // the lens and its pose on the cab
   perception::LaneDetectorParams lane;     // its preview point and ROI mode among them
   perception::LidarTrackerParams lidar;
-  double lidar_forward_m = 0.30;  // the lidar ahead of the rear axle
+  TruckGeometry geometry;  // the lidar's mount, the trailer's width, the swept path's
   double lidar_min_range_m = 0.2;
   double lidar_max_range_m = 25.0;
   // Camera health gates the lane detector: a frozen or blind camera yields no lane. Off, the
@@ -59,6 +60,9 @@ class TruckPerception {
   const perception::LaneDetection& lane() const {
     return lane_ ? lane_->last() : baseline_->last();
   }
+  // What our detector's last search masked (nullptr with the original detector): where the
+  // trailer the lidar tracks cut the view.
+  const perception::LaneDebug* lane_debug() const { return lane_ ? &lane_->debug() : nullptr; }
   const perception::TrailerTrack& trailer() const { return lidar_.target(); }
   // Scans the tracker refused as malformed (counted, never silently used).
   std::uint64_t scans_rejected() const { return lidar_.counters().scans_rejected; }
@@ -74,7 +78,7 @@ class TruckPerception {
   perception::CameraHealth health_;
   double min_range_m_;
   double max_range_m_;
-  double lidar_forward_m_;
+  TruckGeometry geometry_;
   double preview_m_;
   bool health_gates_lane_;
   std::optional<perception::SweptPathParams> obstacle_path_;

@@ -24,13 +24,16 @@
 #include "cyclops/control/supervisor/link_latency.hpp"
 #include "cyclops/control/supervisor/link_quality.hpp"
 #include "cyclops/control/supervisor/supervisor.hpp"
-#include "cyclops/truck/messages.hpp"
+#include "cyclops/interfaces/messages.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::truck {
 
 struct TruckStackConfig {
   std::uint32_t truck_id = 0;        // 0 leads
   std::uint32_t predecessor_id = 0;  // followers: whose V2V feeds the gap control
+  TruckGeometry geometry;
+  PlatoonLimits limits;
   control::LaneKeepingParams lane_keeping;
   control::TrailerFollowParams trailer_follow;
   control::PathMemoryParams path_memory;
@@ -74,13 +77,6 @@ struct TruckStackConfig {
 
   // The defaults for truck `id`: the original trucks' lane-keeping gains, the paper's gap gains.
   static TruckStackConfig ForTruck(std::uint32_t id);
-  // V_r^max: the leader's speed limit, the followers' saturation, and the speed the emergency
-  // braking's slow-down zone is sized for (never below its own).
-  void LimitSpeed(double max_speed_mps);
-  // What a configuration may ask of LimitSpeed: up to the firmware speed loop's default limit
-  // (Params::speed_max_mps).
-  static constexpr double kLowestSpeedLimitMps = 0.1;
-  static constexpr double kHighestSpeedLimitMps = 2.0;
   bool leader() const { return truck_id == 0; }
 };
 

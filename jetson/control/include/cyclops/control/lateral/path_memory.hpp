@@ -19,10 +19,12 @@
 #include <deque>
 #include <vector>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
+
 namespace cyclops::control {
 
+// The truck's wheelbase comes from its geometry.
 struct PathMemoryParams {
-  double wheelbase_m = 0.31;
   double lookahead_m = 0.6;
   double max_steer_rad = 0.40;
   double spacing_m = 0.02;       // a point closer than this to the last one adds nothing
@@ -34,7 +36,8 @@ struct PathMemoryParams {
 
 class PathMemory {
  public:
-  explicit PathMemory(PathMemoryParams params = {}) : params_(params) {}
+  explicit PathMemory(PathMemoryParams params = {}, TruckGeometry geometry = {})
+      : params_(params), wheelbase_m_(geometry.wheelbase_m) {}
 
   // The truck moved `distance_m` along its rear axle's path with its front wheels at
   // `steer_rad` (odometry: the encoder's distance and the servo's angle).
@@ -77,6 +80,7 @@ class PathMemory {
   double SteerFrom(const Pose& pose) const;
 
   PathMemoryParams params_;
+  double wheelbase_m_;
   Pose pose_;
   std::deque<Point> points_;
 };

@@ -19,15 +19,13 @@
 // in angle and rate. Pure pursuit of a point on a circle settles on that circle, which is why
 // the aim point must be on the lane and not on the trailer.
 
+#include "cyclops/interfaces/truck_geometry.hpp"
+
 namespace cyclops::control {
 
+// The follower's lidar and wheelbase, and the preceding truck's trailer (for its off-tracking),
+// come from the truck geometry: the platoon's trucks are alike.
 struct TrailerFollowParams {
-  double lidar_forward_m = 0.30;  // the lidar ahead of the follower's rear axle
-  double wheelbase_m = 0.31;      // the follower's tractor
-  // The preceding truck's trailer, for its off-tracking.
-  double hitch_offset_m = -0.03;   // kingpin behind its tractor's rear axle (< 0: ahead of it)
-  double trailer_length_m = 0.64;  // kingpin to trailer axle
-  double trailer_rear_m = 0.20;    // trailer axle to the rear face
   double max_steer_rad = 0.5;
   double max_steer_rate_rad_per_s = 3.0;
 };
@@ -46,7 +44,8 @@ struct TrailerFollowOutput {
 
 class TrailerFollow {
  public:
-  explicit TrailerFollow(TrailerFollowParams params = {}) : params_(params) {}
+  explicit TrailerFollow(TrailerFollowParams params = {}, TruckGeometry geometry = {})
+      : params_(params), geometry_(geometry) {}
 
   TrailerFollowOutput Update(const TrailerFollowInput& input, double dt_s);
   // Starts the rate limit from `steer_rad`, the angle in force at the hand-over from lane
@@ -54,14 +53,16 @@ class TrailerFollow {
   void Reset(double steer_rad = 0.0) { steer_rad_ = steer_rad; }
   double steer_rad() const { return steer_rad_; }
   const TrailerFollowParams& params() const { return params_; }
+  const TruckGeometry& geometry() const { return geometry_; }
 
   // The face centre's lateral offset from the path the preceding tractor drives (left
   // positive), in a steady turn of curvature `curvature_per_m`: toward the inside, so with
   // the sign of the curvature; 0 on a straight. The aim point is the face minus this.
-  static double OffTracking(double curvature_per_m, const TrailerFollowParams& params);
+  static double OffTracking(double curvature_per_m, const TruckGeometry& geometry);
 
  private:
   TrailerFollowParams params_;
+  TruckGeometry geometry_;
   double steer_rad_ = 0.0;
 };
 

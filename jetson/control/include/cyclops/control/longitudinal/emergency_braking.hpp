@@ -36,7 +36,10 @@
 // standstill. The caller is expected to hold an obstacle over a dropped scan (the tracker's
 // age): one missing scan lifts the limit.
 
+#include <algorithm>
 #include <optional>
+
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::control {
 
@@ -46,7 +49,6 @@ struct EmergencyBrakingParams {
   double latency_s = 0.2;           // sensing + actuation dead time
   double standoff_m = 0.25;         // stop this far from the obstacle
   double stop_margin_m = 0.10;      // an ordinary stop aims this far beyond the standoff
-  double max_speed_mps = 1.5;       // the fastest the truck drives: sizes the slow-down zone
   // The emergency test allows (1 - brake_margin)·brake_decel_mps2 (never less than the comfort
   // deceleration), so the brake fires before the last moment.
   double brake_margin = 0.2;
@@ -63,7 +65,11 @@ struct BrakingDecision {
 
 class EmergencyBraking {
  public:
-  explicit EmergencyBraking(EmergencyBrakingParams params = {}) : params_(params) {}
+  // The slow-down zone is sized for the fastest the truck drives: the platform's envelope, or
+  // V_r^max where that is higher.
+  explicit EmergencyBraking(EmergencyBrakingParams params = {}, PlatoonLimits limits = {})
+      : params_(params),
+        zone_speed_mps_(std::max(limits.envelope_speed_mps, limits.max_reference_mps)) {}
 
   // One cycle: the distance to the nearest obstacle in the path (nullopt: none) and the
   // truck's measured speed.
@@ -83,6 +89,7 @@ class EmergencyBraking {
 
  private:
   EmergencyBrakingParams params_;
+  double zone_speed_mps_;
   bool braking_ = false;
   double release_distance_m_ = 0.0;
 };

@@ -13,12 +13,13 @@
 
 #include <optional>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
+
 namespace cyclops::control {
 
 struct GapControllerParams {
-  double kp_per_s = 0.5;           // K_GP: (m/s) of reference per metre of gap error
-  double kd = 0.1;                 // K_GD: (m/s) per (m/s) of gap-error rate
-  double max_reference_mps = 1.4;  // V_r^max
+  double kp_per_s = 0.5;  // K_GP: (m/s) of reference per metre of gap error
+  double kd = 0.1;        // K_GD: (m/s) per (m/s) of gap-error rate
   double derivative_cutoff_hz = 2.0;
   double accel_cutoff_hz = 1.0;  // the predecessor's acceleration, from the lidar
   // A predecessor slowing by less than this is taken as steady (SensedPredecessorReference); a
@@ -29,7 +30,8 @@ struct GapControllerParams {
 
 class GapController {
  public:
-  explicit GapController(GapControllerParams params = {}) : params_(params) {}
+  explicit GapController(GapControllerParams params = {}, PlatoonLimits limits = {})
+      : params_(params), max_reference_mps_(limits.max_reference_mps) {}
 
   // The gap reference for a commanded gap and the truck's speed (the spacing policy).
   double GapReference(double commanded_gap_m, double speed_mps) const;
@@ -60,6 +62,7 @@ class GapController {
 
  private:
   GapControllerParams params_;
+  double max_reference_mps_;       // V_r^max
   std::optional<double> error_m_;  // d̃ = d_r - d
   double last_gap_m_ = 0.0;
   double last_t_s_ = 0.0;

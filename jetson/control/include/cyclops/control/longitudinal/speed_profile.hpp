@@ -2,19 +2,21 @@
 
 // The leader's speed reference: the control centre's target speed, reached at bounded
 // acceleration and deceleration (a step in the target must not become a step in the
-// reference: the followers feed it forward).
+// reference: the followers feed it forward), up to V_r^max.
+
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::control {
 
 struct SpeedProfileParams {
   double max_accel_mps2 = 0.3;
   double max_decel_mps2 = 0.5;
-  double max_speed_mps = 1.4;  // V_r^max
 };
 
 class SpeedProfile {
  public:
-  explicit SpeedProfile(SpeedProfileParams params = {}) : params_(params) {}
+  explicit SpeedProfile(SpeedProfileParams params = {}, PlatoonLimits limits = {})
+      : params_(params), max_speed_mps_(limits.max_reference_mps) {}
 
   // Moves the reference toward `target_mps` over dt and returns it.
   double Step(double target_mps, double dt_s);
@@ -25,6 +27,7 @@ class SpeedProfile {
 
  private:
   SpeedProfileParams params_;
+  double max_speed_mps_;
   double reference_mps_ = 0.0;
 };
 

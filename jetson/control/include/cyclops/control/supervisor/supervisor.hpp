@@ -33,7 +33,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "cyclops/control/supervisor/modes.hpp"
+#include "cyclops/interfaces/modes.hpp"
 
 namespace cyclops::control {
 

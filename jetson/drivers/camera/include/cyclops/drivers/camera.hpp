@@ -14,7 +14,7 @@
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/drivers/frame_mailbox.hpp"
-#include "cyclops/truck/sources.hpp"
+#include "cyclops/interfaces/sources.hpp"
 
 namespace cyclops::drivers {
 
@@ -35,7 +35,7 @@ struct CaptureOptions {
 // A capture thread reads the camera as fast as it delivers (a file: at options.fps), stamps
 // each frame when it was captured and keeps the newest, so that the program's loop never
 // waits on the camera. `clock` is read from that thread: it must be thread-safe (SteadyClock).
-class VideoCamera final : public truck::CameraSource {
+class VideoCamera final : public CameraSource {
  public:
   static Result<std::unique_ptr<VideoCamera>> Open(const std::string& source,
                                                    const CaptureOptions& options,
@@ -44,8 +44,8 @@ class VideoCamera final : public truck::CameraSource {
   VideoCamera(const VideoCamera&) = delete;
   VideoCamera& operator=(const VideoCamera&) = delete;
 
-  Result<std::optional<truck::CameraFrame>> Grab() override;
-  truck::CameraCounters counters() const override;
+  Result<std::optional<CameraFrame>> Grab() override;
+  CameraCounters counters() const override;
 
  private:
   VideoCamera(const CaptureOptions& options, const Clock& clock, bool paced);
@@ -68,13 +68,13 @@ class VideoCamera final : public truck::CameraSource {
 
 // The images of a directory (PNG or JPEG, in name order), one per `period`, again from the
 // first after the last: a stand-in camera for a truck on the bench.
-class ImageSequenceCamera final : public truck::CameraSource {
+class ImageSequenceCamera final : public CameraSource {
  public:
   static Result<std::unique_ptr<ImageSequenceCamera>> Open(const std::filesystem::path& dir,
                                                            int width_px, int height_px,
                                                            Duration period, const Clock& clock);
-  Result<std::optional<truck::CameraFrame>> Grab() override;
-  truck::CameraCounters counters() const override { return counters_; }
+  Result<std::optional<CameraFrame>> Grab() override;
+  CameraCounters counters() const override { return counters_; }
   std::size_t size() const { return frames_.size(); }
 
  private:
@@ -85,14 +85,13 @@ class ImageSequenceCamera final : public truck::CameraSource {
   const Clock& clock_;
   std::size_t next_ = 0;
   std::optional<TimePoint> last_;
-  truck::CameraCounters counters_;
+  CameraCounters counters_;
 };
 
 // "images:DIR" opens an ImageSequenceCamera at the options' frame rate, "sim:PATH" a SimCamera
 // on the Unix socket PATH of `cyclops-sim serve` (sim_camera.hpp; the simulator sets the
 // rate), anything else a VideoCamera.
-Result<std::unique_ptr<truck::CameraSource>> OpenCamera(const std::string& source,
-                                                        const CaptureOptions& options,
-                                                        const Clock& clock);
+Result<std::unique_ptr<CameraSource>> OpenCamera(const std::string& source,
+                                                 const CaptureOptions& options, const Clock& clock);
 
 }  // namespace cyclops::drivers

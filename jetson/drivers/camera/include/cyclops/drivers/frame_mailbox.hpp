@@ -10,14 +10,14 @@
 #include <optional>
 
 #include "cyclops/common/status.hpp"
-#include "cyclops/truck/sources.hpp"
+#include "cyclops/interfaces/sources.hpp"
 
 namespace cyclops::drivers {
 
 class FrameMailbox {
  public:
   // A captured frame; `dropped`: the frames lost before it (by the device, or the sender).
-  void Put(truck::CameraFrame frame, std::uint64_t dropped) {
+  void Put(CameraFrame frame, std::uint64_t dropped) {
     const std::lock_guard lock(mutex_);
     ++counters_.captured;
     counters_.dropped += dropped;
@@ -32,10 +32,10 @@ class FrameMailbox {
     error_ = std::move(error);
   }
 
-  Result<std::optional<truck::CameraFrame>> Grab() {
+  Result<std::optional<CameraFrame>> Grab() {
     const std::lock_guard lock(mutex_);
     if (newest_) {
-      std::optional<truck::CameraFrame> frame = std::move(newest_);
+      std::optional<CameraFrame> frame = std::move(newest_);
       newest_.reset();
       ++counters_.delivered;
       return frame;
@@ -43,19 +43,19 @@ class FrameMailbox {
     if (!error_.ok()) {
       return error_;
     }
-    return std::optional<truck::CameraFrame>();
+    return std::optional<CameraFrame>();
   }
 
-  truck::CameraCounters counters() const {
+  CameraCounters counters() const {
     const std::lock_guard lock(mutex_);
     return counters_;
   }
 
  private:
   mutable std::mutex mutex_;
-  std::optional<truck::CameraFrame> newest_;
+  std::optional<CameraFrame> newest_;
   Status error_;
-  truck::CameraCounters counters_;
+  CameraCounters counters_;
 };
 
 }  // namespace cyclops::drivers

@@ -15,7 +15,7 @@
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/drivers/frame_mailbox.hpp"
-#include "cyclops/truck/sources.hpp"
+#include "cyclops/interfaces/sources.hpp"
 
 namespace cyclops::drivers {
 
@@ -27,7 +27,7 @@ namespace cyclops::drivers {
 // A frame of another size than the calibration's, a corrupt header or the simulator closing
 // the stream ends the reading: Grab() reports it from then on, as the real camera reports an
 // unplugged cable. `dropped` counts the jumps in the simulator's frame sequence.
-class SimCamera final : public truck::CameraSource {
+class SimCamera final : public CameraSource {
  public:
   // The simulator may still be starting when the truck program does: a socket that does not
   // exist yet or refuses is retried for this long.
@@ -40,8 +40,8 @@ class SimCamera final : public truck::CameraSource {
   SimCamera(const SimCamera&) = delete;
   SimCamera& operator=(const SimCamera&) = delete;
 
-  Result<std::optional<truck::CameraFrame>> Grab() override;
-  truck::CameraCounters counters() const override;
+  Result<std::optional<CameraFrame>> Grab() override;
+  CameraCounters counters() const override;
 
  private:
   SimCamera(int fd, std::string name, int width_px, int height_px, const Clock& clock);

@@ -31,7 +31,9 @@ class BaselineLaneDetector {
  public:
   // `preview_m`: where the outputs are taken, ahead of the origin (the original's preview row
   // is 1.34 m ahead of it). `row_cut_roi`: the original's dynamic ROI; false is its static ROI.
-  BaselineLaneDetector(BirdsEyeView view, double preview_m, bool row_cut_roi);
+  // `lidar_forward_m`: the lidar ahead of the origin, which the original's rows are placed from.
+  BaselineLaneDetector(BirdsEyeView view, double preview_m, bool row_cut_roi,
+                       double lidar_forward_m);
 
   const BirdsEyeView& view() const { return view_; }
 
@@ -63,6 +65,7 @@ class BaselineLaneDetector {
 
   BirdsEyeView view_;
   double preview_m_;
+  double lidar_forward_m_;
   bool row_cut_roi_;
   int column_begin_ = 0;  // the columns the original's image covered
   int column_end_ = 0;

@@ -59,8 +59,6 @@ struct BirdsEyeCalibration {
   double half_width_m = 0.385;
   double px_per_m_forward = 250.0;  // rows
   double px_per_m_lateral = 250.0;  // columns
-  // The lidar's position ahead of the origin: the tracker's gaps are measured from it.
-  double lidar_forward_m = 0.30;
 
   int width_px() const;
   int height_px() const;

@@ -95,7 +95,7 @@ Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node);
 struct Occluder {
   double face_x_m = 0.0;  // ahead of the origin
   double face_y_m = 0.0;  // of the face's centre
-  double width_m = 0.174;
+  double width_m = 0.0;
 };
 
 // y(x) = c0 + c1·x + c2·x², vehicle frame, metres.

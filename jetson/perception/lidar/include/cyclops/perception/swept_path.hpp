@@ -11,16 +11,16 @@
 #include <optional>
 #include <span>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "cyclops/perception/lidar_types.hpp"
 
 namespace cyclops::perception {
 
+// The path's width (the tractor's), the trailer's off-tracking (L^2 k / 2) and the scan's origin
+// come from the truck geometry.
 struct SweptPathParams {
-  double half_width_m = 0.09;      // the tractor's (0.179 m wide)
-  double margin_m = 0.04;          // either side
-  double trailer_length_m = 0.64;  // kingpin to trailer axle: its off-tracking, L^2 k / 2
-  double lidar_forward_m = 0.30;   // the scan's origin, ahead of the rear axle
-  double max_distance_m = 4.0;     // farther is the slow-down zone's business at most
+  double margin_m = 0.04;       // either side of the tractor
+  double max_distance_m = 4.0;  // farther is the slow-down zone's business at most
   int min_points = 3;
 };
 
@@ -29,9 +29,11 @@ struct PathObstacle {
   double offset_m = 0.0;    // of that return from the path, left positive
 };
 
-// `points`: the scan's returns in the lidar's frame (x forward, y left).
+// `points`: the scan's returns in the rear-axle frame (x forward, y left), as the tracker
+// mounted where the geometry puts the lidar holds them; distances are from the lidar.
 std::optional<PathObstacle> NearestInSweptPath(std::span<const ScanPoint> points,
                                                double path_curvature_per_m,
+                                               const TruckGeometry& geometry,
                                                const SweptPathParams& params = {});
 
 }  // namespace cyclops::perception

@@ -11,14 +11,14 @@
 #include <variant>
 #include <vector>
 
+#include "cyclops/interfaces/messages.hpp"
 #include "cyclops/sim/scenario.hpp"
-#include "cyclops/truck/messages.hpp"
 
 namespace cyclops::sim {
 
 class PlatoonNetwork {
  public:
-  using Message = std::variant<truck::PlatoonState, truck::CenterCommand>;
+  using Message = std::variant<PlatoonState, CenterCommand>;
   struct Delivery {
     std::size_t to = 0;  // truck index
     Message message;
@@ -33,9 +33,9 @@ class PlatoonNetwork {
   PlatoonNetwork(NetworkSpec spec, std::size_t trucks, std::uint64_t seed);
 
   // Truck `from`'s state, to every other truck.
-  void BroadcastState(std::size_t from, const truck::PlatoonState& state, double now_s);
+  void BroadcastState(std::size_t from, const PlatoonState& state, double now_s);
   // The centre's command, to the leader (truck 0).
-  void SendCommand(const truck::CenterCommand& command, double now_s);
+  void SendCommand(const CenterCommand& command, double now_s);
   // Messages due by now, in delivery order.
   std::vector<Delivery> TakeDue(double now_s);
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cyclops/truck/messages.hpp"
+#include "cyclops/interfaces/messages.hpp"
 
 namespace cyclops::sim {
 
@@ -27,15 +27,15 @@ struct Sample {
   double trailer_lateral_error_m = 0.0;  // trailer axle from the lane centre
   double steer_cmd_rad = 0.0;            // the stack's command
   double steer_rad = 0.0;                // the servo's angle
-  truck::Mode mode = truck::Mode::kNormal;
+  Mode mode = Mode::kNormal;
   std::uint32_t faults = 0;
   bool in_curve = false;
 };
 
 struct ModeChange {
   double t_s = 0.0;
-  truck::Mode from = truck::Mode::kNormal;
-  truck::Mode to = truck::Mode::kNormal;
+  Mode from = Mode::kNormal;
+  Mode to = Mode::kNormal;
   std::uint32_t cause = 0;  // the faults behind the new mode
 };
 

@@ -44,9 +44,9 @@ class LiveLink {
   virtual ~LiveLink() = default;
   // Called at every step: returns once the wall clock has caught up with `sim_s`.
   virtual void Pace(double sim_s) = 0;
-  virtual void OnState(std::size_t truck, const truck::PlatoonState& state) = 0;
+  virtual void OnState(std::size_t truck, const PlatoonState& state) = 0;
   // The newest command since the last call, if any.
-  virtual std::optional<truck::CenterCommand> TakeCommand() = 0;
+  virtual std::optional<CenterCommand> TakeCommand() = 0;
 };
 
 // A run whose trucks' programs are processes of their own (`cyclops-sim serve`: ARCHITECTURE.md
@@ -69,9 +69,9 @@ class TruckHost {
   // After every step: the lidars sweep the world as it is now; a truck with `lidar_out` set
   // (a lidar dropout fault) returns nothing.
   virtual void OnWorld(const World& world, const std::vector<bool>& lidar_out) = 0;
-  virtual void OnCenter(const truck::CenterCommand& command) = 0;
+  virtual void OnCenter(const CenterCommand& command) = 0;
   // The newest state truck `truck` published of itself, if any yet.
-  virtual std::optional<truck::PlatoonState> Reported(std::size_t truck) const = 0;
+  virtual std::optional<PlatoonState> Reported(std::size_t truck) const = 0;
 };
 
 struct RunOptions {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cyclops/common/status.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops {
 class ConfigNode;
@@ -139,9 +140,9 @@ struct Scenario {
   CameraSpec camera;
   PerceptionSpec perception;
   double control_rate_hz = 30.0;  // one control cycle per camera frame
-  // V_r^max: the leader's speed limit and the followers' saturation (paper: 1.4 m/s). A target
-  // above it runs at it.
-  double max_speed_mps = 1.4;
+  // V_r^max (YAML `max_speed_mps`): the leader's speed limit and the followers' saturation. A
+  // target above it runs at it.
+  PlatoonLimits limits;
   // The followers' spacing policy: 0 keeps the commanded gap at every speed (the paper's, the
   // default); h > 0 keeps the commanded gap plus h times the speed (a constant time gap), room
   // for a predecessor that can stop faster than its follower.

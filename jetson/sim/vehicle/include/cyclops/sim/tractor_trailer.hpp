@@ -13,23 +13,12 @@
 #include <array>
 
 #include "cyclops/common/geometry.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::sim {
 
-// 1/14-scale defaults from full-size data (MAN TGX 6x4 and a 40 ft container chassis) divided
-// by 14 (reference §4.4); the trucks themselves should be measured to replace them.
-struct TractorTrailerGeometry {
-  double wheelbase_m = 0.31;       // L0: front axle to tandem centre
-  double hitch_offset_m = -0.03;   // M: kingpin 3 cm ahead of the tandem centre
-  double trailer_length_m = 0.64;  // L1: kingpin to the trailer's axle-group centre
-  double tractor_front_m = 0.10;   // front bumper ahead of the front axle
-  double tractor_rear_m = 0.10;    // tractor frame behind the tandem centre
-  double tractor_width_m = 0.179;
-  double trailer_front_m = 0.05;  // trailer body ahead of the kingpin
-  double trailer_rear_m = 0.20;   // trailer body behind its axle group (the rear overhang)
-  double trailer_width_m = 0.174;
-  double trailer_height_m = 0.185;
-};
+// The body's dimensions are the truck's one geometry (interfaces/truck_geometry.hpp).
+using TractorTrailerGeometry = TruckGeometry;
 
 struct TractorTrailerState {
   Vec2 rear_axle;  // tractor tandem centre

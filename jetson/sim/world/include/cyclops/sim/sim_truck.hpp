@@ -26,9 +26,7 @@ struct TruckSpec {
   fw::sim::Plant::Config plant{};  // the truck's own actuators (may differ from the parameters)
   TractorTrailerGeometry geometry;
   TractorTrailerState start;
-  LidarConfig lidar;
-  // The lidar in the tractor frame: metres ahead of the rear axle (the cabin, under the roof).
-  double lidar_forward_m = 0.30;
+  LidarConfig lidar;  // mounted at geometry.lidar_forward_m
 
   // Truck `id` (0 LV, 1 FV1, ...) with the paper's Table II map on both sides.
   static TruckSpec ForTruck(std::uint32_t id, std::string name);

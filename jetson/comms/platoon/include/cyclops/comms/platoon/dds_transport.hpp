@@ -19,7 +19,7 @@
 #include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_node.hpp"
 #include "cyclops/comms/platoon/peer_table.hpp"
-#include "cyclops/truck/sources.hpp"
+#include "cyclops/interfaces/sources.hpp"
 
 namespace cyclops::comms::platoon {
 
@@ -40,7 +40,7 @@ struct TransportCounters {
   std::uint64_t unauthenticated = 0;
 };
 
-class DdsPlatoonTransport final : public truck::PlatoonTransport {
+class DdsPlatoonTransport final : public PlatoonTransport {
  public:
   using WallClock = std::function<std::int64_t()>;
   // With `credentials` (the node secured by them), states and events published are signed and
@@ -50,8 +50,8 @@ class DdsPlatoonTransport final : public truck::PlatoonTransport {
                       std::shared_ptr<const PlatoonCredentials> credentials = nullptr,
                       WallClock wall = WallClockNs);
 
-  void Publish(const truck::PlatoonState& state) override;
-  std::vector<truck::PlatoonMessage> Receive() override;
+  void Publish(const PlatoonState& state) override;
+  std::vector<PlatoonMessage> Receive() override;
 
   const TransportCounters& counters() const { return counters_; }
   const PeerTable& peers() const { return peers_; }
@@ -71,7 +71,7 @@ class DdsPlatoonTransport final : public truck::PlatoonTransport {
   std::uint32_t local_command_sequence_ = 0;
   std::int64_t newest_command_ns_ = 0;
   bool published_ = false;
-  truck::Mode last_mode_ = truck::Mode::kNormal;
+  Mode last_mode_ = Mode::kNormal;
   std::uint32_t event_sequence_ = 0;
   TransportCounters counters_;
   std::string last_rejection_;

@@ -10,7 +10,7 @@
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/common/status.hpp"
-#include "cyclops/truck/messages.hpp"
+#include "cyclops/interfaces/messages.hpp"
 #include "platoon.h"
 
 namespace cyclops::comms::platoon {
@@ -20,23 +20,22 @@ using WireCommand = cyclops_msg_dds__PlatoonCommand_;
 using WireEvent = cyclops_msg_dds__PlatoonEvent_;
 
 // `stamp_ns`: the sender's wall clock.
-WireState ToWire(const truck::PlatoonState& state, std::int64_t stamp_ns);
+WireState ToWire(const PlatoonState& state, std::int64_t stamp_ns);
 // `local_stamp`: when it was sent, on the receiver's own clock.
-Result<truck::PlatoonState> FromWire(const WireState& wire, TimePoint local_stamp);
+Result<PlatoonState> FromWire(const WireState& wire, TimePoint local_stamp);
 
 // The issuer is cut to the wire's 31 characters.
-WireCommand ToWire(const truck::CenterCommand& command, std::string_view issuer,
-                   std::int64_t stamp_ns);
+WireCommand ToWire(const CenterCommand& command, std::string_view issuer, std::int64_t stamp_ns);
 // The stack orders commands by `sequence`, so the receiver numbers them itself: commands from
 // a restarted centre or from two issuers would otherwise compare wrongly.
-Result<truck::CenterCommand> FromWire(const WireCommand& wire, std::uint32_t local_sequence,
-                                      TimePoint local_stamp);
+Result<CenterCommand> FromWire(const WireCommand& wire, std::uint32_t local_sequence,
+                               TimePoint local_stamp);
 
 // A mode change of one truck, with its text: "FV1 NORMAL -> DEGRADED (camera_unhealthy)";
 // with `from` the mode itself, the truck's first state: "FV1 in SAFE_STOP (firmware_link)".
 WireEvent ModeChangeEvent(std::uint32_t truck_id, std::uint32_t sequence, std::int64_t stamp_ns,
-                          truck::Mode from, const truck::PlatoonState& now);
-Result<truck::Mode> ModeFromWire(std::uint8_t mode);
+                          Mode from, const PlatoonState& now);
+Result<Mode> ModeFromWire(std::uint8_t mode);
 
 // The name the platoon uses for a truck: LV for 0, FV<i> for the i-th follower.
 std::string TruckName(std::uint32_t truck_id);

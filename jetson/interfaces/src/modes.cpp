@@ -1,9 +1,9 @@
-#include "cyclops/control/supervisor/modes.hpp"
+#include "cyclops/interfaces/modes.hpp"
 
 #include <array>
 #include <utility>
 
-namespace cyclops::control {
+namespace cyclops {
 
 const char* ToString(Mode mode) {
   switch (mode) {
@@ -46,4 +46,4 @@ std::string FaultNames(std::uint32_t faults) {
   return out;
 }
 
-}  // namespace cyclops::control
+}  // namespace cyclops

@@ -4,19 +4,19 @@
 // a small interface so that the program runs the same on a truck (the OpenCV camera, the
 // RPLidar driver, DDS), on a bench (recorded frames, no lidar, no network) and in tests.
 
-#include <opencv2/core/mat.hpp>
 #include <optional>
 #include <variant>
 #include <vector>
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/common/status.hpp"
-#include "cyclops/truck/messages.hpp"
+#include "cyclops/interfaces/image.hpp"
+#include "cyclops/interfaces/messages.hpp"
 
-namespace cyclops::truck {
+namespace cyclops {
 
 struct CameraFrame {
-  cv::Mat image;
+  Image image;
   TimePoint stamp{};
 };
 
@@ -94,4 +94,4 @@ class StandalonePlatoon final : public PlatoonTransport {
   std::optional<CenterCommand> center_;
 };
 
-}  // namespace cyclops::truck
+}  // namespace cyclops

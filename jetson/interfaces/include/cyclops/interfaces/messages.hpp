@@ -1,24 +1,19 @@
 #pragma once
 
-// What the truck stack consumes and produces, in SI units and stamped with the time it was
-// measured or sent: perception's lane and trailer estimates, V2V state from the predecessor,
-// and the control centre's command. The platoon network (DDS) carries PlatoonState and
-// CenterCommand; the simulator feeds them through its network model.
+// What the layers exchange, in SI units and stamped with the time it was measured or sent:
+// perception's lane and trailer estimates (made by perception, read by control and the truck
+// stack), V2V state from the predecessor, and the control centre's command. The platoon network
+// (comms/platoon, DDS) carries PlatoonState and CenterCommand; the simulator feeds them through
+// its network model. No OpenCV, DDS or device types here: every layer may depend on this.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "cyclops/common/clock.hpp"
-#include "cyclops/control/supervisor/modes.hpp"
+#include "cyclops/interfaces/modes.hpp"
 
-namespace cyclops::truck {
-
-// The modes and faults are the supervisor's (control/supervisor/modes.hpp).
-using control::FaultNames;
-using control::Mode;
-using control::ToString;
-using enum control::Fault;
+namespace cyclops {
 
 struct LaneEstimate {
   double preview_m = 1.34;         // where the preview point is, ahead of the rear axle
@@ -32,7 +27,8 @@ struct LaneEstimate {
 struct TrailerEstimate {
   double gap_m = 0.0;      // lidar to the preceding trailer's rear face
   double lateral_m = 0.0;  // of the face centre, left positive
-  double closing_mps = 0.0;
+  // No closing rate: the gap controller differentiates the gap itself (the paper's PD), so a
+  // second estimate of the same rate would be one nobody reads.
   double confidence = 1.0;
   TimePoint stamp{};
 };
@@ -84,4 +80,4 @@ struct CenterCommand {
   bool clear_emergency_stop = false;
 };
 
-}  // namespace cyclops::truck
+}  // namespace cyclops

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace cyclops::control {
+namespace cyclops {
 
 enum class Mode : std::uint8_t {
   kNormal,         // lane keeping and gap control (LV: speed profile)
@@ -38,4 +38,4 @@ enum Fault : std::uint32_t {
 };
 std::string FaultNames(std::uint32_t faults);
 
-}  // namespace cyclops::control
+}  // namespace cyclops
