@@ -2,7 +2,10 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 add_library(cyclops_sim_runner STATIC src/scenario.cpp src/fault_schedule.cpp src/obstacle_footprint.cpp
-  src/platoon_network.cpp src/runner.cpp src/replay_recording.cpp
+  src/platoon_network.cpp src/runner.cpp src/lockstep_run.cpp src/truck_setup.cpp
+  src/fault_driver.cpp src/sensor_faults.cpp src/ground_truth.cpp src/camera_rig.cpp
+  src/truck_inputs.cpp src/center_commands.cpp src/run_metrics.cpp src/run_recordings.cpp
+  src/replay_recording.cpp
   src/sweep.cpp src/campaign_report.cpp
   src/report.cpp src/figures.cpp)
 target_include_directories(cyclops_sim_runner PUBLIC include)
