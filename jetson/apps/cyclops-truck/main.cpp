@@ -5,18 +5,13 @@
 // every input and output; --replay FILE replays such a recording offline and checks that
 // perception and control reproduce every output bit for bit.
 
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
-#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -24,22 +19,23 @@
 
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
-#include "cyclops/drivers/camera.hpp"
-#include "cyclops/drivers/serial_port.hpp"
 #include "cyclops/truck/file_record_sink.hpp"
-#include "cyclops/truck/recording.hpp"
-#include "cyclops/truck/replay.hpp"
 #include "cyclops/truck/sources.hpp"
-#include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_program.hpp"
 #include "cyclops/truck/truck_stack.hpp"
+#include "event_log.hpp"
+#include "exit_code.hpp"
+#include "replay_command.hpp"
 #include "rplidar_source.hpp"
 #include "truck_config.hpp"
+#include "truck_devices.hpp"
 
 namespace {
 
 using cyclops::Duration;
 using cyclops::TimePoint;
+using cyclops::apps::ExitCode;
+namespace apps = cyclops::apps;
 namespace truck = cyclops::truck;
 
 std::atomic<bool> g_stop{false};
@@ -69,142 +65,8 @@ struct Options {
   std::string credentials;
 };
 
-// The configuration files and their CRCs, as a recording's metadata names them.
-cyclops::Result<cyclops::truck::RecordingMetadata> ConfigFiles(
-    const cyclops::apps::TruckProgramConfig& config) {
-  cyclops::truck::RecordingMetadata files;
-  for (std::size_t i = 0; i < config.files.size(); ++i) {
-    const cyclops::Result<std::uint32_t> crc = cyclops::truck::FileCrc32(config.files[i]);
-    if (!crc.ok()) {
-      return crc.status();
-    }
-    files.emplace_back(
-        "file" + std::to_string(i),
-        std::filesystem::absolute(config.files[i]).string() + " " + std::to_string(*crc));
-  }
-  return files;
-}
-
-// Exit codes: 0 every output reproduced, 5 a divergence, 2 a recording or configuration that
-// does not fit.
-int ReplayCommand(const std::string& path, const cyclops::apps::TruckProgramConfig& config) {
-  cyclops::Result<cyclops::truck::RecordingReader> reader =
-      cyclops::truck::RecordingReader::Open(path);
-  if (!reader.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s\n", reader.status().message().c_str());
-    return 2;
-  }
-  if (reader->Meta("origin") != "cyclops-truck") {
-    std::fprintf(stderr, "cyclops-truck: %s: not a cyclops-truck recording\n", path.c_str());
-    return 2;
-  }
-  const cyclops::Result<cyclops::truck::RecordingMetadata> files = ConfigFiles(config);
-  if (!files.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s\n", files.status().message().c_str());
-    return 2;
-  }
-  for (const auto& [key, value] : *files) {
-    if (reader->Meta(key) != value) {
-      std::fprintf(stderr,
-                   "cyclops-truck: %s: recorded with %s, not %s: a replay would run another "
-                   "program\n",
-                   path.c_str(), reader->Meta(key).c_str(), value.c_str());
-      return 2;
-    }
-  }
-  const cyclops::truck::ProgramFactory make =
-      [&config](cyclops::ByteStream& link, const cyclops::Clock& clock, truck::RecordSink* sink) {
-        return truck::TruckProgram::Create(config.stack, config.perception, link, clock, sink);
-      };
-  const cyclops::Result<truck::ReplayReport> r = cyclops::truck::Replay(*reader, make);
-  if (!r.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s: %s\n", path.c_str(), r.status().message().c_str());
-    return 2;
-  }
-  std::printf("%s: %llu inputs (%llu frames, %llu scans, %llu control cycles)", path.c_str(),
-              static_cast<unsigned long long>(r->inputs),
-              static_cast<unsigned long long>(r->frames), static_cast<unsigned long long>(r->scans),
-              static_cast<unsigned long long>(r->control_steps));
-  if (!r->identical) {
-    std::printf("; DIVERGED after %llu identical outputs: %s\n",
-                static_cast<unsigned long long>(r->outputs_compared), r->divergence.c_str());
-    return 5;
-  }
-  std::printf("; bit-exact: %llu outputs identical%s\n",
-              static_cast<unsigned long long>(r->outputs_compared),
-              r->truncated ? " (the recording ends in a torn record)" : "");
-  return 0;
-}
-
-std::shared_ptr<spdlog::logger> MakeLogger(const std::string& format) {
-  auto logger = spdlog::stdout_logger_st("cyclops-truck");
-  // One event per line: key=value pairs, or a JSON object for log shippers.
-  logger->set_pattern(format == "json" ? R"({"t":"%Y-%m-%dT%H:%M:%S.%e","level":"%l",%v})"
-                                       : "%Y-%m-%d %H:%M:%S.%e %l %v");
-  logger->flush_on(spdlog::level::info);
-  return logger;
-}
-
-// One event: "event=name k=v ..." as text, or "\"event\":\"name\",\"k\":\"v\"" as JSON fields.
-class EventLog {
- public:
-  EventLog(std::shared_ptr<spdlog::logger> logger, bool json)
-      : logger_(std::move(logger)), json_(json) {}
-  void Info(const std::string& event,
-            std::initializer_list<std::pair<const char*, std::string>> fields) {
-    logger_->info(Format(event, fields));
-  }
-  void Warn(const std::string& event,
-            std::initializer_list<std::pair<const char*, std::string>> fields) {
-    logger_->warn(Format(event, fields));
-  }
-
- private:
-  std::string Format(const std::string& event,
-                     std::initializer_list<std::pair<const char*, std::string>> fields) const {
-    std::string out = json_ ? "\"event\":\"" + event + "\"" : "event=" + event;
-    for (const auto& [key, value] : fields) {
-      out += json_ ? ",\"" + std::string(key) + "\":\"" + Escaped(value) + "\""
-                   : " " + std::string(key) + "=" + (value.empty() ? "-" : value);
-    }
-    return out;
-  }
-  // JSON string escaping: quotes, backslashes and control characters (a device's error
-  // message may hold a newline).
-  static std::string Escaped(const std::string& s) {
-    std::string out;
-    for (const char c : s) {
-      if (c == '"' || c == '\\') {
-        out += '\\';
-        out += c;
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        std::array<char, 8> hex{};
-        std::snprintf(hex.data(), hex.size(), "\\u%04x", static_cast<unsigned>(c));
-        out += hex.data();
-      } else {
-        out += c;
-      }
-    }
-    return out;
-  }
-
-  std::shared_ptr<spdlog::logger> logger_;
-  bool json_;
-};
-
-int Run(const Options& o) {
-  const auto logger = MakeLogger(o.log_format);
-  EventLog log(logger, o.log_format == "json");
-  cyclops::Result<cyclops::apps::TruckProgramConfig> loaded =
-      cyclops::apps::LoadTruckConfig(o.config);
-  if (!loaded.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s\n", loaded.status().message().c_str());
-    return 2;
-  }
-  cyclops::apps::TruckProgramConfig config = std::move(loaded).value();
-  if (!o.replay.empty()) {
-    return ReplayCommand(o.replay, config);
-  }
+// The command line's overrides of the configuration file; a refusal says which key is missing.
+std::optional<std::string> ApplyOverrides(const Options& o, apps::TruckProgramConfig& config) {
   if (!o.port.empty()) {
     config.port = o.port;
   }
@@ -233,123 +95,16 @@ int Run(const Options& o) {
     config.credentials = o.credentials;
   }
   if (config.port.empty()) {
-    std::fprintf(stderr, "cyclops-truck: %s: link.port: required (or --port)\n", o.config.c_str());
-    return 2;
+    return o.config + ": link.port: required (or --port)";
   }
   if (config.camera_source.empty()) {
-    std::fprintf(stderr, "cyclops-truck: %s: camera.source: required (or --camera)\n",
-                 o.config.c_str());
-    return 2;
+    return o.config + ": camera.source: required (or --camera)";
   }
+  return std::nullopt;
+}
 
-  // The program acts on one instant per cycle (and a recording of it replays exactly).
-  cyclops::SteadyClock steady;
-  cyclops::LatchedClock clock(steady);
-  cyclops::drivers::SerialOptions serial;
-  serial.baud_rate = config.baud_rate;
-  auto port = cyclops::drivers::SerialPort::Open(config.port, serial, &steady);
-  if (!port.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s\n", port.status().message().c_str());
-    return 3;
-  }
-  const auto& in = config.perception.camera.intrinsics;
-  // The camera stamps frames from its own capture thread: the steady clock, not the latched.
-  auto camera = cyclops::drivers::OpenCamera(
-      config.camera_source, {in.width_px, in.height_px, config.camera_fps, config.camera_fourcc},
-      steady);
-  if (!camera.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s\n", camera.status().message().c_str());
-    return 3;
-  }
-  auto perception = truck::TruckPerception::Create(config.perception);
-  if (!perception.ok()) {
-    std::fprintf(stderr, "cyclops-truck: %s\n", perception.status().message().c_str());
-    return 2;
-  }
-  std::unique_ptr<truck::FileRecordSink> recording;
-  if (!o.record.empty()) {
-    cyclops::Result<truck::RecordingMetadata> meta = ConfigFiles(config);
-    if (!meta.ok()) {
-      std::fprintf(stderr, "cyclops-truck: %s\n", meta.status().message().c_str());
-      return 2;
-    }
-    meta->insert(meta->begin(), {{"origin", "cyclops-truck"},
-                                 {"truck_id", std::to_string(config.stack.truck_id)},
-                                 {"port", config.port},
-                                 {"camera", config.camera_source}});
-    cyclops::Result<truck::RecordingWriter> w = truck::RecordingWriter::Create(o.record, *meta);
-    if (!w.ok()) {
-      std::fprintf(stderr, "cyclops-truck: %s\n", w.status().message().c_str());
-      return 3;
-    }
-    recording = std::make_unique<truck::FileRecordSink>(std::move(w).value());
-  }
-  // The lidar's revolutions count their time from here, as the frames do.
-  const TimePoint start = clock.Now();
-  std::unique_ptr<truck::LidarSource> lidar;
-  const cyclops::apps::RplidarSource* rplidar = nullptr;
-  if (config.lidar_driver == "rplidar") {
-    auto opened = cyclops::apps::RplidarSource::Open(config.lidar_port, config.rplidar, clock,
-                                                     start, config.lidar_baud_rate);
-    if (!opened.ok()) {
-      std::fprintf(stderr, "cyclops-truck: lidar: %s\n", opened.status().message().c_str());
-      return 3;
-    }
-    rplidar = opened->get();
-    lidar = std::move(opened).value();
-  } else {
-    lidar = std::make_unique<truck::NoLidar>();
-  }
-  std::unique_ptr<cyclops::comms::platoon::PlatoonNode> dds_node;
-  std::unique_ptr<truck::PlatoonTransport> platoon_transport;
-  const cyclops::comms::platoon::DdsPlatoonTransport* dds = nullptr;
-  if (config.platoon_transport == "dds") {
-    std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
-    cyclops::comms::platoon::DdsOptions dds_options = config.dds;
-    if (!config.credentials.empty()) {
-      auto own = cyclops::comms::platoon::PlatoonCredentials::Load(
-          config.credentials, cyclops::comms::platoon::TruckName(config.stack.truck_id));
-      if (!own.ok()) {
-        std::fprintf(stderr, "cyclops-truck: platoon: %s\n", own.status().message().c_str());
-        return 2;
-      }
-      credentials = *own;
-      dds_options = cyclops::comms::platoon::Secured(dds_options, *credentials);
-    }
-    auto node = cyclops::comms::platoon::PlatoonNode::Create(dds_options);
-    if (!node.ok()) {
-      std::fprintf(stderr, "cyclops-truck: platoon: %s\n", node.status().message().c_str());
-      return 3;
-    }
-    dds_node = std::move(node).value();
-    auto transport = std::make_unique<cyclops::comms::platoon::DdsPlatoonTransport>(
-        *dds_node, clock, config.stack.truck_id, credentials);
-    dds = transport.get();
-    platoon_transport = std::move(transport);
-  } else {
-    platoon_transport = std::make_unique<truck::StandalonePlatoon>(clock, config.local_center);
-  }
-  truck::PlatoonTransport& platoon = *platoon_transport;
-  truck::TruckProgram program(config.stack, std::move(perception).value(), **port, clock,
-                              recording.get());
-  const truck::TruckStack& stack = program.stack();
-  bool recording_failed = false;
-  // Every way out closes the recording and says what it holds.
-  const auto finish = [&](int code) {
-    if (recording) {
-      const cyclops::Status closed = recording->Close();
-      log.Info("recording", {{"path", recording->path()},
-                             {"records", std::to_string(recording->records())},
-                             {"bytes", std::to_string(recording->bytes())},
-                             {"status", closed.ok() ? "complete" : closed.message()}});
-    }
-    return code;
-  };
-
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const std::uint32_t id = config.stack.truck_id;
-  log.Info("start", {{"truck", std::to_string(id)},
+void LogStart(apps::EventLog& log, const apps::TruckProgramConfig& config) {
+  log.Info("start", {{"truck", std::to_string(config.stack.truck_id)},
                      {"port", config.port},
                      {"camera", config.camera_source},
                      {"lidar", config.lidar_driver},
@@ -359,129 +114,240 @@ int Run(const Options& o) {
   if (config.lidar_driver == "none") {
     log.Warn("no_lidar", {{"effect", "the supervisor sees a lost lidar: the truck stays stopped"}});
   }
+}
 
-  const Duration period = std::chrono::duration_cast<Duration>(
-      std::chrono::duration<double>(1.0 / config.control_rate_hz));
-  TimePoint next_cycle = start;
-  std::optional<TimePoint> shutdown_since;
-  cyclops::comms::LinkState link_state = stack.link().state();
-  std::size_t transitions_logged = 0;
-  std::string camera_error;
-  std::optional<cyclops::drivers::RplidarState> lidar_state;
-  std::optional<TimePoint> status_at;
-  while (true) {
-    clock.Latch();
-    program.Poll();  // the link session (handshake, telemetry, commands due)
-    const TimePoint now = clock.Now();
-    if (stack.link().state() != link_state) {
-      link_state = stack.link().state();
-      log.Info("link", {{"state", cyclops::comms::ToString(link_state)},
-                        {"detail", stack.link().status_message()}});
-    }
-    const bool time_up = o.duration_s > 0.0 && Seconds(now - start) >= o.duration_s;
-    if ((g_stop || time_up) && !shutdown_since) {
-      shutdown_since = now;
-      program.BeginShutdown();
-      log.Info("shutdown", {{"reason", g_stop ? "signal" : "duration"}});
-    }
-    if (shutdown_since) {
-      if (stack.shutdown_acknowledged() ||
-          stack.link().state() != cyclops::comms::LinkState::kConnected) {
-        const bool acknowledged = stack.shutdown_acknowledged();
-        log.Info("stopped", {{"acknowledged", acknowledged ? "yes" : "no"},
-                             {"detail", acknowledged ? "the firmware stands disarmed"
-                                                     : "the firmware is not connected"}});
-        return finish(acknowledged ? 0 : 4);
-      }
-      if (Seconds(now - *shutdown_since) > o.shutdown_timeout_s) {
-        log.Warn("stopped", {{"acknowledged", "no"}, {"detail", "timed out"}});
-        return finish(4);
-      }
-    }
-    if (now < next_cycle) {
-      // The link is polled at least every millisecond, whatever the control rate.
-      std::this_thread::sleep_for(
-          std::min<Duration>(next_cycle - now, std::chrono::milliseconds(1)));
-      continue;
-    }
-    next_cycle += period;
-    if (next_cycle < now) {
-      next_cycle = now + period;  // overran: skip, never burst
-    }
+// The program's cycles, from the first until the stop is acknowledged or given up on: the link
+// polled every millisecond (its session makes the handshake with the firmware, and keeps it),
+// and at the control rate perception, the platoon's messages, a control step and the log lines
+// it owes.
+class ControlLoop {
+ public:
+  ControlLoop(const Options& o, const apps::TruckProgramConfig& config, apps::TruckDevices& devices,
+              truck::TruckProgram& program, cyclops::LatchedClock& clock, apps::EventLog& log)
+      : o_(o),
+        devices_(devices),
+        program_(program),
+        stack_(program.stack()),
+        clock_(clock),
+        log_(log),
+        period_(std::chrono::duration_cast<Duration>(
+            std::chrono::duration<double>(1.0 / config.control_rate_hz))),
+        next_cycle_(devices.start),
+        link_state_(stack_.link().state()) {}
 
-    // Perception.
-    const double t_s = Seconds(now - start);
-    auto frame = (*camera)->Grab();
-    if (!frame.ok()) {
-      if (frame.status().message() != camera_error) {
-        camera_error = frame.status().message();
-        log.Warn("camera", {{"error", camera_error}});
+  ExitCode Run() {
+    while (true) {
+      clock_.Latch();
+      program_.Poll();  // the link session (handshake, telemetry, commands due)
+      const TimePoint now = clock_.Now();
+      LogLinkChange();
+      if (const std::optional<ExitCode> stopped = Shutdown(now)) {
+        return *stopped;
       }
-    } else if (frame->has_value()) {
-      camera_error.clear();
-      (void)program.OnFrame((*frame)->image, t_s, (*frame)->stamp, stack.measured_speed_mps());
-    }
-    for (const truck::LidarRevolution& scan : lidar->Take()) {
-      (void)program.OnScan(scan.t_s, scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m,
-                           scan.stamp);
-    }
-    if (rplidar != nullptr && rplidar->driver().state() != lidar_state) {
-      lidar_state = rplidar->driver().state();
-      log.Info("lidar", {{"state", cyclops::drivers::ToString(*lidar_state)},
-                         {"detail", rplidar->driver().reason()}});
-    }
-    for (const truck::PlatoonMessage& m : platoon.Receive()) {
-      if (const auto* command = std::get_if<truck::CenterCommand>(&m)) {
-        program.OnCenter(*command);
-      } else {
-        program.OnPlatoonState(std::get<truck::PlatoonState>(m));
+      if (now < next_cycle_) {
+        // The link is polled at least every millisecond, whatever the control rate.
+        std::this_thread::sleep_for(
+            std::min<Duration>(next_cycle_ - now, std::chrono::milliseconds(1)));
+        continue;
       }
-    }
-
-    program.ControlStep(Seconds(period));
-    if (recording && !recording->status().ok() && !recording_failed) {
-      recording_failed = true;  // the truck drives on; its recording stops here
-      log.Warn("recording", {{"error", recording->status().message()}});
-    }
-    platoon.Publish(stack.state());
-    const cyclops::control::SupervisorDecision& d = stack.decision();
-    if (!status_at || now >= *status_at) {
-      // The state it boots in, then now and then: a mode that never changes says why too.
-      status_at = now + std::chrono::duration_cast<Duration>(
-                            std::chrono::duration<double>(o.status_period_s));
-      const truck::CameraCounters frames = (*camera)->counters();
-      std::string stop_asked_by;
-      for (const std::uint32_t member : stack.stop_requesters()) {
-        stop_asked_by += (stop_asked_by.empty() ? "" : ",") + std::to_string(member);
+      next_cycle_ += period_;
+      if (next_cycle_ < now) {
+        next_cycle_ = now + period_;  // overran: skip, never burst
       }
-      log.Info(
-          "status",
-          {{"mode", truck::ToString(d.mode)},
-           {"cause", truck::FaultNames(d.cause)},
-           {"faults", truck::FaultNames(d.faults)},
-           {"stop_asked_by", stop_asked_by.empty() ? "-" : stop_asked_by},
-           {"speed_mps", std::to_string(stack.measured_speed_mps())},
-           {"lane", cyclops::perception::ToString(program.perception()->lane().state)},
-           {"frames", std::to_string(frames.delivered)},
-           {"frames_skipped", std::to_string(frames.skipped)},
-           {"frames_dropped", std::to_string(frames.dropped)},
-           {"v2v_in", std::to_string(dds != nullptr ? dds->counters().states_accepted : 0)},
-           {"v2v_age_ms", std::to_string(static_cast<int>(
-                              std::lround(stack.predecessor_latency().age_s() * 1e3)))},
-           {"commands_in", std::to_string(dds != nullptr ? dds->counters().commands_accepted : 0)},
-           {"v2v_rejected", std::to_string(dds != nullptr ? dds->counters().rejected : 0)},
-           {"unauthenticated",
-            std::to_string(dds != nullptr ? dds->counters().unauthenticated : 0)}});
-    }
-    const auto& transitions = stack.transitions();
-    for (; transitions_logged < transitions.size(); ++transitions_logged) {
-      const cyclops::control::ModeTransition& t = transitions[transitions_logged];
-      log.Info("mode", {{"from", truck::ToString(t.from)},
-                        {"to", truck::ToString(t.to)},
-                        {"cause", truck::FaultNames(t.cause)},
-                        {"speed_mps", std::to_string(stack.measured_speed_mps())}});
+      Cycle(now);
     }
   }
+
+ private:
+  void LogLinkChange() {
+    if (stack_.link().state() != link_state_) {
+      link_state_ = stack_.link().state();
+      log_.Info("link", {{"state", cyclops::comms::ToString(link_state_)},
+                         {"detail", stack_.link().status_message()}});
+    }
+  }
+
+  // Begins the stop on a signal or when the duration is up; the exit code once the firmware
+  // acknowledged it, is gone, or the timeout passed.
+  std::optional<ExitCode> Shutdown(TimePoint now) {
+    const bool time_up = o_.duration_s > 0.0 && Seconds(now - devices_.start) >= o_.duration_s;
+    if ((g_stop || time_up) && !shutdown_since_) {
+      shutdown_since_ = now;
+      program_.BeginShutdown();
+      log_.Info("shutdown", {{"reason", g_stop ? "signal" : "duration"}});
+    }
+    if (!shutdown_since_) {
+      return std::nullopt;
+    }
+    if (stack_.shutdown_acknowledged() ||
+        stack_.link().state() != cyclops::comms::LinkState::kConnected) {
+      const bool acknowledged = stack_.shutdown_acknowledged();
+      log_.Info("stopped", {{"acknowledged", acknowledged ? "yes" : "no"},
+                            {"detail", acknowledged ? "the firmware stands disarmed"
+                                                    : "the firmware is not connected"}});
+      return acknowledged ? ExitCode::kOk : ExitCode::kStopNotAcknowledged;
+    }
+    if (Seconds(now - *shutdown_since_) > o_.shutdown_timeout_s) {
+      log_.Warn("stopped", {{"acknowledged", "no"}, {"detail", "timed out"}});
+      return ExitCode::kStopNotAcknowledged;
+    }
+    return std::nullopt;
+  }
+
+  void Cycle(TimePoint now) {
+    Perceive(now);
+    for (const truck::PlatoonMessage& m : devices_.platoon->Receive()) {
+      if (const auto* command = std::get_if<truck::CenterCommand>(&m)) {
+        program_.OnCenter(*command);
+      } else {
+        program_.OnPlatoonState(std::get<truck::PlatoonState>(m));
+      }
+    }
+    program_.ControlStep(Seconds(period_));
+    if (devices_.recording && !devices_.recording->status().ok() && !recording_failed_) {
+      recording_failed_ = true;  // the truck drives on; its recording stops here
+      log_.Warn("recording", {{"error", devices_.recording->status().message()}});
+    }
+    devices_.platoon->Publish(stack_.state());
+    if (!status_at_ || now >= *status_at_) {
+      // The state it boots in, then now and then: a mode that never changes says why too.
+      status_at_ = now + std::chrono::duration_cast<Duration>(
+                             std::chrono::duration<double>(o_.status_period_s));
+      LogStatus();
+    }
+    LogTransitions();
+  }
+
+  // The camera's frame, if a new one came, and the lidar's completed revolutions.
+  void Perceive(TimePoint now) {
+    const double t_s = Seconds(now - devices_.start);
+    auto frame = devices_.camera->Grab();
+    if (!frame.ok()) {
+      if (frame.status().message() != camera_error_) {
+        camera_error_ = frame.status().message();
+        log_.Warn("camera", {{"error", camera_error_}});
+      }
+    } else if (frame->has_value()) {
+      camera_error_.clear();
+      (void)program_.OnFrame((*frame)->image, t_s, (*frame)->stamp, stack_.measured_speed_mps());
+    }
+    for (const truck::LidarRevolution& scan : devices_.lidar->Take()) {
+      (void)program_.OnScan(scan.t_s, scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m,
+                            scan.stamp);
+    }
+    const apps::RplidarSource* rplidar = devices_.rplidar;
+    if (rplidar != nullptr && rplidar->driver().state() != lidar_state_) {
+      lidar_state_ = rplidar->driver().state();
+      log_.Info("lidar", {{"state", cyclops::drivers::ToString(*lidar_state_)},
+                          {"detail", rplidar->driver().reason()}});
+    }
+  }
+
+  void LogStatus() {
+    const cyclops::control::SupervisorDecision& d = stack_.decision();
+    const truck::CameraCounters frames = devices_.camera->counters();
+    const cyclops::comms::platoon::DdsPlatoonTransport* dds = devices_.dds;
+    std::string stop_asked_by;
+    for (const std::uint32_t member : stack_.stop_requesters()) {
+      stop_asked_by += (stop_asked_by.empty() ? "" : ",") + std::to_string(member);
+    }
+    log_.Info(
+        "status",
+        {{"mode", truck::ToString(d.mode)},
+         {"cause", truck::FaultNames(d.cause)},
+         {"faults", truck::FaultNames(d.faults)},
+         {"stop_asked_by", stop_asked_by.empty() ? "-" : stop_asked_by},
+         {"speed_mps", std::to_string(stack_.measured_speed_mps())},
+         {"lane", cyclops::perception::ToString(program_.perception()->lane().state)},
+         {"frames", std::to_string(frames.delivered)},
+         {"frames_skipped", std::to_string(frames.skipped)},
+         {"frames_dropped", std::to_string(frames.dropped)},
+         {"v2v_in", std::to_string(dds != nullptr ? dds->counters().states_accepted : 0)},
+         {"v2v_age_ms", std::to_string(static_cast<int>(
+                            std::lround(stack_.predecessor_latency().age_s() * 1e3)))},
+         {"commands_in", std::to_string(dds != nullptr ? dds->counters().commands_accepted : 0)},
+         {"v2v_rejected", std::to_string(dds != nullptr ? dds->counters().rejected : 0)},
+         {"unauthenticated",
+          std::to_string(dds != nullptr ? dds->counters().unauthenticated : 0)}});
+  }
+
+  void LogTransitions() {
+    const auto& transitions = stack_.transitions();
+    for (; transitions_logged_ < transitions.size(); ++transitions_logged_) {
+      const cyclops::control::ModeTransition& t = transitions[transitions_logged_];
+      log_.Info("mode", {{"from", truck::ToString(t.from)},
+                         {"to", truck::ToString(t.to)},
+                         {"cause", truck::FaultNames(t.cause)},
+                         {"speed_mps", std::to_string(stack_.measured_speed_mps())}});
+    }
+  }
+
+  const Options& o_;
+  apps::TruckDevices& devices_;
+  truck::TruckProgram& program_;
+  const truck::TruckStack& stack_;
+  cyclops::LatchedClock& clock_;
+  apps::EventLog& log_;
+  const Duration period_;
+  TimePoint next_cycle_;
+  std::optional<TimePoint> shutdown_since_;
+  cyclops::comms::LinkState link_state_;
+  std::size_t transitions_logged_ = 0;
+  std::string camera_error_;
+  std::optional<cyclops::drivers::RplidarState> lidar_state_;
+  std::optional<TimePoint> status_at_;
+  bool recording_failed_ = false;
+};
+
+// Every way out of a drive closes the recording and says what it holds.
+ExitCode Finish(ExitCode code, truck::FileRecordSink* recording, apps::EventLog& log) {
+  if (recording != nullptr) {
+    const cyclops::Status closed = recording->Close();
+    log.Info("recording", {{"path", recording->path()},
+                           {"records", std::to_string(recording->records())},
+                           {"bytes", std::to_string(recording->bytes())},
+                           {"status", closed.ok() ? "complete" : closed.message()}});
+  }
+  return code;
+}
+
+ExitCode Refuse(ExitCode code, const std::string& why) {
+  std::fprintf(stderr, "cyclops-truck: %s\n", why.c_str());
+  return code;
+}
+
+// The configuration loaded (or a replay of a recording), the devices opened, the program
+// driven until it stops.
+ExitCode Run(const Options& o) {
+  const auto logger = apps::MakeLogger(o.log_format);
+  apps::EventLog log(logger, o.log_format == "json");
+  cyclops::Result<apps::TruckProgramConfig> loaded = apps::LoadTruckConfig(o.config);
+  if (!loaded.ok()) {
+    return Refuse(ExitCode::kBadConfiguration, loaded.status().message());
+  }
+  apps::TruckProgramConfig config = std::move(loaded).value();
+  if (!o.replay.empty()) {
+    return apps::ReplayCommand(o.replay, config);
+  }
+  if (const std::optional<std::string> missing = ApplyOverrides(o, config)) {
+    return Refuse(ExitCode::kBadConfiguration, *missing);
+  }
+
+  // The program acts on one instant per cycle (and a recording of it replays exactly).
+  cyclops::SteadyClock steady;
+  cyclops::LatchedClock clock(steady);
+  apps::TruckDevices devices;
+  if (const std::optional<apps::StartFailure> failed =
+          apps::OpenDevices(config, o.record, steady, clock, devices)) {
+    return Refuse(failed->code, failed->message);
+  }
+  truck::TruckProgram program(config.stack, std::move(devices.perception), *devices.port, clock,
+                              devices.recording.get());
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  LogStart(log, config);
+  const ExitCode stopped = ControlLoop(o, config, devices, program, clock, log).Run();
+  return Finish(stopped, devices.recording.get(), log);
 }
 
 int Main(int argc, char** argv) {
@@ -530,8 +396,9 @@ int Main(int argc, char** argv) {
   app.add_option("--log-format", o.log_format, "text or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));
+  app.footer(cyclops::apps::kExitCodesHelp);
   CLI11_PARSE(app, argc, argv);
-  return Run(o);
+  return cyclops::apps::ToInt(Run(o));
 }
 
 }  // namespace
@@ -544,5 +411,5 @@ int main(int argc, char** argv) {
   } catch (...) {
     std::fprintf(stderr, "cyclops-truck: unexpected error\n");
   }
-  return 1;
+  return cyclops::apps::ToInt(cyclops::apps::ExitCode::kUnexpectedError);
 }
