@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/comms/param_names.hpp"
 #include "text_format.hpp"
 
@@ -114,7 +115,7 @@ bool MotorSweep::LinkUp() const {
 }
 
 double MotorSweep::Elapsed(TimePoint now) const {
-  return std::chrono::duration<double>(now - phase_since_).count();
+  return ToSeconds(now - phase_since_);
 }
 
 std::string MotorSweep::FirmwareState() const {
@@ -336,8 +337,7 @@ void MotorSweep::StepDrive(TimePoint now) {
          link_.status_message());
     return;
   }
-  const double since_s =
-      std::chrono::duration<double>(now - (latest_ ? latest_at_ : phase_since_)).count();
+  const double since_s = ToSeconds(now - (latest_ ? latest_at_ : phase_since_));
   if ((latest_ || phase_ != Phase::kArm) && since_s > config_.telemetry_timeout_s) {
     Fail(StrPrintf("no telemetry for %.2f s", since_s));
     return;
@@ -472,8 +472,7 @@ bool MotorSweep::LinkDownTooLong(TimePoint now) {
   if (!link_down_since_) {
     link_down_since_ = now;
   }
-  return std::chrono::duration<double>(now - *link_down_since_).count() >
-         config_.reconnect_timeout_s;
+  return ToSeconds(now - *link_down_since_) > config_.reconnect_timeout_s;
 }
 
 void MotorSweep::StepRestore(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/comms/param_names.hpp"
 
 namespace cyclops::tools {
@@ -17,9 +18,6 @@ void OnSigint(int) {
   g_stop = 1;
 }
 
-double Seconds(Duration d) {
-  return std::chrono::duration<double>(d).count();
-}
 double Millis(Duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
 }
@@ -49,7 +47,7 @@ void PrintTelemetry(const comms::TelemetrySample& sample, TimePoint start) {
   std::printf(
       "t=%6.2fs %-8s v=%6.3f m/s ref=%5.3f cmd=%5.3f esc=%4uus servo=%4uus steer=%+6.3frad "
       "ack=%u faults=%s\n",
-      Seconds(sample.received - start), ModeText(t.mode), static_cast<double>(t.speed_mps),
+      ToSeconds(sample.received - start), ModeText(t.mode), static_cast<double>(t.speed_mps),
       static_cast<double>(t.speed_ref_mps), static_cast<double>(t.command_mps), t.esc_pulse_us,
       t.servo_pulse_us, static_cast<double>(t.steering_rad), t.last_command_sequence,
       FaultText(t.faults).c_str());
@@ -210,7 +208,7 @@ int Drive(Session& session, float speed_mps, float steering_rad, double duration
   comms::OpencrLink& link = session.link();
   const Clock& clock = session.clock();
   const TimePoint start = clock.Now();
-  auto elapsed_s = [&] { return Seconds(clock.Now() - start); };
+  auto elapsed_s = [&] { return ToSeconds(clock.Now() - start); };
   session.PrintTelemetryAt(rate_hz);
   link.Arm();
   std::printf("driving at %.2f m/s, steering %+.3f rad for %.1f s\n",

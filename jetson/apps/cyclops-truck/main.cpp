@@ -22,6 +22,7 @@
 #include <thread>
 #include <variant>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
 #include "cyclops/drivers/camera.hpp"
@@ -40,16 +41,13 @@ namespace {
 
 using cyclops::Duration;
 using cyclops::TimePoint;
+using cyclops::ToSeconds;
 namespace truck = cyclops::truck;
 
 std::atomic<bool> g_stop{false};
 
 void OnSignal(int /*signal*/) {
   g_stop = true;
-}
-
-double Seconds(Duration d) {
-  return std::chrono::duration<double>(d).count();
 }
 
 struct Options {
@@ -378,7 +376,7 @@ int Run(const Options& o) {
       log.Info("link", {{"state", cyclops::comms::ToString(link_state)},
                         {"detail", stack.link().status_message()}});
     }
-    const bool time_up = o.duration_s > 0.0 && Seconds(now - start) >= o.duration_s;
+    const bool time_up = o.duration_s > 0.0 && ToSeconds(now - start) >= o.duration_s;
     if ((g_stop || time_up) && !shutdown_since) {
       shutdown_since = now;
       program.BeginShutdown();
@@ -393,7 +391,7 @@ int Run(const Options& o) {
                                                      : "the firmware is not connected"}});
         return finish(acknowledged ? 0 : 4);
       }
-      if (Seconds(now - *shutdown_since) > o.shutdown_timeout_s) {
+      if (ToSeconds(now - *shutdown_since) > o.shutdown_timeout_s) {
         log.Warn("stopped", {{"acknowledged", "no"}, {"detail", "timed out"}});
         return finish(4);
       }
@@ -410,7 +408,7 @@ int Run(const Options& o) {
     }
 
     // Perception.
-    const double t_s = Seconds(now - start);
+    const double t_s = ToSeconds(now - start);
     auto frame = (*camera)->Grab();
     if (!frame.ok()) {
       if (frame.status().message() != camera_error) {
@@ -438,7 +436,7 @@ int Run(const Options& o) {
       }
     }
 
-    program.ControlStep(Seconds(period));
+    program.ControlStep(ToSeconds(period));
     if (recording && !recording->status().ok() && !recording_failed) {
       recording_failed = true;  // the truck drives on; its recording stops here
       log.Warn("recording", {{"error", recording->status().message()}});

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <utility>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/drivers/serial_port.hpp"
 
 namespace cyclops::apps {
@@ -50,7 +51,7 @@ std::vector<truck::LidarRevolution> RplidarSource::Take() {
   std::vector<truck::LidarRevolution> out;
   for (drivers::RplidarRevolution& r : driver_->TakeRevolutions()) {
     truck::LidarRevolution revolution;
-    revolution.t_s = std::chrono::duration<double>(r.stamp - epoch_).count();
+    revolution.t_s = ToSeconds(r.stamp - epoch_);
     revolution.angle_min_rad = r.angle_min_rad;
     revolution.angle_increment_rad = r.angle_increment_rad;
     revolution.ranges_m = std::move(r.ranges_m);

@@ -6,13 +6,14 @@
 #include <optional>
 #include <vector>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/truck/record_payloads.hpp"
 
 namespace cyclops::truck {
 namespace {
 
-std::string Seconds(TimePoint t) {
-  return std::to_string(std::chrono::duration<double>(t.time_since_epoch()).count()) + " s";
+std::string SecondsText(TimePoint t) {
+  return std::to_string(ToSeconds(t)) + " s";
 }
 
 // Walks the recording for the replay: inputs one at a time, the recorded outputs set aside
@@ -138,7 +139,7 @@ class OutputCollector final : public RecordSink {
 };
 
 std::string Describe(const Record& r) {
-  return std::string(ToString(r.kind)) + " at " + Seconds(r.at) + " (" +
+  return std::string(ToString(r.kind)) + " at " + SecondsText(r.at) + " (" +
          std::to_string(r.payload.size()) + " bytes)";
 }
 
@@ -278,7 +279,8 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
         default:
           report.identical = false;
           report.divergence = std::string("the recording has a ") + ToString(rec.kind) + " at " +
-                              Seconds(rec.at) + " where the replayed program did not ask for one";
+                              SecondsText(rec.at) +
+                              " where the replayed program did not ask for one";
           return report;
       }
       if (rec.kind != RecordKind::kPoll && rec.kind != RecordKind::kFrame &&
@@ -291,7 +293,7 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
         break;  // the recording was cut off inside this poll: that is its end
       }
       report.identical = false;
-      report.divergence = "at " + Seconds(rec.at) + ": " + link.failure();
+      report.divergence = "at " + SecondsText(rec.at) + ": " + link.failure();
       return report;
     }
     if (!Compare(cursor.recorded_outputs(), produced.outputs(), report)) {

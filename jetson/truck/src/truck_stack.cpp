@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cyclops/common/clock.hpp"
+
 namespace cyclops::truck {
 namespace {
 
 constexpr std::size_t kTransitionLog = 256;
-
-double Seconds(TimePoint t) {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
 
 }  // namespace
 
@@ -46,8 +44,7 @@ TruckStack::TruckStack(TruckStackConfig config, ByteStream& link, const Clock& c
       profile_(config_.profile),
       braking_(config_.braking),
       supervisor_(config_.supervisor),
-      predecessor_link_(config_.predecessor_link,
-                        std::chrono::duration<double>(config_.predecessor_timeout).count()),
+      predecessor_link_(config_.predecessor_link, ToSeconds(config_.predecessor_timeout)),
       predecessor_latency_(config_.predecessor_latency) {
   state_.truck_id = config_.truck_id;
   state_.mode = Mode::kSafeStop;
@@ -73,9 +70,8 @@ void TruckStack::OnPlatoonState(const PlatoonState& state) {
   const bool from_predecessor = !config_.leader() && state.truck_id == config_.predecessor_id;
   if (from_predecessor) {
     // Every delivery, late and repeated ones too: the link's loss is what never arrives.
-    predecessor_link_.OnSample(state.sequence, Seconds(clock_.Now()));
-    predecessor_latency_.OnSample(
-        std::chrono::duration<double>(clock_.Now() - state.stamp).count());
+    predecessor_link_.OnSample(state.sequence, ToSeconds(clock_.Now()));
+    predecessor_latency_.OnSample(ToSeconds(clock_.Now() - state.stamp));
   }
   // Late or repeated deliveries (the network may reorder) never replace a newer state.
   auto member = std::find_if(members_.begin(), members_.end(),
@@ -174,7 +170,7 @@ double TruckStack::Longitudinal(TimePoint now, double dt_s, double speed_mps, do
     gap_reference_m_ += std::clamp(gap_target - gap_reference_m_, -step, step);
   }
   if (ahead_pending_ && !config_.leader()) {
-    gap_.OnGap(ahead_->gap_m, gap_reference_m_, Seconds(ahead_->stamp), speed_mps);
+    gap_.OnGap(ahead_->gap_m, gap_reference_m_, ToSeconds(ahead_->stamp), speed_mps);
   }
   ahead_pending_ = false;
 
@@ -200,15 +196,15 @@ double TruckStack::Longitudinal(TimePoint now, double dt_s, double speed_mps, do
     // lane gate.
     const double sensed = gap_.SensedPredecessorReference(config_.predecessor_stop_lag_s);
     double feed_forward = d.feed_forward ? predecessor_->reference_mps : sensed;
-    const double silent_s = std::chrono::duration<double>(now - *predecessor_received_).count();
-    const double late_s = std::chrono::duration<double>(config_.predecessor_late).count();
+    const double silent_s = ToSeconds(now - *predecessor_received_);
+    const double late_s = ToSeconds(config_.predecessor_late);
     if (d.feed_forward && silent_s > late_s) {
       // Its states have stopped coming: the first sign of a crashed Jetson or a cut cable,
       // whose firmware cuts the throttle, and a truck that coasts slows faster than one that
       // follows it on its speed. Plan on its throttle being cut too, so that the follower
       // coasts with it, until the lidar has had the scans to tell; then on what the lidar
       // shows. A link that is only lossy costs a moment's coasting.
-      const double confirm_s = std::chrono::duration<double>(config_.predecessor_confirm).count();
+      const double confirm_s = ToSeconds(config_.predecessor_confirm);
       feed_forward = silent_s <= late_s + confirm_s ? 0.0 : std::min(feed_forward, sensed);
     }
     reference = gap_.Reference(feed_forward);
@@ -302,14 +298,14 @@ void TruckStack::Remember(TimePoint now, double dt_s, double speed_mps) {
   path_.Advance(speed_mps * dt_s, wheel_rad);
   const bool camera_healthy = !camera_ || camera_->healthy;
   if (camera_was_healthy_ && !camera_healthy) {
-    path_.ForgetSince(Seconds(now - config_.camera_fault_latency));
+    path_.ForgetSince(ToSeconds(now - config_.camera_fault_latency));
   }
   camera_was_healthy_ = camera_healthy;
   if (lane_ && camera_healthy && lane_->confidence >= config_.min_lane_confidence &&
       lane_->stamp != remembered_lane_) {
-    const double age_s = std::max(0.0, std::chrono::duration<double>(now - lane_->stamp).count());
+    const double age_s = std::max(0.0, ToSeconds(now - lane_->stamp));
     path_.OnLane(lane_->preview_m, lane_->preview_error_m, lane_->heading_error_rad,
-                 lane_->curvature_per_m, Seconds(lane_->stamp), speed_mps * age_s);
+                 lane_->curvature_per_m, ToSeconds(lane_->stamp), speed_mps * age_s);
     remembered_lane_ = lane_->stamp;
   }
 }
@@ -338,7 +334,7 @@ void TruckStack::ControlStep(double dt_s) {
   control::SupervisorInputs inputs = Monitor(now, speed);
   // A predecessor that has no targets yet is not yet one to follow.
   inputs.predecessor_fresh = inputs.predecessor_fresh && targets_known;
-  decision_ = supervisor_.Step(inputs, Seconds(now), dt_s);
+  decision_ = supervisor_.Step(inputs, ToSeconds(now), dt_s);
   if (decision_.transition) {
     if (transitions_.size() == kTransitionLog) {
       transitions_.erase(transitions_.begin());

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "cyclops/common/clock.hpp"
+
 namespace cyclops::comms::platoon {
 
 bool PeerTable::Update(const WireState& state, std::int64_t source_ns, std::int64_t wall_now_ns,
@@ -31,7 +33,7 @@ std::vector<PeerView> PeerTable::View(TimePoint now, Duration stale_after) const
   out.reserve(peers_.size());
   for (const auto& [id, record] : peers_) {
     const Duration age = now - record.received;
-    out.push_back({id, record, std::chrono::duration<double>(age).count(), age > stale_after});
+    out.push_back({id, record, ToSeconds(age), age > stale_after});
   }
   return out;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "cyclops/common/clock.hpp"
 #include "hash_noise.hpp"
 
 namespace cyclops::drivers::rplidar::emulator {
@@ -204,7 +205,7 @@ void EmulatedRplidar::Advance(TimePoint now) {
   if (now < t0) {
     return;
   }
-  const double elapsed_s = std::chrono::duration<double>(now - t0).count();
+  const double elapsed_s = ToSeconds(now - t0);
   const auto per = static_cast<std::uint64_t>(SamplesPerPacket());
   // Sample n is measured at n / rate; a packet goes out once its last sample is measured.
   const auto measured =

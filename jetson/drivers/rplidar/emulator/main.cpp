@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "box_scene.hpp"
+#include "cyclops/common/clock.hpp"
 #include "emulated_rplidar.hpp"
 #include "pty_link.hpp"
 #include "scan_source.hpp"
@@ -51,7 +52,7 @@ struct Options {
 };
 
 double SinceS(cyclops::TimePoint from, cyclops::TimePoint to) {
-  return std::chrono::duration<double>(to - from).count();
+  return cyclops::ToSeconds(to - from);
 }
 
 void PrintCounters(const emu::EmulatorCounters& c, std::uint64_t bytes_lost) {

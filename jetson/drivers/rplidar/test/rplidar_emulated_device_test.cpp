@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/common/memory_stream.hpp"
 #include "cyclops/drivers/rplidar.hpp"
 #include "emulated_rplidar.hpp"
@@ -105,8 +106,7 @@ TEST_P(EveryFormat, RevolutionsShowTheSceneWhereItIs) {
     const RplidarRevolution& r = run.revolutions[i];
     ASSERT_EQ(r.ranges_m.size(), 1600u);
     // 10 Hz, at 2 ms steps.
-    const auto period =
-        std::chrono::duration<double>(r.stamp - run.revolutions[i - 1].stamp).count();
+    const double period = ToSeconds(r.stamp - run.revolutions[i - 1].stamp);
     EXPECT_NEAR(period, 0.1, 0.006) << i;
     EXPECT_LT(NanFraction(r), 0.01) << i;
     // Straight ahead and across the face: 1 m, 5 mm noise; to the sides and behind: 2 m.

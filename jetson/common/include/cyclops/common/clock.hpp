@@ -7,6 +7,15 @@ namespace cyclops {
 using Duration = std::chrono::nanoseconds;
 using TimePoint = std::chrono::time_point<std::chrono::steady_clock, Duration>;
 
+// The control laws, filters and logs work in seconds as doubles; these are the one conversion.
+constexpr double ToSeconds(Duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+// A stamp as seconds since its clock's epoch (the steady clock's boot, or a stepped clock's zero).
+constexpr double ToSeconds(TimePoint t) {
+  return ToSeconds(t.time_since_epoch());
+}
+
 // Monotonic time. The truck program uses the steady clock; the simulator and tests step their
 // own, so that runs are deterministic.
 class Clock {
