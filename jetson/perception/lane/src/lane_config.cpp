@@ -168,14 +168,10 @@ Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node) {
   p.smoothing = r.NumberOr("smoothing", p.smoothing, 0.01, 1.0);
   p.lost_after_s = r.NumberOr("lost_after_s", p.lost_after_s, 0.0, 60.0);
   if (const auto m = r.OptionalString("roi_mode")) {
-    if (*m == "static") {
-      p.roi_mode = RoiMode::kStatic;
-    } else if (*m == "rows") {
-      p.roi_mode = RoiMode::kRows;
-    } else if (*m == "wedge") {
-      p.roi_mode = RoiMode::kWedge;
+    if (const Result<RoiMode> mode = ParseRoiMode(*m); mode.ok()) {
+      p.roi_mode = *mode;
     } else {
-      r.Fail("roi_mode", "'" + *m + "' is not static, rows or wedge");
+      r.Fail("roi_mode", mode.status().message());
     }
   }
   p.roi_margin_m = r.NumberOr("roi_margin_m", p.roi_margin_m, 0.0, 10.0);

@@ -53,6 +53,17 @@ view: {near_m: 0.56, far_m: 1.54, half_width_m: 0.385, px_per_m: 250}
   EXPECT_NE(lens.status().message().find("model"), std::string::npos);
 }
 
+TEST(LaneConfig, NamesEveryRoiModeAndRefusesOthers) {
+  for (const RoiMode mode : {RoiMode::kStatic, RoiMode::kRows, RoiMode::kWedge}) {
+    const Result<RoiMode> parsed = ParseRoiMode(ToString(mode));
+    ASSERT_TRUE(parsed.ok()) << parsed.status().message();
+    EXPECT_EQ(*parsed, mode);
+  }
+  const Result<RoiMode> unknown = ParseRoiMode("Wedge");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.status().message(), "'Wedge' is not static, rows or wedge");
+}
+
 TEST(LaneConfig, ReadsDetectorParameters) {
   auto node = ConfigNode::Parse(
       "{lane_width_m: 3.7, roi_mode: rows, binarisation: global, colour_weights_bgr: [-0.5, 0.75, "

@@ -31,12 +31,6 @@ constexpr double kMetricsPeriodS = 0.01;
 // ends when string stability is judged.
 constexpr double kManoeuvreSettleS = 8.0;
 
-perception::RoiMode RoiModeOf(const std::string& name) {
-  return name == "static" ? perception::RoiMode::kStatic
-         : name == "rows" ? perception::RoiMode::kRows
-                          : perception::RoiMode::kWedge;
-}
-
 // Truck `i`'s camera: each truck its own calibration of the original lens (the three were
 // fitted apart), or the wide lens.
 CameraConfig CameraConfigFor(const Scenario& scenario, std::size_t i) {
@@ -72,7 +66,7 @@ truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const Camera
   c.camera.pose = {m.forward_m, m.left_m, m.height_m, m.pitch_down_rad, m.yaw_rad, m.roll_rad};
   c.camera.lidar_forward_m = spec.lidar_forward_m;
   c.lane.preview_m = spec.lidar_forward_m + kPreviewAheadOfLidarM;
-  c.lane.roi_mode = RoiModeOf(scenario.perception.roi);
+  c.lane.roi_mode = scenario.perception.roi;
   c.lidar_forward_m = spec.lidar_forward_m;
   c.lidar_min_range_m = spec.lidar.min_range_m;
   c.lidar_max_range_m = spec.lidar.max_range_m;

@@ -243,17 +243,20 @@ Result<Scenario> Scenario::FromConfig(const ConfigNode& root, const std::string&
     } else if (mode != "ground_truth") {
       p.Fail("mode", "'" + mode + "' is not ground_truth or sensors");
     }
-    sc.perception.roi = p.OptionalString("roi").value_or("wedge");
-    if (p.ok() && sc.perception.roi != "wedge" && sc.perception.roi != "rows" &&
-        sc.perception.roi != "static") {
-      p.Fail("roi", "'" + sc.perception.roi + "' is not wedge, rows or static");
+    if (const auto roi = p.OptionalString("roi")) {
+      if (const Result<perception::RoiMode> parsed = perception::ParseRoiMode(*roi); parsed.ok()) {
+        sc.perception.roi = *parsed;
+      } else {
+        p.Fail("roi", parsed.status().message());
+      }
     }
     sc.perception.camera_health = p.BoolOr("camera_health", true);
     sc.perception.detector = p.OptionalString("detector").value_or("cyclops");
     if (p.ok() && sc.perception.detector != "cyclops" && sc.perception.detector != "original") {
       p.Fail("detector", "'" + sc.perception.detector + "' is not cyclops or original");
     }
-    if (p.ok() && sc.perception.detector == "original" && sc.perception.roi == "wedge") {
+    if (p.ok() && sc.perception.detector == "original" &&
+        sc.perception.roi == perception::RoiMode::kWedge) {
       p.Fail("roi", "the original detector has no wedge: rows or static");
     }
     r.Absorb(p.Finish());

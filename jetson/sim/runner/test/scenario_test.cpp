@@ -93,6 +93,12 @@ TEST(Scenario, PicksTheLaneDetector) {
       Parse(kMinimal + "perception: {mode: sensors, roi: rows, detector: original}\n");
   ASSERT_TRUE(s.ok()) << s.status().message();
   EXPECT_EQ(s->perception.detector, "original");
+  EXPECT_EQ(s->perception.roi, perception::RoiMode::kRows);
+  EXPECT_EQ(Parse(kMinimal)->perception.roi, perception::RoiMode::kWedge);
+  // An unknown ROI is refused by its key and its name, not taken for the wedge.
+  const std::string unknown = ErrorOf(kMinimal + "perception: {mode: sensors, roi: dynamic}\n");
+  EXPECT_NE(unknown.find("perception.roi"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("'dynamic'"), std::string::npos) << unknown;
   EXPECT_EQ(Parse(kMinimal)->perception.detector, "cyclops");
   EXPECT_NE(ErrorOf(kMinimal + "perception: {detector: mine}\n").find("perception.detector"),
             std::string::npos);

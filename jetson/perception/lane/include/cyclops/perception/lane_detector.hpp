@@ -23,12 +23,12 @@
 
 #include "cyclops/common/config.hpp"
 #include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/roi_mode.hpp"
 #include "cyclops/perception/view_binariser.hpp"
 
 namespace cyclops::perception {
 
 enum class Binarisation { kGlobal, kAdaptive };
-enum class RoiMode { kStatic, kRows, kWedge };
 
 struct LaneDetectorParams {
   // The lane as painted: centre-to-centre distance of its two lines, and a line's width.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cyclops/common/status.hpp"
+#include "cyclops/perception/roi_mode.hpp"
 
 namespace cyclops {
 class ConfigNode;
@@ -95,7 +96,7 @@ enum class PerceptionMode { kGroundTruth, kSensors };
 
 struct PerceptionSpec {
   PerceptionMode mode = PerceptionMode::kGroundTruth;
-  std::string roi = "wedge";  // the lane detector's dynamic ROI: wedge, rows or static
+  perception::RoiMode roi = perception::RoiMode::kWedge;  // the lane detector's dynamic ROI
   // Camera health gates the lane detector: a frozen or blind camera yields no lane. Off, the
   // detector reads whatever frame it gets, as the original trucks did (the paper's
   // unmitigated camera failure).
