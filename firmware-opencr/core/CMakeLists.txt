@@ -10,6 +10,7 @@ add_library(cyclops_fw_core STATIC
   src/motor_map.cpp
   src/param_image.cpp
   src/params.cpp
+  src/ram_param_store.cpp
   src/speed_controller.cpp
   src/steering_map.cpp)
 target_include_directories(cyclops_fw_core PUBLIC include)

@@ -8,8 +8,8 @@
 #include "../../bsp/qemu/uart_channel.hpp"
 #include "cyclops/build_info.hpp"
 #include "cyclops/fw/firmware.hpp"
+#include "cyclops/fw/ram_param_store.hpp"
 #include "plant.hpp"
-#include "ram_param_store.hpp"
 
 extern "C" [[noreturn]] void FirmwareMain() {
   namespace fw = cyclops::fw;
@@ -19,7 +19,7 @@ extern "C" [[noreturn]] void FirmwareMain() {
   static fw::sim::Plant plant(fw::sim::Plant::Defaults(
       params.motor_a_mps_per_us2, params.motor_b_mps_per_us, params.motor_c_mps));
   static fw::qemu::CmsdkWatchdogTimer watchdog(250);
-  static fw::qemu::RamParamStore store;
+  static fw::RamParamStore store;
   static fw::Firmware firmware(
       fw::hal::Board{clock, uart, plant.esc(), plant.servo(), plant, watchdog, store,
                      cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},

@@ -10,10 +10,10 @@
 #include "../../bsp/qemu/semihosting.hpp"
 #include "../../bsp/qemu/timer_clock.hpp"
 #include "cyclops/fw/firmware.hpp"
+#include "cyclops/fw/ram_param_store.hpp"
 #include "cyclops/link/endpoint.hpp"
 #include "loopback_channel.hpp"
 #include "plant.hpp"
-#include "ram_param_store.hpp"
 
 namespace {
 
@@ -32,7 +32,7 @@ struct Bench {
   fw::sim::Plant plant{fw::sim::Plant::Defaults(params.motor_a_mps_per_us2,
                                                 params.motor_b_mps_per_us, params.motor_c_mps)};
   NoWatchdog watchdog;
-  qemu::RamParamStore store;
+  fw::RamParamStore store;
   fw::Firmware firmware{fw::hal::Board{clock, channel, plant.esc(), plant.servo(), plant, watchdog,
                                        store, cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                         params, "selftest"};

@@ -7,9 +7,9 @@
 #include "../../bsp/qemu/semihosting.hpp"
 #include "../../bsp/qemu/timer_clock.hpp"
 #include "cyclops/fw/firmware.hpp"
+#include "cyclops/fw/ram_param_store.hpp"
 #include "cyclops/link/endpoint.hpp"
 #include "loopback_channel.hpp"
-#include "ram_param_store.hpp"
 
 namespace {
 
@@ -45,7 +45,7 @@ unsigned long long Measure(const fw::Params& params, int ticks) {
   NullPulse servo;
   TurningEncoder encoder(clock);
   NoWatchdog watchdog;
-  qemu::RamParamStore store;
+  fw::RamParamStore store;
   fw::Firmware firmware(fw::hal::Board{clock, channel, esc, servo, encoder, watchdog, store,
                                        cyclops_link_ResetCause_RESET_CAUSE_POWER_ON},
                         params, "tick-cost");

@@ -263,7 +263,7 @@ TEST_F(FirmwareTest, SavesParametersAndBootsWithThem) {
 
   // A reset: a new firmware on the same store starts with the saved centre.
   testing::FakeBoard after_reset;
-  after_reset.param_store.bytes = fake_.param_store.bytes;
+  ASSERT_TRUE(after_reset.param_store.ram.Write(fake_.param_store.ram.stored()));
   Firmware rebooted(after_reset.board(), Params::ForTruck(1), "test-build");
   EXPECT_EQ(rebooted.param_load(), ParamLoad::kLoaded);
   EXPECT_FLOAT_EQ(rebooted.params().servo_center_us, 1530.0f);
@@ -300,7 +300,8 @@ TEST_F(FirmwareTest, ReportsAFailedStoreWrite) {
 
 TEST(FirmwareBoot, ACorruptStoreMeansDefaultsAndAFault) {
   testing::FakeBoard fake;
-  fake.param_store.bytes.assign(64, 0x5A);
+  const std::vector<std::uint8_t> garbage(64, 0x5A);
+  ASSERT_TRUE(fake.param_store.ram.Write(garbage));
   Firmware firmware(fake.board(), Params::ForTruck(0), "test");
   EXPECT_EQ(firmware.param_load(), ParamLoad::kCorrupt);
   EXPECT_FLOAT_EQ(firmware.params().speed_kp, 0.8f);

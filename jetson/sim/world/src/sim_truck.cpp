@@ -1,7 +1,5 @@
 #include "cyclops/sim/sim_truck.hpp"
 
-#include <algorithm>
-
 namespace cyclops::sim {
 
 TruckSpec TruckSpec::ForTruck(std::uint32_t id, std::string name) {
@@ -12,18 +10,6 @@ TruckSpec TruckSpec::ForTruck(std::uint32_t id, std::string name) {
       fw::sim::Plant::Defaults(spec.firmware.motor_a_mps_per_us2, spec.firmware.motor_b_mps_per_us,
                                spec.firmware.motor_c_mps);
   return spec;
-}
-
-bool SimTruck::RamStore::Read(std::span<std::uint8_t> out) {
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    out[i] = i < bytes.size() ? bytes[i] : 0xFF;
-  }
-  return true;
-}
-
-bool SimTruck::RamStore::Write(std::span<const std::uint8_t> image) {
-  bytes.assign(image.begin(), image.end());
-  return true;
 }
 
 SimTruck::SimTruck(const TruckSpec& spec, const SimClock& clock, std::uint64_t seed)

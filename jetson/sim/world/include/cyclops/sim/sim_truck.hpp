@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cyclops/fw/firmware.hpp"
+#include "cyclops/fw/ram_param_store.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/lidar.hpp"
 #include "cyclops/sim/link_pipe.hpp"
@@ -65,18 +66,13 @@ class SimTruck {
   struct NoWatchdog final : fw::hal::Watchdog {
     void Kick() override {}
   };
-  struct RamStore final : fw::hal::ParamStore {
-    bool Read(std::span<std::uint8_t> out) override;
-    bool Write(std::span<const std::uint8_t> image) override;
-    std::vector<std::uint8_t> bytes;
-  };
 
   TruckSpec spec_;
   const SimClock& clock_;
   LinkPipe pipe_;
   fw::sim::Plant plant_;
   NoWatchdog watchdog_;
-  RamStore store_;
+  fw::RamParamStore store_;  // the OpenCR's flash, lost with the run
   std::unique_ptr<fw::Firmware> firmware_;
   TractorTrailer body_;
   TractorTrailerState state_;

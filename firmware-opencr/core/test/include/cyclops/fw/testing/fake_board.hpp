@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cyclops/fw/hal/board.hpp"
+#include "cyclops/fw/ram_param_store.hpp"
 
 namespace cyclops::fw::testing {
 
@@ -65,24 +66,16 @@ class FakeWatchdog final : public hal::Watchdog {
   std::uint32_t kicks = 0;
 };
 
-// Starts erased (reads as 0xFF); keeps what was written.
+// The RAM store (erased at first, keeps what was written) that counts the core's writes and
+// can be told to fail them. A test sets the stored bytes through `ram` directly.
 class FakeParamStore final : public hal::ParamStore {
  public:
-  bool Read(std::span<std::uint8_t> out) override {
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      out[i] = i < bytes.size() ? bytes[i] : 0xFF;
-    }
-    return true;
-  }
+  bool Read(std::span<std::uint8_t> out) override { return ram.Read(out); }
   bool Write(std::span<const std::uint8_t> image) override {
     ++writes;
-    if (fail_writes) {
-      return false;
-    }
-    bytes.assign(image.begin(), image.end());
-    return true;
+    return !fail_writes && ram.Write(image);
   }
-  std::vector<std::uint8_t> bytes;
+  RamParamStore ram;
   bool fail_writes = false;
   std::uint32_t writes = 0;
 };
