@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       cyclops::fuzz::Fail("connected to an incompatible firmware");
     }
     opencr.TakeLogs();
-    opencr.TakeParamValues();
+    // Replies are kept by request id: take those of an id the input picks, as a requester would.
+    opencr.TakeParamValues(record.advance_ms);
   }
   for (const auto& frame : cyclops::fuzz::WholeBufferFrames(stream.written)) {
     if (frame.header.type == static_cast<std::uint8_t>(link::MessageType::kDriveCommand)) {

@@ -364,7 +364,7 @@ TEST(Golden, ParamValueAndLog) {
   stream.Feed(value_frame);
   stream.Feed(log_frame);
   link.Poll();
-  const auto values = link.TakeParamValues();
+  const auto values = link.TakeParamValues(10);
   ASSERT_EQ(values.size(), 1u);
   EXPECT_EQ(values[0].request_id, 10u);
   const auto logs = link.TakeLogs();

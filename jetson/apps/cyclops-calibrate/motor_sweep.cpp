@@ -228,13 +228,12 @@ void MotorSweep::Step() {
     }
     Say("reading the firmware's parameters");
   }
-  const std::vector<cyclops_link_ParamValue> replies = link_.TakeParamValues();
   switch (phase_) {
     case Phase::kReadParams:
-      StepRead(now, replies);
+      StepRead(now);
       return;
     case Phase::kOpenLoop:
-      switch (Pump(now, replies)) {
+      switch (Pump(now)) {
         case Queue::kBusy:
           return;
         case Queue::kFailed:
@@ -264,13 +263,13 @@ void MotorSweep::Step() {
       StepDisarm(now);
       return;
     case Phase::kRestore:
-      StepRestore(now, replies);
+      StepRestore(now);
       return;
     case Phase::kApply:
-      StepApply(now, replies);
+      StepApply(now);
       return;
     case Phase::kSave:
-      StepSave(now, replies);
+      StepSave(now);
       return;
     case Phase::kDone:
     case Phase::kFailed:
@@ -278,21 +277,28 @@ void MotorSweep::Step() {
   }
 }
 
-void MotorSweep::StepRead(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies) {
-  const std::size_t expected = comms::AllParamIds().size();
+template <class Send>
+comms::ParamReplies& MotorSweep::Request(TimePoint now, double timeout_s, std::size_t expected,
+                                         Send&& send) {
   if (!request_) {
-    request_ = link_.RequestAllParams();
-    request_sent_at_ = now;
+    request_.emplace(send(), now, timeout_s, expected);
     ++request_attempts_;
   }
-  for (const cyclops_link_ParamValue& v : replies) {
-    if (v.request_id == *request_ && v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK) {
+  request_->Collect(link_);
+  return *request_;
+}
+
+void MotorSweep::StepRead(TimePoint now) {
+  const std::size_t expected = comms::AllParamIds().size();
+  const comms::ParamReplies& replies = Request(now, 2.0 * config_.request_timeout_s, expected,
+                                               [&] { return link_.RequestAllParams(); });
+  for (const cyclops_link_ParamValue& v : replies.values()) {
+    if (v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK) {
       report_.params[v.id] = {v.value, v.min, v.max};
     }
   }
   if (report_.params.size() < expected) {
-    if (std::chrono::duration<double>(now - request_sent_at_).count() >
-        2.0 * config_.request_timeout_s) {
+    if (replies.Expired(now)) {
       if (request_attempts_ >= config_.request_attempts) {
         Fail("the firmware answered " + std::to_string(report_.params.size()) + " of " +
              std::to_string(expected) + " parameters");
@@ -475,13 +481,13 @@ bool MotorSweep::LinkDownTooLong(TimePoint now) {
   return ToSeconds(now - *link_down_since_) > config_.reconnect_timeout_s;
 }
 
-void MotorSweep::StepRestore(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies) {
+void MotorSweep::StepRestore(TimePoint now) {
   if (LinkDownTooLong(now)) {
     Fail(std::string("the link is ") + comms::ToString(link_.state()) + ": " +
          link_.status_message());
     return;
   }
-  switch (Pump(now, replies)) {
+  switch (Pump(now)) {
     case Queue::kBusy:
       return;
     case Queue::kFailed:
@@ -546,12 +552,12 @@ void MotorSweep::FitAndQueueApply() {
   Enter(Phase::kApply);
 }
 
-void MotorSweep::StepApply(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies) {
+void MotorSweep::StepApply(TimePoint now) {
   if (LinkDownTooLong(now)) {
     Fail("sending the fitted map: the link is " + std::string(comms::ToString(link_.state())));
     return;
   }
-  switch (Pump(now, replies)) {
+  switch (Pump(now)) {
     case Queue::kBusy:
       return;
     case Queue::kFailed:
@@ -566,20 +572,14 @@ void MotorSweep::StepApply(TimePoint now, const std::vector<cyclops_link_ParamVa
   Enter(config_.save ? Phase::kSave : Phase::kDone);
 }
 
-void MotorSweep::StepSave(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies) {
+void MotorSweep::StepSave(TimePoint now) {
   if (LinkDownTooLong(now)) {
     Fail("saving: the link is " + std::string(comms::ToString(link_.state())));
     return;
   }
-  if (!request_) {
-    request_ = link_.SaveParams(false);
-    request_sent_at_ = now;
-    ++request_attempts_;
-  }
-  for (const cyclops_link_ParamValue& v : replies) {
-    if (v.request_id != *request_) {
-      continue;
-    }
+  const comms::ParamReplies& replies =
+      Request(now, config_.request_timeout_s, 1, [&] { return link_.SaveParams(false); });
+  for (const cyclops_link_ParamValue& v : replies.values()) {
     if (v.status != cyclops_link_ParamStatus_PARAM_STATUS_OK) {
       Fail(std::string("the firmware did not save its parameters: ") + StatusName(v.status));
       return;
@@ -589,7 +589,7 @@ void MotorSweep::StepSave(TimePoint now, const std::vector<cyclops_link_ParamVal
     Enter(Phase::kDone);
     return;
   }
-  if (std::chrono::duration<double>(now - request_sent_at_).count() > config_.request_timeout_s) {
+  if (replies.Expired(now)) {
     if (request_attempts_ >= config_.request_attempts) {
       Fail("no answer from the firmware to ParamSave");
       return;
@@ -598,14 +598,12 @@ void MotorSweep::StepSave(TimePoint now, const std::vector<cyclops_link_ParamVal
   }
 }
 
-MotorSweep::Queue MotorSweep::Pump(TimePoint now,
-                                   const std::vector<cyclops_link_ParamValue>& replies) {
+MotorSweep::Queue MotorSweep::Pump(TimePoint now) {
   if (request_) {
     const ParamWrite& w = writes_.front();
-    for (const cyclops_link_ParamValue& v : replies) {
-      if (v.request_id != *request_) {
-        continue;  // a late answer to an earlier attempt
-      }
+    // A late answer to an earlier attempt carries that attempt's id: never taken here.
+    request_->Collect(link_);
+    for (const cyclops_link_ParamValue& v : request_->values()) {
       if (v.status != cyclops_link_ParamStatus_PARAM_STATUS_OK) {
         queue_error_ = "the firmware refused " + ParamName(w.id) + " = " + Value(w.value) + ": " +
                        StatusName(v.status);
@@ -624,8 +622,7 @@ MotorSweep::Queue MotorSweep::Pump(TimePoint now,
       request_attempts_ = 0;
       break;
     }
-    if (request_ &&
-        std::chrono::duration<double>(now - request_sent_at_).count() > config_.request_timeout_s) {
+    if (request_ && request_->Expired(now)) {
       if (request_attempts_ >= config_.request_attempts) {
         queue_error_ = "no answer from the firmware to " + ParamName(w.id) + " = " +
                        Value(w.value) + " after " + std::to_string(request_attempts_) + " attempts";
@@ -650,9 +647,7 @@ MotorSweep::Queue MotorSweep::Pump(TimePoint now,
     // Recorded before the answer: a write whose answer is lost may still have taken effect.
     changed_.emplace_back(w.id, report_.params.at(w.id).value);
   }
-  request_ = link_.SetParam(w.id, w.value);
-  request_sent_at_ = now;
-  ++request_attempts_;
+  Request(now, config_.request_timeout_s, 1, [&] { return link_.SetParam(w.id, w.value); });
   return Queue::kBusy;
 }
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "cyclops/comms/opencr_link.hpp"
+#include "cyclops/comms/param_replies.hpp"
 #include "motor_map_fit.hpp"
 
 namespace cyclops::calibration {
@@ -143,16 +144,19 @@ class MotorSweep {
   // While restoring or sending: true once the link has been down for the reconnect timeout.
   bool LinkDownTooLong(TimePoint now);
 
-  void StepRead(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies);
+  void StepRead(TimePoint now);
   void StepDrive(TimePoint now);
   void StepStop(TimePoint now);
   void StepDisarm(TimePoint now);
-  void StepRestore(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies);
-  void StepApply(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies);
-  void StepSave(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies);
+  void StepRestore(TimePoint now);
+  void StepApply(TimePoint now);
+  void StepSave(TimePoint now);
   void FinishPoint();
   void FitAndQueueApply();
-  Queue Pump(TimePoint now, const std::vector<cyclops_link_ParamValue>& replies);
+  Queue Pump(TimePoint now);
+  // Sends a request (through `send`) unless one is in flight, and collects its replies.
+  template <class Send>
+  comms::ParamReplies& Request(TimePoint now, double timeout_s, std::size_t expected, Send&& send);
 
   comms::OpencrLink& link_;
   const Clock& clock_;
@@ -168,8 +172,8 @@ class MotorSweep {
   std::size_t rung_ = 0;
   std::vector<Sample> window_;
 
-  std::optional<std::uint32_t> request_;
-  TimePoint request_sent_at_{};
+  // The request in flight (one at a time), resent up to config_.request_attempts times.
+  std::optional<comms::ParamReplies> request_;
   int request_attempts_ = 0;
   std::optional<TimePoint> link_down_since_;
   std::deque<ParamWrite> writes_;

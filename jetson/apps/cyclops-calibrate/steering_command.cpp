@@ -13,17 +13,13 @@ constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
 
 std::optional<float> ReadParam(Session& session, cyclops_link_ParamId id) {
-  const std::uint32_t request = session.link().RequestParam(id);
-  std::optional<float> value;
-  session.PollUntil(std::chrono::milliseconds(1000), [&] {
-    for (const cyclops_link_ParamValue& v : session.link().TakeParamValues()) {
-      if (v.request_id == request && v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK) {
-        value = v.value;
-      }
+  for (const cyclops_link_ParamValue& v :
+       session.AwaitReplies(session.link().RequestParam(id), 1, 1.0)) {
+    if (v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK) {
+      return v.value;
     }
-    return value.has_value();
-  });
-  return value;
+  }
+  return std::nullopt;
 }
 
 }  // namespace

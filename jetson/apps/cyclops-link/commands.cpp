@@ -6,6 +6,7 @@
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/comms/param_names.hpp"
+#include "cyclops/comms/param_replies.hpp"
 
 namespace cyclops::tools {
 namespace {
@@ -146,6 +147,16 @@ std::unique_ptr<Session> Session::Connect(const ConnectOptions& options, int& ex
   return session;
 }
 
+std::vector<cyclops_link_ParamValue> Session::AwaitReplies(std::uint32_t request,
+                                                           std::size_t expected, double timeout_s) {
+  comms::ParamReplies replies(request, clock_.Now(), timeout_s, expected);
+  comms::AwaitParamReplies(link_, clock_, replies, [this] {
+    PrintLogs();
+    return !StopRequested();
+  });
+  return replies.values();
+}
+
 void Session::PrintLogs() {
   for (const cyclops_link_Log& log : link_.TakeLogs()) {
     const char* level = cyclops_link_LogLevel_name(log.level);
@@ -267,18 +278,13 @@ int EmergencyStop(Session& session, bool clear) {
 
 int ListParams(Session& session) {
   comms::OpencrLink& link = session.link();
-  const std::uint32_t request = link.RequestAllParams();
   const std::size_t expected = comms::AllParamIds().size();
-  std::size_t got = 0;
-  session.PollUntil(milliseconds(2000), [&] {
-    for (const auto& v : link.TakeParamValues()) {
-      if (v.request_id == request) {
-        PrintParam(v);
-        ++got;
-      }
-    }
-    return got == expected;
-  });
+  const std::vector<cyclops_link_ParamValue> values =
+      session.AwaitReplies(link.RequestAllParams(), expected, 2.0);
+  for (const cyclops_link_ParamValue& v : values) {
+    PrintParam(v);
+  }
+  const std::size_t got = values.size();
   if (got < expected) {
     std::fprintf(stderr, "%s: %zu of %zu parameters arrived\n", ProgramName(), got, expected);
     return kExitRequest;
@@ -289,25 +295,18 @@ int ListParams(Session& session) {
 namespace {
 
 int AwaitParam(Session& session, std::uint32_t request) {
-  std::optional<cyclops_link_ParamValue> reply;
-  session.PollUntil(milliseconds(1000), [&] {
-    for (const auto& v : session.link().TakeParamValues()) {
-      if (v.request_id == request) {
-        reply = v;
-      }
-    }
-    return reply.has_value();
-  });
-  if (!reply) {
+  const std::vector<cyclops_link_ParamValue> replies = session.AwaitReplies(request, 1, 1.0);
+  if (replies.empty()) {
     std::fprintf(stderr, "%s: no answer from the firmware\n", ProgramName());
     return kExitRequest;
   }
-  if (reply->id == cyclops_link_ParamId_PARAM_UNSPECIFIED) {
-    std::printf("parameter store: %s\n", cyclops_link_ParamStatus_name(reply->status));
+  const cyclops_link_ParamValue& reply = replies.front();
+  if (reply.id == cyclops_link_ParamId_PARAM_UNSPECIFIED) {
+    std::printf("parameter store: %s\n", cyclops_link_ParamStatus_name(reply.status));
   } else {
-    PrintParam(*reply);
+    PrintParam(reply);
   }
-  return reply->status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
+  return reply.status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
 }
 
 std::optional<cyclops_link_ParamId> ParseName(const std::string& name) {

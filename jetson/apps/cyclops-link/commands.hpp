@@ -3,6 +3,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/drivers/serial_port.hpp"
@@ -54,6 +55,10 @@ class Session {
     }
     return false;
   }
+  // The replies to parameter request `request` (`expected` of them) as they come within
+  // `timeout_s`, printing firmware log lines meanwhile: fewer on a timeout or Ctrl-C.
+  std::vector<cyclops_link_ParamValue> AwaitReplies(std::uint32_t request, std::size_t expected,
+                                                    double timeout_s);
   void Run(std::chrono::milliseconds duration) {
     PollUntil(duration, [] { return false; });
   }

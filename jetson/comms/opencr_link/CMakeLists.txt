@@ -1,4 +1,5 @@
-add_library(cyclops_opencr_link STATIC src/opencr_link.cpp src/param_names.cpp)
+add_library(cyclops_opencr_link STATIC src/opencr_link.cpp src/param_names.cpp
+  src/param_replies.cpp)
 target_include_directories(cyclops_opencr_link PUBLIC include)
 target_link_libraries(cyclops_opencr_link PUBLIC cyclops_common cyclops_link)
 cyclops_set_warnings(cyclops_opencr_link)

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "cyclops/comms/opencr_link.hpp"
+#include "cyclops/comms/param_replies.hpp"
 #include "cyclops/sim/track.hpp"
 #include "cyclops/sim/world.hpp"
 #include "steering_trim.hpp"
@@ -67,18 +68,14 @@ TEST(SteeringTrimSim, FindsTheServosTrimAndTheCorrectedCentreRemovesIt) {
     link.Poll();
     world.Step();
   }
-  const std::uint32_t request =
-      link.SetParam(cyclops_link_ParamId_PARAM_SERVO_CENTER_US, static_cast<float>(c.center_us));
-  bool acknowledged = false;
-  for (int ms = 0; ms < 100 && !acknowledged; ++ms) {
-    link.Poll();
-    for (const cyclops_link_ParamValue& v : link.TakeParamValues()) {
-      acknowledged = acknowledged || (v.request_id == request &&
-                                      v.status == cyclops_link_ParamStatus_PARAM_STATUS_OK);
-    }
+  comms::ParamReplies set(
+      link.SetParam(cyclops_link_ParamId_PARAM_SERVO_CENTER_US, static_cast<float>(c.center_us)),
+      world.clock().Now(), 0.1);
+  ASSERT_TRUE(comms::AwaitParamReplies(link, world.clock(), set, [&] {
     world.Step();
-  }
-  ASSERT_TRUE(acknowledged);
+    return true;
+  }));
+  EXPECT_EQ(set.values().front().status, cyclops_link_ParamStatus_PARAM_STATUS_OK);
   const Result<SteeringTrim> after = EstimateSteeringTrim(DriveStraight(world, link, 30.0));
   ASSERT_TRUE(after.ok()) << after.status().message();
   std::printf("trim %+.5f rad (expected %+.5f), centre %.0f -> %.0f us, trim after %+.5f rad\n",

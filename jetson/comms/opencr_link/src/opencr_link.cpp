@@ -356,9 +356,13 @@ std::uint32_t OpencrLink::SaveParams(bool restore_defaults) {
   return save.request_id;
 }
 
-std::vector<cyclops_link_ParamValue> OpencrLink::TakeParamValues() {
-  std::vector<cyclops_link_ParamValue> out(param_values_.begin(), param_values_.end());
-  param_values_.clear();
+std::vector<cyclops_link_ParamValue> OpencrLink::TakeParamValues(std::uint32_t request_id) {
+  std::vector<cyclops_link_ParamValue> out;
+  const auto theirs = std::stable_partition(
+      param_values_.begin(), param_values_.end(),
+      [&](const cyclops_link_ParamValue& v) { return v.request_id != request_id; });
+  out.assign(theirs, param_values_.end());
+  param_values_.erase(theirs, param_values_.end());
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cyclops/common/memory_stream.hpp"
+#include "cyclops/comms/param_replies.hpp"
 #include "cyclops/fw/firmware.hpp"
 #include "cyclops/fw/testing/fake_board.hpp"
 
@@ -232,14 +233,84 @@ TEST_F(LinkBench, SetsAndListsParameters) {
   const std::uint32_t bad_id = link_.SetParam(cyclops_link_ParamId_PARAM_SPEED_KP, 99.0f);
   const std::uint32_t all_id = link_.RequestAllParams();
   Step(50);
-  const auto values = link_.TakeParamValues();
-  ASSERT_EQ(values.size(), 2u + fw::ParamSpecs().size());
-  EXPECT_EQ(values[0].request_id, set_id);
-  EXPECT_EQ(values[0].status, cyclops_link_ParamStatus_PARAM_STATUS_OK);
-  EXPECT_EQ(values[1].request_id, bad_id);
-  EXPECT_EQ(values[1].status, cyclops_link_ParamStatus_PARAM_STATUS_OUT_OF_RANGE);
-  EXPECT_EQ(values[2].request_id, all_id);
+  const auto set = link_.TakeParamValues(set_id);
+  ASSERT_EQ(set.size(), 1u);
+  EXPECT_EQ(set[0].status, cyclops_link_ParamStatus_PARAM_STATUS_OK);
+  const auto bad = link_.TakeParamValues(bad_id);
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_EQ(bad[0].status, cyclops_link_ParamStatus_PARAM_STATUS_OUT_OF_RANGE);
+  const auto all = link_.TakeParamValues(all_id);
+  EXPECT_EQ(all.size(), fw::ParamSpecs().size());
+  EXPECT_TRUE(link_.TakeParamValues(all_id).empty());  // taken once
   EXPECT_FLOAT_EQ(firmware_.params().speed_kp, 0.9f);
+}
+
+// Two requesters on one link (a tool's read and a sweep's write): each takes its own reply,
+// whoever asks first, and the other's stays for it.
+TEST_F(LinkBench, EachRequesterTakesOnlyItsOwnReplies) {
+  Step(5);
+  const std::uint32_t read_id = link_.RequestParam(cyclops_link_ParamId_PARAM_SPEED_KP);
+  const std::uint32_t write_id = link_.SetParam(cyclops_link_ParamId_PARAM_SPEED_KI_PER_S, 0.5f);
+  ASSERT_NE(read_id, write_id);
+  Step(20);
+  const auto written = link_.TakeParamValues(write_id);
+  ASSERT_EQ(written.size(), 1u);
+  EXPECT_EQ(written[0].id, cyclops_link_ParamId_PARAM_SPEED_KI_PER_S);
+  EXPECT_FLOAT_EQ(written[0].value, 0.5f);
+  Step(20);
+  const auto read = link_.TakeParamValues(read_id);
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(read[0].id, cyclops_link_ParamId_PARAM_SPEED_KP);
+  EXPECT_EQ(read[0].request_id, read_id);
+}
+
+// The blocking wait: the link pumped, the firmware stepped between polls, until every
+// parameter of a ParamGet-all has come; a reply to another request is left alone.
+TEST_F(LinkBench, AwaitsOneRequestsRepliesPumpingTheLink) {
+  Step(5);
+  const std::uint32_t other_id = link_.SetParam(cyclops_link_ParamId_PARAM_SPEED_KP, 0.9f);
+  ParamReplies all(link_.RequestAllParams(), clock_.Now(), 1.0, fw::ParamSpecs().size());
+  int steps = 0;
+  const auto step_firmware = [&] {
+    ++steps;
+    clock_.Advance(milliseconds(1));
+    fake_.clock.now_us += 1000;
+    Carry();
+    firmware_.Poll();
+    Carry();
+    return true;
+  };
+  ASSERT_TRUE(AwaitParamReplies(link_, clock_, all, step_firmware));
+  EXPECT_LT(steps, 100);
+  ASSERT_EQ(all.values().size(), fw::ParamSpecs().size());
+  for (const cyclops_link_ParamValue& v : all.values()) {
+    EXPECT_EQ(v.request_id, all.request_id());
+    EXPECT_EQ(v.status, cyclops_link_ParamStatus_PARAM_STATUS_OK);
+  }
+  EXPECT_FALSE(all.Expired(clock_.Now()));
+  EXPECT_EQ(link_.TakeParamValues(other_id).size(), 1u);
+}
+
+// No answer (the cable cut): the wait ends when the timeout has passed, and a caller's false
+// (Ctrl-C) ends it at once.
+TEST_F(LinkBench, GivesUpOnAParamRequestAfterItsTimeout) {
+  Step(5);
+  connected = false;
+  const TimePoint sent = clock_.Now();
+  ParamReplies lost(link_.RequestParam(cyclops_link_ParamId_PARAM_SPEED_KP), sent, 0.25);
+  const auto tick = [&] {
+    clock_.Advance(milliseconds(1));
+    return true;
+  };
+  EXPECT_FALSE(AwaitParamReplies(link_, clock_, lost, tick));
+  EXPECT_TRUE(lost.values().empty());
+  EXPECT_TRUE(lost.Expired(clock_.Now()));
+  EXPECT_EQ(clock_.Now() - sent, milliseconds(251));
+
+  ParamReplies stopped(link_.RequestParam(cyclops_link_ParamId_PARAM_SPEED_KP), clock_.Now(), 1.0);
+  int calls = 0;
+  EXPECT_FALSE(AwaitParamReplies(link_, clock_, stopped, [&] { return ++calls < 3; }));
+  EXPECT_EQ(calls, 3);
 }
 
 TEST_F(LinkBench, ShrugsOffLineNoise) {

@@ -130,15 +130,18 @@ class OpencrLink {
   void ClearEmergencyStop();
   bool setpoint_stale() const;
 
-  // Parameter requests; each returns the request id its ParamValue will carry.
+  // Parameter requests; each returns the request id its ParamValue will carry (param_replies.hpp
+  // waits for them).
   std::uint32_t RequestParam(cyclops_link_ParamId id);
   std::uint32_t RequestAllParams();
   std::uint32_t SetParam(cyclops_link_ParamId id, float value);
   // Writes the parameters in force to the firmware's flash (optionally defaults first); the
   // reply is a ParamValue with id PARAM_UNSPECIFIED.
   std::uint32_t SaveParams(bool restore_defaults);
-  // ParamValue replies and firmware Log lines received since the last call.
-  std::vector<cyclops_link_ParamValue> TakeParamValues();
+  // The replies to request `request_id` received since the last call, in order; the others
+  // stay for their own requesters (the oldest are dropped past kMaxQueued).
+  std::vector<cyclops_link_ParamValue> TakeParamValues(std::uint32_t request_id);
+  // Firmware Log lines received since the last call.
   std::vector<cyclops_link_Log> TakeLogs();
 
  private:
