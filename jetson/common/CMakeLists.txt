@@ -13,6 +13,10 @@ target_link_libraries(cyclops_camera_model PUBLIC cyclops_common Eigen3::Eigen)
 cyclops_set_warnings(cyclops_camera_model)
 
 if(BUILD_TESTING)
+  # Test support shared by modules' unit tests (the vector paths' parameterised tests).
+  add_library(cyclops_common_testing INTERFACE)
+  target_include_directories(cyclops_common_testing INTERFACE test/include)
+  target_link_libraries(cyclops_common_testing INTERFACE cyclops_common GTest::gtest)
   cyclops_add_gtest(common_test
     SOURCES test/config_test.cpp test/frame_wire_test.cpp test/geometry_test.cpp test/status_test.cpp
     LIBS cyclops_common

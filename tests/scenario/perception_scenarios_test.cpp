@@ -13,14 +13,16 @@
 namespace cyclops::sim {
 namespace {
 
-RunRecord RunShipped(const std::string& name) {
+// Runs a shipped scenario into `out`; a scenario that does not load or run ends the test
+// (the caller wraps this in ASSERT_NO_FATAL_FAILURE) rather than being read anyway.
+void RunShipped(const std::string& name, RunRecord& out) {
   const Result<Scenario> scenario =
       Scenario::Load(std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/" + name);
-  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
   EXPECT_EQ(scenario->perception.mode, PerceptionMode::kSensors) << name;
   Result<RunRecord> run = RunScenario(*scenario);
-  EXPECT_TRUE(run.ok()) << run.status().message();
-  return std::move(run).value();
+  ASSERT_TRUE(run.ok()) << run.status().message();
+  out = std::move(run).value();
 }
 
 void Print(const RunRecord& run) {
@@ -63,7 +65,8 @@ void ExpectHealthyPerception(const RunRecord& run, double gap_rms_m = 0.005) {
 }
 
 TEST(PerceptionScenarios, PaperScenario1) {
-  const RunRecord run = RunShipped("paper_scenario1.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("paper_scenario1.yaml", run));
   Print(run);
   ExpectHealthyPerception(run);
   EXPECT_NEAR(run.samples[0].back().speed_mps, 1.2, 0.05);
@@ -80,7 +83,8 @@ TEST(PerceptionScenarios, PaperScenario1) {
 }
 
 TEST(PerceptionScenarios, PaperScenario2) {
-  const RunRecord run = RunShipped("paper_scenario2.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("paper_scenario2.yaml", run));
   Print(run);
   ExpectHealthyPerception(run);
   for (std::size_t i = 1; i < run.trucks.size(); ++i) {
@@ -90,7 +94,8 @@ TEST(PerceptionScenarios, PaperScenario2) {
 }
 
 TEST(PerceptionScenarios, DynamicRoiAtAShortGap) {
-  const RunRecord run = RunShipped("roi_wedge_0p6.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("roi_wedge_0p6.yaml", run));
   Print(run);
   ExpectHealthyPerception(run);
 }
@@ -100,7 +105,8 @@ TEST(PerceptionScenarios, DynamicRoiAtAShortGap) {
 // lane. Unchecked, the frozen frame steers FV1 straight on into the curve and out of its lane
 // (the stack's lidar then loses the trailer and stops it; the paper's trucks had neither).
 TEST(PerceptionScenarios, CameraFreezeOnFv1) {
-  const RunRecord mitigated = RunShipped("camera_freeze_fv1.yaml");
+  RunRecord mitigated;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("camera_freeze_fv1.yaml", mitigated));
   Print(mitigated);
   const TruckMetrics& fv1 = mitigated.trucks[1];
   ASSERT_EQ(fv1.perception->camera_unhealthy_s.size(), 1u);
@@ -132,7 +138,8 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
   // Stopped, it stays stopped: the frozen camera is not forgotten at standstill.
   EXPECT_LT(fv1.mode_changes.back().t_s, 33.0);
 
-  const RunRecord unmitigated = RunShipped("camera_freeze_fv1_unmitigated.yaml");
+  RunRecord unmitigated;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("camera_freeze_fv1_unmitigated.yaml", unmitigated));
   Print(unmitigated);
   const TruckMetrics& blind = unmitigated.trucks[1];
   std::printf("unmitigated: FV1 up to %.1f cm off its lane centre, preview error %.1f cm rms\n",
@@ -147,7 +154,8 @@ TEST(PerceptionScenarios, CameraFreezeOnFv1) {
 // tracker must keep the trailer 0.4 m off the follower's path, its side showing, the truck
 // beyond it in view: before it could, FV2 lost its trailer and the platoon stopped.
 TEST(PerceptionScenarios, V2vLossOnFv1) {
-  const RunRecord run = RunShipped("v2v_loss_fv1_sensors.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("v2v_loss_fv1_sensors.yaml", run));
   Print(run);
   ExpectHealthyPerception(run, 0.008);  // the widened gap, 1.8 m, seen obliquely in the curve
   const TruckMetrics& lv = run.trucks[0];

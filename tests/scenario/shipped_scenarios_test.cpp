@@ -13,11 +13,13 @@ namespace cyclops::sim {
 namespace {
 
 // `adjust`: a variation on the shipped scenario.
-RunRecord RunShipped(const std::string& name,
-                     const std::function<void(Scenario&)>& adjust = nullptr) {
+// Runs into `out`; a scenario that does not load or run ends the test (the caller wraps this in
+// ASSERT_NO_FATAL_FAILURE) rather than being read anyway.
+void RunShipped(const std::string& name, RunRecord& out,
+                const std::function<void(Scenario&)>& adjust = nullptr) {
   const Result<Scenario> scenario =
       Scenario::Load(std::string(CYCLOPS_SOURCE_DIR) + "/config/scenarios/" + name);
-  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
   Scenario truth = *scenario;
   truth.perception.mode = PerceptionMode::kGroundTruth;
   truth.camera.render = false;
@@ -25,8 +27,8 @@ RunRecord RunShipped(const std::string& name,
     adjust(truth);
   }
   Result<RunRecord> run = RunScenario(truth);
-  EXPECT_TRUE(run.ok()) << run.status().message();
-  return std::move(run).value();
+  ASSERT_TRUE(run.ok()) << run.status().message();
+  out = std::move(run).value();
 }
 
 void ExpectSafe(const RunRecord& run) {
@@ -38,7 +40,8 @@ void ExpectSafe(const RunRecord& run) {
 }
 
 TEST(ShippedScenarios, PaperScenario1KeepsTheGapWhileThePlatoonSpeedsUp) {
-  const RunRecord run = RunShipped("paper_scenario1.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("paper_scenario1.yaml", run));
   ExpectSafe(run);
   EXPECT_NEAR(run.samples[0].back().speed_mps, 1.2, 0.05);
   for (std::size_t i = 1; i < run.trucks.size(); ++i) {
@@ -50,7 +53,8 @@ TEST(ShippedScenarios, PaperScenario1KeepsTheGapWhileThePlatoonSpeedsUp) {
 }
 
 TEST(ShippedScenarios, PaperScenario2TracksTheShrinkingGap) {
-  const RunRecord run = RunShipped("paper_scenario2.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("paper_scenario2.yaml", run));
   ExpectSafe(run);
   for (std::size_t i = 1; i < run.trucks.size(); ++i) {
     EXPECT_NEAR(run.samples[i].back().gap_m, 0.6, 0.03) << run.trucks[i].name;
@@ -60,7 +64,8 @@ TEST(ShippedScenarios, PaperScenario2TracksTheShrinkingGap) {
 }
 
 TEST(ShippedScenarios, V2vLossWidensTheGapThenRecovers) {
-  const RunRecord run = RunShipped("v2v_loss_fv1.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("v2v_loss_fv1.yaml", run));
   ExpectSafe(run);
   const TruckMetrics& fv1 = run.trucks[1];
   ASSERT_GE(fv1.mode_changes.size(), 2u);
@@ -86,10 +91,11 @@ TEST(ShippedScenarios, V2vLossWidensTheGapThenRecovers) {
 // (DEGRADED, v2v_lossy) within about a second and drives on, on the wider gap; the leader,
 // which has no predecessor, is unaffected.
 TEST(ShippedScenarios, TwentyPercentV2vLossIsReportedAndDrivenOnAWiderGap) {
-  const RunRecord run = RunShipped("v2v_loss_fv1.yaml", [](Scenario& s) {
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("v2v_loss_fv1.yaml", run, [](Scenario& s) {
     s.network.loss = 0.2;
     s.faults.clear();
-  });
+  }));
   ExpectSafe(run);
   EXPECT_EQ(run.trucks[0].mode_changes.size(), 1u);  // booted to NORMAL, and stayed
   EXPECT_EQ(run.samples[0].back().mode, truck::Mode::kNormal);
@@ -132,7 +138,8 @@ const ModeChange& FirstFault(const TruckMetrics& m) {
 }
 
 TEST(ShippedScenarios, ALidarDropoutOnFv2IsAnEmergencyStopAndThePlatoonStops) {
-  const RunRecord run = RunShipped("lidar_dropout_fv2.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("lidar_dropout_fv2.yaml", run));
   ExpectPlatoonStopped(run, 2);
   const ModeChange& fv2 = FirstFault(run.trucks[2]);
   EXPECT_EQ(fv2.to, truck::Mode::kEmergencyStop);
@@ -150,7 +157,8 @@ class LinkLoss : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(LinkLoss, TheFirmwareStopsTheTruckAndThePlatoonStops) {
   const std::string who = GetParam();
-  const RunRecord run = RunShipped("link_loss_" + who + ".yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("link_loss_" + who + ".yaml", run));
   const std::size_t faulty = who == "lv" ? 0 : who == "fv1" ? 1 : 2;
   ExpectPlatoonStopped(run, faulty);
   const ModeChange& cut = FirstFault(run.trucks[faulty]);
@@ -168,7 +176,8 @@ INSTANTIATE_TEST_SUITE_P(EveryTruck, LinkLoss, ::testing::Values("lv", "fv1", "f
 // Seen from 4 m out of the curve, the obstacle only limits the leader's speed: a comfortable
 // stop short of it, in NORMAL, and the followers stop on their gaps.
 TEST(ShippedScenarios, TheLeaderStopsShortOfAnObstacleItSeesInTime) {
-  const RunRecord run = RunShipped("obstacle_lv.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("obstacle_lv.yaml", run));
   ExpectSafe(run);
   for (std::size_t i = 0; i < run.trucks.size(); ++i) {
     EXPECT_LT(run.samples[i].back().speed_mps, 0.02) << i;
@@ -183,7 +192,8 @@ TEST(ShippedScenarios, TheLeaderStopsShortOfAnObstacleItSeesInTime) {
 // Appearing 1.6 m ahead at 1.2 m/s, inside the comfortable stopping distance: the emergency
 // brake, and the followers stop hard behind it without touching.
 TEST(ShippedScenarios, AnObstacleAppearingCloseIsAnEmergencyStopShortOfIt) {
-  const RunRecord run = RunShipped("obstacle_sudden_lv.yaml");
+  RunRecord run;
+  ASSERT_NO_FATAL_FAILURE(RunShipped("obstacle_sudden_lv.yaml", run));
   ExpectSafe(run);
   const ModeChange& lv = FirstFault(run.trucks[0]);
   EXPECT_EQ(lv.to, truck::Mode::kEmergencyStop);

@@ -19,7 +19,8 @@ if(BUILD_TESTING)
   cyclops_add_gtest(perception_lane_test
     SOURCES test/bilinear_remap_test.cpp test/row_scan_test.cpp test/view_binariser_test.cpp test/birds_eye_test.cpp test/lane_detector_test.cpp test/lane_config_test.cpp
       test/real_frames_test.cpp test/baseline_lane_detector_test.cpp
-    LIBS cyclops_perception_lane cyclops_sim_sensors cyclops_sim_track opencv_imgproc
+    LIBS cyclops_perception_lane cyclops_sim_sensors cyclops_sim_track cyclops_common_testing
+      opencv_imgproc
       opencv_imgcodecs
     LABELS unit)
   target_compile_definitions(perception_lane_test PRIVATE

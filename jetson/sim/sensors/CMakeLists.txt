@@ -17,6 +17,6 @@ if(BUILD_TESTING)
   cyclops_add_gtest(sim_sensors_test
     SOURCES test/lidar_test.cpp test/paint_map_test.cpp test/floor_texture_test.cpp
       test/camera_renderer_test.cpp
-    LIBS cyclops_sim_sensors
+    LIBS cyclops_sim_sensors cyclops_common_testing
     LABELS unit)
 endif()

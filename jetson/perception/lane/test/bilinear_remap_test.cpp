@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "cyclops/common/testing/vector_paths.hpp"
 #include "cyclops/perception/birds_eye.hpp"
 #include "sim_scene.hpp"
 
@@ -48,7 +49,10 @@ void EdgeCaseMaps(cv::Size frame, cv::Size view, cv::Mat& map_xy, cv::Mat& map_f
   cv::convertMaps(map_x, map_y, map_xy, map_frac, CV_16SC2);
 }
 
-TEST(BilinearRemap, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
+// Each vector path (and the scalar one) against OpenCV's own remap.
+class BilinearRemapPath : public VectorPathTest {};
+
+TEST_P(BilinearRemapPath, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
   const cv::Size frame_size(640, 480);
   // An odd width: the vector path's last pixels of the view are done one by one.
   const cv::Size view_size(203, 97);
@@ -64,26 +68,23 @@ TEST(BilinearRemap, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
   ASSERT_EQ(std::count(fractions.begin(), fractions.end(), 0), 0) << "a fraction is untested";
 
   BilinearRemap remap(map_xy, map_frac, frame_size);
-  for (const VectorWidth vectors : {VectorWidth::kAvx512, VectorWidth::kAvx2, VectorWidth::kNone}) {
-    remap.AllowVectors(vectors);
-    for (std::uint32_t seed = 1; seed <= 3; ++seed) {
-      const cv::Mat frame = RandomFrame(frame_size, CV_8UC1, seed);
-      ASSERT_TRUE(remap.Accepts(frame));
-      cv::Mat expected;
-      cv::remap(frame, expected, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-                cv::Scalar(0));
-      cv::Mat mine;
-      remap.Apply(frame, mine);
-      ASSERT_EQ(mine.size(), view_size);
-      EXPECT_EQ(cv::countNonZero(mine != expected), 0)
-          << "vectors " << static_cast<int>(vectors) << ", seed " << seed;
-    }
+  remap.AllowVectors(GetParam());
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    const cv::Mat frame = RandomFrame(frame_size, CV_8UC1, seed);
+    ASSERT_TRUE(remap.Accepts(frame));
+    cv::Mat expected;
+    cv::remap(frame, expected, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
+    cv::Mat mine;
+    remap.Apply(frame, mine);
+    ASSERT_EQ(mine.size(), view_size);
+    EXPECT_EQ(cv::countNonZero(mine != expected), 0) << "seed " << seed;
   }
 }
 
 // A smooth map, as a bird's-eye view's is: most sixteens' reads lie in a window of three rows
 // (read with byte permutes where the CPU has AVX-512 VBMI), some do not, at every width.
-TEST(BilinearRemap, EqualsCvRemapBitForBitOnSmoothMaps) {
+TEST_P(BilinearRemapPath, EqualsCvRemapBitForBitOnSmoothMaps) {
   const cv::Size frame_size(640, 480);
   const cv::Size view_size(193, 120);
   cv::Mat map_x(view_size, CV_32FC1);
@@ -103,20 +104,22 @@ TEST(BilinearRemap, EqualsCvRemapBitForBitOnSmoothMaps) {
   cv::Mat map_frac;
   cv::convertMaps(map_x, map_y, map_xy, map_frac, CV_16SC2);
   BilinearRemap remap(map_xy, map_frac, frame_size);
-  for (const VectorWidth vectors : {VectorWidth::kAvx512, VectorWidth::kAvx2, VectorWidth::kNone}) {
-    remap.AllowVectors(vectors);
-    for (std::uint32_t seed = 4; seed <= 5; ++seed) {
-      const cv::Mat frame = RandomFrame(frame_size, CV_8UC1, seed);
-      cv::Mat expected;
-      cv::remap(frame, expected, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-                cv::Scalar(0));
-      cv::Mat mine;
-      remap.Apply(frame, mine);
-      EXPECT_EQ(cv::countNonZero(mine != expected), 0)
-          << "vectors " << static_cast<int>(vectors) << ", seed " << seed;
-    }
+  remap.AllowVectors(GetParam());
+  for (std::uint32_t seed = 4; seed <= 5; ++seed) {
+    const cv::Mat frame = RandomFrame(frame_size, CV_8UC1, seed);
+    cv::Mat expected;
+    cv::remap(frame, expected, map_xy, map_frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
+    cv::Mat mine;
+    remap.Apply(frame, mine);
+    EXPECT_EQ(cv::countNonZero(mine != expected), 0) << "seed " << seed;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, BilinearRemapPath,
+                         ::testing::Values(VectorWidth::kAvx512, VectorWidth::kAvx2,
+                                           VectorWidth::kNone),
+                         VectorPathName);
 
 TEST(BilinearRemap, RefusesFramesItWasNotMadeFor) {
   cv::Mat map_xy;

@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <optional>
 
+#include "cyclops/common/testing/vector_paths.hpp"
+
 namespace cyclops::sim {
 namespace {
 
@@ -354,9 +356,11 @@ TEST(CameraRenderer, AFarFloorIsDrawnOnlyBeyondItsDistance) {
   EXPECT_LT(cv::mean(difference)[0], 2.0);
 }
 
-// The AVX2 and AVX-512 paths (where the CPU has them) and the one-pixel path draw the same
-// bits, in whole frames, in runs and on a sparse grid's lone pixels.
-TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
+// The AVX2 and AVX-512 paths and the one-pixel path draw the same bits, in whole frames, in
+// runs and on a sparse grid's lone pixels.
+class CameraRendererPath : public VectorPathTest {};
+
+TEST_P(CameraRendererPath, VectorisedFramesMatchTheOnePixelPath) {
   Scene scene;
   FloorTexture one_point_floor(scene.paint, {}, 1);
   one_point_floor.AllowVectors(false);
@@ -372,43 +376,40 @@ TEST(CameraRenderer, VectorisedFramesMatchTheOnePixelPath) {
     const int length = 1 + (v / 4) * 5 % (640 - start);
     grid.row(v).colRange(start, start + length) = 255;
   }
-  std::vector<VectorWidth> widths;
-  for (const VectorWidth width : {VectorWidth::kAvx2, VectorWidth::kAvx512}) {
-    if (AtMostCpus(width) == width) {
-      widths.push_back(width);
-    }
-  }
-  for (const VectorWidth width : widths) {
-    for (const CameraIntrinsics& lens :
-         {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(1)}) {
-      for (const bool sparse : {false, true}) {
-        CameraConfig config;
-        config.intrinsics = lens;
-        CameraRenderer vectorised(config, scene.floor, 4);
-        vectorised.AllowVectors(width);
-        CameraRenderer one_pixel(config, one_point_floor, 4);
-        one_pixel.AllowVectors(false);
-        if (sparse) {
-          ASSERT_TRUE(vectorised.SetRegion(grid).ok());
-          ASSERT_TRUE(one_pixel.SetRegion(grid).ok());
-        }
-        const std::vector<SceneBox> trailer = {
-            {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
-        for (const double x_m : {2.0, 5.5}) {
-          const Pose2 pose{{x_m, -0.175}, 0.03};
-          cv::Mat a;
-          cv::Mat b;
-          vectorised.Render(pose, trailer, a);
-          one_pixel.Render(pose, trailer, b);
-          EXPECT_EQ(cv::countNonZero(a != b), 0)
-              << "lens " << static_cast<int>(lens.model) << (sparse ? ", grid" : ", whole frame")
-              << ", vectors " << static_cast<int>(width);
-          EXPECT_GT(cv::countNonZero(a), sparse ? 10000 : 200000);
-        }
+  const VectorWidth width = GetParam();
+  for (const CameraIntrinsics& lens :
+       {CameraIntrinsics::WideLens(), CameraIntrinsics::OriginalTruck(1)}) {
+    for (const bool sparse : {false, true}) {
+      CameraConfig config;
+      config.intrinsics = lens;
+      CameraRenderer vectorised(config, scene.floor, 4);
+      vectorised.AllowVectors(width);
+      CameraRenderer one_pixel(config, one_point_floor, 4);
+      one_pixel.AllowVectors(false);
+      if (sparse) {
+        ASSERT_TRUE(vectorised.SetRegion(grid).ok());
+        ASSERT_TRUE(one_pixel.SetRegion(grid).ok());
+      }
+      const std::vector<SceneBox> trailer = {
+          {{2.54 + 0.6, -0.175}, 0.05, 0.6, 0.2, 0.06, 0.3, 230.0}};
+      for (const double x_m : {2.0, 5.5}) {
+        const Pose2 pose{{x_m, -0.175}, 0.03};
+        cv::Mat a;
+        cv::Mat b;
+        vectorised.Render(pose, trailer, a);
+        one_pixel.Render(pose, trailer, b);
+        EXPECT_EQ(cv::countNonZero(a != b), 0)
+            << "lens " << static_cast<int>(lens.model) << (sparse ? ", grid" : ", whole frame")
+            << ", vectors " << static_cast<int>(width);
+        EXPECT_GT(cv::countNonZero(a), sparse ? 10000 : 200000);
       }
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, CameraRendererPath,
+                         ::testing::Values(VectorWidth::kAvx2, VectorWidth::kAvx512),
+                         VectorPathName);
 
 // A twin shares its kind's tables and floor and draws the same view, with noise of its own.
 TEST(CameraRenderer, ATwinDrawsTheSameViewWithItsOwnNoise) {

@@ -10,6 +10,8 @@
 #include <random>
 #include <vector>
 
+#include "cyclops/common/testing/vector_paths.hpp"
+
 namespace cyclops::sim {
 namespace {
 
@@ -19,16 +21,8 @@ struct Oval {
   const Road& road() const { return track.roads().front(); }
 };
 
-// The vector paths this CPU runs, each to be compared with the one-point path.
-std::vector<VectorWidth> VectorPaths() {
-  std::vector<VectorWidth> paths;
-  for (const VectorWidth width : {VectorWidth::kAvx2, VectorWidth::kAvx512}) {
-    if (AtMostCpus(width) == width) {
-      paths.push_back(width);
-    }
-  }
-  return paths;
-}
+// Each vector path, compared with the one-point path.
+class FloorTexturePath : public VectorPathTest {};
 
 TEST(FloorTexture, ShowsThePaintOnTheFloorsLevel) {
   const Oval oval;
@@ -94,51 +88,50 @@ TEST(FloorTexture, TheFarDetailKeepsTheLinesAndTheCoarseMottle) {
 // The vector paths (sixteen or eight at a time, baking with AVX2 too) and the one-point path
 // give the same bits, for
 // points on baked and unbaked tiles, off the grid, and without a floor point (NaN).
-TEST(FloorTexture, VectorisedSpansMatchTheOnePointPathBitForBit) {
+TEST_P(FloorTexturePath, VectorisedSpansMatchTheOnePointPathBitForBit) {
   const Oval oval;
-  for (const VectorWidth width : VectorPaths()) {
-    FloorTexture vectorised(oval.paint, {}, 3);
-    vectorised.AllowVectors(width);
-    FloorTexture one_point(oval.paint, {}, 3);
-    one_point.AllowVectors(false);
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<float> offset_m(-2.5f, 2.5f);
-    std::uniform_real_distribution<float> ahead_m(0.2f, 6.0f);
-    std::bernoulli_distribution no_floor(0.05);
-    constexpr int kPoints = 203;  // not a multiple of eight: a tail
-    std::vector<float> fx(kPoints);
-    std::vector<float> fy(kPoints);
-    std::vector<float> otherwise(kPoints);
-    for (int trial = 0; trial < 200; ++trial) {
-      const Pose2 truck = oval.road().PoseAt(0.37 * trial);
-      for (int i = 0; i < kPoints; ++i) {
-        fx[static_cast<std::size_t>(i)] =
-            no_floor(rng) ? std::numeric_limits<float>::quiet_NaN() : ahead_m(rng);
-        fy[static_cast<std::size_t>(i)] = offset_m(rng);
-        otherwise[static_cast<std::size_t>(i)] = static_cast<float>(i % 3) - 1.0f;
-      }
-      // Every tenth trial far away, mostly off the grid.
-      const double far = trial % 10 == 0 ? 40.0 : 0.0;
-      const double texel = vectorised.texel_m();
-      const auto gx0 =
-          static_cast<float>((truck.position.x_m + far - vectorised.origin_x_m()) / texel - 0.5);
-      const auto gy0 =
-          static_cast<float>((truck.position.y_m - vectorised.origin_y_m()) / texel - 0.5);
-      const auto c = static_cast<float>(std::cos(truck.heading_rad) / texel);
-      const auto s = static_cast<float>(std::sin(truck.heading_rad) / texel);
-      std::vector<float> a(kPoints, 0.0f);
-      std::vector<float> b(kPoints, 0.0f);
-      vectorised.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(), kPoints,
-                               a.data());
-      one_point.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(), kPoints,
-                              b.data());
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i]))
-            << "width " << static_cast<int>(width) << " trial " << trial << " point " << i << ": "
-            << a[i] << " vs " << b[i];
-        if (std::isnan(fx[i])) {
-          EXPECT_EQ(a[i], otherwise[i]);
-        }
+  const VectorWidth width = GetParam();
+  FloorTexture vectorised(oval.paint, {}, 3);
+  vectorised.AllowVectors(width);
+  FloorTexture one_point(oval.paint, {}, 3);
+  one_point.AllowVectors(false);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> offset_m(-2.5f, 2.5f);
+  std::uniform_real_distribution<float> ahead_m(0.2f, 6.0f);
+  std::bernoulli_distribution no_floor(0.05);
+  constexpr int kPoints = 203;  // not a multiple of eight: a tail
+  std::vector<float> fx(kPoints);
+  std::vector<float> fy(kPoints);
+  std::vector<float> otherwise(kPoints);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Pose2 truck = oval.road().PoseAt(0.37 * trial);
+    for (int i = 0; i < kPoints; ++i) {
+      fx[static_cast<std::size_t>(i)] =
+          no_floor(rng) ? std::numeric_limits<float>::quiet_NaN() : ahead_m(rng);
+      fy[static_cast<std::size_t>(i)] = offset_m(rng);
+      otherwise[static_cast<std::size_t>(i)] = static_cast<float>(i % 3) - 1.0f;
+    }
+    // Every tenth trial far away, mostly off the grid.
+    const double far = trial % 10 == 0 ? 40.0 : 0.0;
+    const double texel = vectorised.texel_m();
+    const auto gx0 =
+        static_cast<float>((truck.position.x_m + far - vectorised.origin_x_m()) / texel - 0.5);
+    const auto gy0 =
+        static_cast<float>((truck.position.y_m - vectorised.origin_y_m()) / texel - 0.5);
+    const auto c = static_cast<float>(std::cos(truck.heading_rad) / texel);
+    const auto s = static_cast<float>(std::sin(truck.heading_rad) / texel);
+    std::vector<float> a(kPoints, 0.0f);
+    std::vector<float> b(kPoints, 0.0f);
+    vectorised.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(), kPoints,
+                             a.data());
+    one_point.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(), kPoints,
+                            b.data());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i]))
+          << "width " << static_cast<int>(width) << " trial " << trial << " point " << i << ": "
+          << a[i] << " vs " << b[i];
+      if (std::isnan(fx[i])) {
+        EXPECT_EQ(a[i], otherwise[i]);
       }
     }
   }
@@ -147,52 +140,54 @@ TEST(FloorTexture, VectorisedSpansMatchTheOnePointPathBitForBit) {
 // Runs as a camera's rows sample them: points a fraction of a texel apart, so that most eights
 // lie in one tile, along lines that cross the whole grid and its edges (just inside and just
 // outside the first row and column of tiles), straight and slanted, at both details.
-TEST(FloorTexture, DenseRunsAcrossTheGridsEdgesMatchTheOnePointPathBitForBit) {
+TEST_P(FloorTexturePath, DenseRunsAcrossTheGridsEdgesMatchTheOnePointPathBitForBit) {
   const Oval oval;
-  for (const VectorWidth width : VectorPaths()) {
-    for (const FloorDetail detail : {FloorDetail{}, FloorDetail::Far()}) {
-      FloorTexture vectorised(oval.paint, {}, 5, detail);
-      vectorised.AllowVectors(width);
-      FloorTexture one_point(oval.paint, {}, 5, detail);
-      one_point.AllowVectors(false);
-      const double texel = vectorised.texel_m();
-      const double length_m = std::max(oval.paint.width_m(), oval.paint.height_m()) + 12.0;
-      const auto points = static_cast<std::size_t>(length_m / (0.4 * texel)) + 3;
-      std::vector<float> fx(points);
-      std::vector<float> fy(points, 0.0f);
-      const std::vector<float> otherwise(points, -7.0f);
-      for (std::size_t i = 0; i < points; ++i) {
-        fx[i] = static_cast<float>(0.4 * texel * static_cast<double>(i));
-      }
-      // Where the lines start, in texels from the grid's first texel centre: beside its lower
-      // and left edges (-0.5 is the edge itself), and across its first tile's boundary.
-      const std::vector<float> across = {-1.5f, -0.51f, -0.49f, 0.3f, 63.6f, 64.2f};
-      const auto start = static_cast<float>(-2.0 / texel);
-      for (const double heading : {0.0, 0.5 * std::numbers::pi, 0.3}) {
-        const auto c = static_cast<float>(std::cos(heading) / texel);
-        const auto s = static_cast<float>(std::sin(heading) / texel);
-        for (const float lateral : across) {
-          // Along x at `lateral` texels up; along y at `lateral` texels right.
-          const float gx0 = heading == 0.0 ? start : lateral;
-          const float gy0 = heading == 0.0 ? lateral : start;
-          std::vector<float> a(points, 0.0f);
-          std::vector<float> b(points, 0.0f);
-          vectorised.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(),
-                                   static_cast<int>(points), a.data());
-          one_point.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(),
-                                  static_cast<int>(points), b.data());
-          for (std::size_t i = 0; i < points; ++i) {
-            ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i]))
-                << "width " << static_cast<int>(width) << " texel " << texel << " heading "
-                << heading << " from " << lateral << " point " << i << ": " << a[i] << " vs "
-                << b[i];
-          }
+  const VectorWidth width = GetParam();
+  for (const FloorDetail detail : {FloorDetail{}, FloorDetail::Far()}) {
+    FloorTexture vectorised(oval.paint, {}, 5, detail);
+    vectorised.AllowVectors(width);
+    FloorTexture one_point(oval.paint, {}, 5, detail);
+    one_point.AllowVectors(false);
+    const double texel = vectorised.texel_m();
+    const double length_m = std::max(oval.paint.width_m(), oval.paint.height_m()) + 12.0;
+    const auto points = static_cast<std::size_t>(length_m / (0.4 * texel)) + 3;
+    std::vector<float> fx(points);
+    std::vector<float> fy(points, 0.0f);
+    const std::vector<float> otherwise(points, -7.0f);
+    for (std::size_t i = 0; i < points; ++i) {
+      fx[i] = static_cast<float>(0.4 * texel * static_cast<double>(i));
+    }
+    // Where the lines start, in texels from the grid's first texel centre: beside its lower
+    // and left edges (-0.5 is the edge itself), and across its first tile's boundary.
+    const std::vector<float> across = {-1.5f, -0.51f, -0.49f, 0.3f, 63.6f, 64.2f};
+    const auto start = static_cast<float>(-2.0 / texel);
+    for (const double heading : {0.0, 0.5 * std::numbers::pi, 0.3}) {
+      const auto c = static_cast<float>(std::cos(heading) / texel);
+      const auto s = static_cast<float>(std::sin(heading) / texel);
+      for (const float lateral : across) {
+        // Along x at `lateral` texels up; along y at `lateral` texels right.
+        const float gx0 = heading == 0.0 ? start : lateral;
+        const float gy0 = heading == 0.0 ? lateral : start;
+        std::vector<float> a(points, 0.0f);
+        std::vector<float> b(points, 0.0f);
+        vectorised.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(),
+                                 static_cast<int>(points), a.data());
+        one_point.SampleRotated(gx0, gy0, c, s, fx.data(), fy.data(), otherwise.data(),
+                                static_cast<int>(points), b.data());
+        for (std::size_t i = 0; i < points; ++i) {
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i]))
+              << "width " << static_cast<int>(width) << " texel " << texel << " heading " << heading
+              << " from " << lateral << " point " << i << ": " << a[i] << " vs " << b[i];
         }
       }
-      EXPECT_GT(vectorised.tiles_baked(), 100u);
     }
+    EXPECT_GT(vectorised.tiles_baked(), 100u);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, FloorTexturePath,
+                         ::testing::Values(VectorWidth::kAvx2, VectorWidth::kAvx512),
+                         VectorPathName);
 
 // A floor with no roads has no tiles: the vector path finds every point off the grid.
 TEST(FloorTexture, WithoutRoadsEveryPathShadesPointByPoint) {

@@ -50,6 +50,23 @@ inline VectorWidth AtMostCpus(VectorWidth wanted) {
   return static_cast<int>(wanted) < static_cast<int>(CpuVectorWidth()) ? wanted : CpuVectorWidth();
 }
 
+// Whether a path asked for `width` runs it here, rather than a narrower one.
+inline bool CpuRuns(VectorWidth width) {
+  return AtMostCpus(width) == width;
+}
+
+inline const char* ToString(VectorWidth width) {
+  switch (width) {
+    case VectorWidth::kNone:
+      return "no vectors";
+    case VectorWidth::kAvx2:
+      return "AVX2";
+    case VectorWidth::kAvx512:
+      return "AVX-512";
+  }
+  return "unknown vectors";
+}
+
 }  // namespace cyclops
 
 // On a function written with AVX-512 intrinsics, called only where CpuHasAvx512() (x86 only).
