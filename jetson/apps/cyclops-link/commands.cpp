@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <optional>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/comms/param_names.hpp"
+#include "cyclops/comms/param_replies.hpp"
 
 namespace cyclops::tools {
 namespace {
@@ -17,9 +19,6 @@ void OnSigint(int) {
   g_stop = 1;
 }
 
-double Seconds(Duration d) {
-  return std::chrono::duration<double>(d).count();
-}
 double Millis(Duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
 }
@@ -49,7 +48,7 @@ void PrintTelemetry(const comms::TelemetrySample& sample, TimePoint start) {
   std::printf(
       "t=%6.2fs %-8s v=%6.3f m/s ref=%5.3f cmd=%5.3f esc=%4uus servo=%4uus steer=%+6.3frad "
       "ack=%u faults=%s\n",
-      Seconds(sample.received - start), ModeText(t.mode), static_cast<double>(t.speed_mps),
+      ToSeconds(sample.received - start), ModeText(t.mode), static_cast<double>(t.speed_mps),
       static_cast<double>(t.speed_ref_mps), static_cast<double>(t.command_mps), t.esc_pulse_us,
       t.servo_pulse_us, static_cast<double>(t.steering_rad), t.last_command_sequence,
       FaultText(t.faults).c_str());
@@ -148,6 +147,16 @@ std::unique_ptr<Session> Session::Connect(const ConnectOptions& options, int& ex
   return session;
 }
 
+std::vector<cyclops_link_ParamValue> Session::AwaitReplies(std::uint32_t request,
+                                                           std::size_t expected, double timeout_s) {
+  comms::ParamReplies replies(request, clock_.Now(), timeout_s, expected);
+  comms::AwaitParamReplies(link_, clock_, replies, [this] {
+    PrintLogs();
+    return !StopRequested();
+  });
+  return replies.values();
+}
+
 void Session::PrintLogs() {
   for (const cyclops_link_Log& log : link_.TakeLogs()) {
     const char* level = cyclops_link_LogLevel_name(log.level);
@@ -210,7 +219,7 @@ int Drive(Session& session, float speed_mps, float steering_rad, double duration
   comms::OpencrLink& link = session.link();
   const Clock& clock = session.clock();
   const TimePoint start = clock.Now();
-  auto elapsed_s = [&] { return Seconds(clock.Now() - start); };
+  auto elapsed_s = [&] { return ToSeconds(clock.Now() - start); };
   session.PrintTelemetryAt(rate_hz);
   link.Arm();
   std::printf("driving at %.2f m/s, steering %+.3f rad for %.1f s\n",
@@ -269,18 +278,13 @@ int EmergencyStop(Session& session, bool clear) {
 
 int ListParams(Session& session) {
   comms::OpencrLink& link = session.link();
-  const std::uint32_t request = link.RequestAllParams();
   const std::size_t expected = comms::AllParamIds().size();
-  std::size_t got = 0;
-  session.PollUntil(milliseconds(2000), [&] {
-    for (const auto& v : link.TakeParamValues()) {
-      if (v.request_id == request) {
-        PrintParam(v);
-        ++got;
-      }
-    }
-    return got == expected;
-  });
+  const std::vector<cyclops_link_ParamValue> values =
+      session.AwaitReplies(link.RequestAllParams(), expected, 2.0);
+  for (const cyclops_link_ParamValue& v : values) {
+    PrintParam(v);
+  }
+  const std::size_t got = values.size();
   if (got < expected) {
     std::fprintf(stderr, "%s: %zu of %zu parameters arrived\n", ProgramName(), got, expected);
     return kExitRequest;
@@ -291,25 +295,18 @@ int ListParams(Session& session) {
 namespace {
 
 int AwaitParam(Session& session, std::uint32_t request) {
-  std::optional<cyclops_link_ParamValue> reply;
-  session.PollUntil(milliseconds(1000), [&] {
-    for (const auto& v : session.link().TakeParamValues()) {
-      if (v.request_id == request) {
-        reply = v;
-      }
-    }
-    return reply.has_value();
-  });
-  if (!reply) {
+  const std::vector<cyclops_link_ParamValue> replies = session.AwaitReplies(request, 1, 1.0);
+  if (replies.empty()) {
     std::fprintf(stderr, "%s: no answer from the firmware\n", ProgramName());
     return kExitRequest;
   }
-  if (reply->id == cyclops_link_ParamId_PARAM_UNSPECIFIED) {
-    std::printf("parameter store: %s\n", cyclops_link_ParamStatus_name(reply->status));
+  const cyclops_link_ParamValue& reply = replies.front();
+  if (reply.id == cyclops_link_ParamId_PARAM_UNSPECIFIED) {
+    std::printf("parameter store: %s\n", cyclops_link_ParamStatus_name(reply.status));
   } else {
-    PrintParam(*reply);
+    PrintParam(reply);
   }
-  return reply->status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
+  return reply.status == cyclops_link_ParamStatus_PARAM_STATUS_OK ? 0 : kExitRequest;
 }
 
 std::optional<cyclops_link_ParamId> ParseName(const std::string& name) {

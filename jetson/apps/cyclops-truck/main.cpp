@@ -17,6 +17,7 @@
 #include <thread>
 #include <variant>
 
+#include "cyclops/common/clock.hpp"
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
 #include "cyclops/interfaces/sources.hpp"
@@ -35,6 +36,7 @@ namespace {
 
 using cyclops::Duration;
 using cyclops::TimePoint;
+using cyclops::ToSeconds;
 using cyclops::apps::ExitCode;
 namespace apps = cyclops::apps;
 namespace truck = cyclops::truck;
@@ -43,10 +45,6 @@ std::atomic<bool> g_stop{false};
 
 void OnSignal(int /*signal*/) {
   g_stop = true;
-}
-
-double Seconds(Duration d) {
-  return std::chrono::duration<double>(d).count();
 }
 
 struct Options {
@@ -171,7 +169,7 @@ class ControlLoop {
   // Begins the stop on a signal or when the duration is up; the exit code once the firmware
   // acknowledged it, is gone, or the timeout passed.
   std::optional<ExitCode> Shutdown(TimePoint now) {
-    const bool time_up = o_.duration_s > 0.0 && Seconds(now - devices_.start) >= o_.duration_s;
+    const bool time_up = o_.duration_s > 0.0 && ToSeconds(now - devices_.start) >= o_.duration_s;
     if ((g_stop || time_up) && !shutdown_since_) {
       shutdown_since_ = now;
       program_.BeginShutdown();
@@ -188,7 +186,7 @@ class ControlLoop {
                                                     : "the firmware is not connected"}});
       return acknowledged ? ExitCode::kOk : ExitCode::kStopNotAcknowledged;
     }
-    if (Seconds(now - *shutdown_since_) > o_.shutdown_timeout_s) {
+    if (ToSeconds(now - *shutdown_since_) > o_.shutdown_timeout_s) {
       log_.Warn("stopped", {{"acknowledged", "no"}, {"detail", "timed out"}});
       return ExitCode::kStopNotAcknowledged;
     }
@@ -204,7 +202,7 @@ class ControlLoop {
         program_.OnPlatoonState(std::get<cyclops::PlatoonState>(m));
       }
     }
-    program_.ControlStep(Seconds(period_));
+    program_.ControlStep(ToSeconds(period_));
     if (devices_.recording && !devices_.recording->status().ok() && !recording_failed_) {
       recording_failed_ = true;  // the truck drives on; its recording stops here
       log_.Warn("recording", {{"error", devices_.recording->status().message()}});
@@ -221,7 +219,7 @@ class ControlLoop {
 
   // The camera's frame, if a new one came, and the lidar's completed revolutions.
   void Perceive(TimePoint now) {
-    const double t_s = Seconds(now - devices_.start);
+    const double t_s = ToSeconds(now - devices_.start);
     auto frame = devices_.camera->Grab();
     if (!frame.ok()) {
       if (frame.status().message() != camera_error_) {

@@ -4,7 +4,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_library(cyclops_perception_lane STATIC src/bilinear_remap.cpp src/birds_eye.cpp
-  src/lane_detector.cpp src/row_scan.cpp src/view_binariser.cpp
+  src/lane_detector.cpp src/roi_mode.cpp src/row_scan.cpp src/view_binariser.cpp
   src/lane_config.cpp src/lane_overlay.cpp src/baseline_lane_detector.cpp)
 target_include_directories(cyclops_perception_lane PUBLIC include)
 target_include_directories(cyclops_perception_lane SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -19,7 +19,8 @@ if(BUILD_TESTING)
   cyclops_add_gtest(perception_lane_test
     SOURCES test/bilinear_remap_test.cpp test/row_scan_test.cpp test/view_binariser_test.cpp test/birds_eye_test.cpp test/lane_detector_test.cpp test/lane_config_test.cpp
       test/real_frames_test.cpp test/baseline_lane_detector_test.cpp
-    LIBS cyclops_perception_lane cyclops_interfaces cyclops_sim_sensors cyclops_sim_track opencv_imgproc
+    LIBS cyclops_perception_lane cyclops_interfaces cyclops_sim_sensors cyclops_sim_track
+      cyclops_common_testing opencv_imgproc
       opencv_imgcodecs
     LABELS unit)
   target_compile_definitions(perception_lane_test PRIVATE

@@ -6,16 +6,6 @@
 #include "cyclops/sim/obstacle_footprint.hpp"
 
 namespace cyclops::sim {
-namespace {
-
-perception::RoiMode RoiModeOf(const std::string& name) {
-  return name == "static" ? perception::RoiMode::kStatic
-         : name == "rows" ? perception::RoiMode::kRows
-                          : perception::RoiMode::kWedge;
-}
-
-}  // namespace
-
 CameraConfig CameraConfigFor(const Scenario& scenario, std::size_t i) {
   CameraConfig config;
   config.noise_dn = scenario.camera.noise_dn;
@@ -36,7 +26,7 @@ truck::TruckPerceptionConfig PerceptionOf(const Scenario& scenario, const Camera
   const auto& m = camera.mount;
   c.camera.pose = {m.forward_m, m.left_m, m.height_m, m.pitch_down_rad, m.yaw_rad, m.roll_rad};
   c.lane.preview_m = spec.geometry.lidar_forward_m + kPreviewAheadOfLidarM;
-  c.lane.roi_mode = RoiModeOf(scenario.perception.roi);
+  c.lane.roi_mode = scenario.perception.roi;
   c.geometry = spec.geometry;
   c.lidar_min_range_m = spec.lidar.min_range_m;
   c.lidar_max_range_m = spec.lidar.max_range_m;
