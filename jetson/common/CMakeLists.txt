@@ -1,6 +1,7 @@
 find_package(yaml-cpp REQUIRED)
 
-add_library(cyclops_common STATIC src/config.cpp src/frame_wire.cpp src/status.cpp)
+add_library(cyclops_common STATIC
+  src/config.cpp src/frame_wire.cpp src/param_spec.cpp src/status.cpp)
 target_include_directories(cyclops_common PUBLIC include)
 target_link_libraries(cyclops_common PUBLIC yaml-cpp)
 cyclops_set_warnings(cyclops_common)
@@ -14,7 +15,8 @@ cyclops_set_warnings(cyclops_camera_model)
 
 if(BUILD_TESTING)
   cyclops_add_gtest(common_test
-    SOURCES test/config_test.cpp test/frame_wire_test.cpp test/geometry_test.cpp test/status_test.cpp
+    SOURCES test/config_test.cpp test/frame_wire_test.cpp test/geometry_test.cpp
+      test/param_spec_test.cpp test/status_test.cpp
     LIBS cyclops_common
     LABELS unit)
   # Checked against OpenCV's own projection of the same models.
