@@ -5,7 +5,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_library(cyclops_perception_lane STATIC src/bilinear_remap.cpp src/birds_eye.cpp
   src/lane_detector.cpp src/row_scan.cpp src/view_binariser.cpp
-  src/lane_config.cpp src/lane_overlay.cpp src/baseline_lane_detector.cpp)
+  src/lane_config.cpp src/lane_overlay.cpp src/lane_params.cpp src/baseline_lane_detector.cpp)
 target_include_directories(cyclops_perception_lane PUBLIC include)
 target_include_directories(cyclops_perception_lane SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(cyclops_perception_lane

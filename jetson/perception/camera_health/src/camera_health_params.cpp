@@ -1,44 +1,65 @@
-#include <cmath>
-
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/perception/camera_health.hpp"
 
 namespace cyclops::perception {
+namespace {
 
-Result<CameraHealthParams> ParseCameraHealthParams(const ConfigNode& node) {
-  ConfigReader r(node);
-  CameraHealthParams p;
-  const auto whole_px = [&r](const char* key, int fallback) {
-    const double px = r.NumberOr(key, fallback, 1.0, 64.0);
-    if (r.ok() && px != std::floor(px)) {
-      r.Fail(key, "expected a whole number of pixels");
-    }
-    return static_cast<int>(px);
-  };
-  p.row_step_px = whole_px("row_step_px", p.row_step_px);
-  p.column_step_px = whole_px("column_step_px", p.column_step_px);
-  p.black_mean_max_dn = r.NumberOr("black_mean_max_dn", p.black_mean_max_dn, 0.0, 255.0);
-  p.black_latency_s = r.NumberOr("black_latency_s", p.black_latency_s, 0.0, 10.0);
-  p.saturated_level_dn = r.NumberOr("saturated_level_dn", p.saturated_level_dn, 1.0, 255.0);
-  p.saturated_fraction_min =
-      r.NumberOr("saturated_fraction_min", p.saturated_fraction_min, 0.0, 1.0);
-  p.saturated_latency_s = r.NumberOr("saturated_latency_s", p.saturated_latency_s, 0.0, 10.0);
-  p.low_contrast_std_max_dn =
-      r.NumberOr("low_contrast_std_max_dn", p.low_contrast_std_max_dn, 0.0, 128.0);
-  p.low_contrast_latency_s =
-      r.NumberOr("low_contrast_latency_s", p.low_contrast_latency_s, 0.0, 10.0);
-  p.frozen_mad_max_dn = r.NumberOr("frozen_mad_max_dn", p.frozen_mad_max_dn, 0.0, 255.0);
-  p.frozen_min_speed_mps = r.NumberOr("frozen_min_speed_mps", p.frozen_min_speed_mps, 0.0, 10.0);
-  p.frozen_latency_s = r.NumberOr("frozen_latency_s", p.frozen_latency_s, 0.0, 10.0);
-  p.frame_timeout_s = r.NumberOr("frame_timeout_s", p.frame_timeout_s, 0.001, 10.0);
-  p.recovery_s = r.NumberOr("recovery_s", p.recovery_s, 0.0, 10.0);
-  if (r.ok() && p.black_mean_max_dn >= p.saturated_level_dn) {
+using P = CameraHealthParams;
+
+std::optional<ParamError> Relations(const P& p) {
+  if (p.black_mean_max_dn >= p.saturated_level_dn) {
     // Otherwise a frame could be black and saturated at once.
-    r.Fail("black_mean_max_dn", "must be below saturated_level_dn");
+    return ParamError{"black_mean_max_dn", "must be below saturated_level_dn"};
   }
-  if (Status s = r.Finish(); !s.ok()) {
-    return s;
-  }
-  return p;
+  return std::nullopt;
+}
+
+const ParamSpec<P> kRows[] = {
+    {"row_step_px", [](P& p) -> int& { return p.row_step_px; }, "px", 1.0, 64.0,
+     "sample every n-th row"},
+    {"column_step_px", [](P& p) -> int& { return p.column_step_px; }, "px", 1.0, 64.0,
+     "sample every n-th pixel of a sampled row"},
+    {"black_mean_max_dn", [](P& p) -> double& { return p.black_mean_max_dn; }, "DN", 0.0, 255.0,
+     "black: mean below this"},
+    {"black_latency_s", [](P& p) -> double& { return p.black_latency_s; }, "s", 0.0, 10.0,
+     "black: held this long to raise"},
+    {"saturated_level_dn", [](P& p) -> double& { return p.saturated_level_dn; }, "DN", 1.0, 255.0,
+     "saturated: a sample at or above this is saturated"},
+    {"saturated_fraction_min", [](P& p) -> double& { return p.saturated_fraction_min; }, "", 0.0,
+     1.0, "saturated: more than this fraction of the samples"},
+    {"saturated_latency_s", [](P& p) -> double& { return p.saturated_latency_s; }, "s", 0.0, 10.0,
+     "saturated: held this long to raise"},
+    {"low_contrast_std_max_dn", [](P& p) -> double& { return p.low_contrast_std_max_dn; }, "DN",
+     0.0, 128.0, "low contrast: standard deviation below this"},
+    {"low_contrast_latency_s", [](P& p) -> double& { return p.low_contrast_latency_s; }, "s", 0.0,
+     10.0, "low contrast: held this long to raise"},
+    {"frozen_mad_max_dn", [](P& p) -> double& { return p.frozen_mad_max_dn; }, "DN", 0.0, 255.0,
+     "frozen: mean absolute difference to the previous frame below this"},
+    {"frozen_min_speed_mps", [](P& p) -> double& { return p.frozen_min_speed_mps; }, "m/s", 0.0,
+     10.0, "frozen: only while the truck moves faster than this"},
+    {"frozen_latency_s", [](P& p) -> double& { return p.frozen_latency_s; }, "s", 0.0, 10.0,
+     "frozen: held this long to raise"},
+    {"frame_timeout_s", [](P& p) -> double& { return p.frame_timeout_s; }, "s", 0.001, 10.0,
+     "timeout: no frame for this long"},
+    {"recovery_s", [](P& p) -> double& { return p.recovery_s; }, "s", 0.0, 10.0,
+     "a raised fault clears once its condition has been absent this long"},
+};
+
+const ParamTable<P> kTable{"camera_health", kRows, Relations};
+
+}  // namespace
+
+const ParamTable<CameraHealthParams>& CameraHealthParamTable() {
+  return kTable;
+}
+
+Status Validate(const CameraHealthParams& params) {
+  return ValidateParams(params, kTable);
+}
+
+Result<CameraHealthParams> ParseCameraHealthParams(const ConfigNode& node,
+                                                   const CameraHealthParams& defaults) {
+  return ParseParams(node, kTable, defaults);
 }
 
 }  // namespace cyclops::perception

@@ -102,24 +102,11 @@ Result<BirdsEyeCalibration> ParseBirdsEyeCalibration(const ConfigNode& root) {
   return c;
 }
 
-Status LaneDetectorParams::Validate() const {
-  if (blur_kernel_px < 1 || blur_kernel_px % 2 == 0) {
-    return {StatusCode::kInvalidArgument, "blur_kernel_px must be odd and positive"};
-  }
-  if (base_inner >= base_outer) {
-    return {StatusCode::kInvalidArgument, "base_inner must be below base_outer"};
-  }
-  if (min_span_m > curve_span_m) {
-    return {StatusCode::kInvalidArgument, "min_span_m must not exceed curve_span_m"};
-  }
-  return Status::Ok();
-}
-
-Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node) {
+Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node,
+                                                   const LaneDetectorParams& defaults) {
   ConfigReader r(node);
-  LaneDetectorParams p;
-  p.lane_width_m = r.NumberOr("lane_width_m", p.lane_width_m, 0.05, 10.0);
-  p.line_width_m = r.NumberOr("line_width_m", p.line_width_m, 0.001, 1.0);
+  LaneDetectorParams p = defaults;
+  ReadParams(r, LaneDetectorParamTable(), p);
   if (r.Has("colour_weights_bgr")) {
     const std::vector<ConfigNode> k = r.Sequence("colour_weights_bgr", true);
     if (k.size() != 3) {
@@ -133,7 +120,6 @@ Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node) {
       }
     }
   }
-  p.blur_kernel_px = static_cast<int>(r.NumberOr("blur_kernel_px", p.blur_kernel_px, 1, 31));
   if (const auto b = r.OptionalString("binarisation")) {
     if (*b == "global") {
       p.binarisation = Binarisation::kGlobal;
@@ -143,30 +129,6 @@ Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node) {
       r.Fail("binarisation", "'" + *b + "' is not global or adaptive");
     }
   }
-  p.global_threshold_dn = r.NumberOr("global_threshold_dn", p.global_threshold_dn, 0, 255);
-  p.adaptive_box_m = r.NumberOr("adaptive_box_m", p.adaptive_box_m, 0.001, 10.0);
-  p.adaptive_offset_dn = r.NumberOr("adaptive_offset_dn", p.adaptive_offset_dn, 0, 255);
-  p.histogram_fraction = r.NumberOr("histogram_fraction", p.histogram_fraction, 0.05, 1.0);
-  p.base_inner = r.NumberOr("base_inner", p.base_inner, 0.0, 3.0);
-  p.base_outer = r.NumberOr("base_outer", p.base_outer, 0.0, 3.0);
-  p.base_min_fill = r.NumberOr("base_min_fill", p.base_min_fill, 0.0, 1.0);
-  p.windows = static_cast<int>(r.NumberOr("windows", p.windows, 1, 100));
-  p.window_margin_m = r.NumberOr("window_margin_m", p.window_margin_m, 0.001, 10.0);
-  p.window_min_px = static_cast<int>(r.NumberOr("window_min_px", p.window_min_px, 1, 1e6));
-  p.prior_margin_m = r.NumberOr("prior_margin_m", p.prior_margin_m, 0.001, 10.0);
-  p.min_samples = static_cast<int>(r.NumberOr("min_samples", p.min_samples, 3, 1e5));
-  p.min_span_m = r.NumberOr("min_span_m", p.min_span_m, 0.0, 100.0);
-  p.curve_span_m = r.NumberOr("curve_span_m", p.curve_span_m, 0.0, 100.0);
-  p.outlier_m = r.NumberOr("outlier_m", p.outlier_m, 0.0001, 10.0);
-  p.curvature_prior_weight =
-      r.NumberOr("curvature_prior_weight", p.curvature_prior_weight, 0.0, 1e6);
-  p.width_tolerance = r.NumberOr("width_tolerance", p.width_tolerance, 0.0, 1.0);
-  p.parallel_tolerance = r.NumberOr("parallel_tolerance", p.parallel_tolerance, 0.0, 1.0);
-  p.max_curvature_per_m = r.NumberOr("max_curvature_per_m", p.max_curvature_per_m, 0.0, 100.0);
-  p.max_residual_m = r.NumberOr("max_residual_m", p.max_residual_m, 0.0001, 10.0);
-  p.preview_m = r.NumberOr("preview_m", p.preview_m, 0.0, 200.0);
-  p.smoothing = r.NumberOr("smoothing", p.smoothing, 0.01, 1.0);
-  p.lost_after_s = r.NumberOr("lost_after_s", p.lost_after_s, 0.0, 60.0);
   if (const auto m = r.OptionalString("roi_mode")) {
     if (*m == "static") {
       p.roi_mode = RoiMode::kStatic;
@@ -178,12 +140,9 @@ Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node) {
       r.Fail("roi_mode", "'" + *m + "' is not static, rows or wedge");
     }
   }
-  p.roi_margin_m = r.NumberOr("roi_margin_m", p.roi_margin_m, 0.0, 10.0);
+  CheckRelations(r, LaneDetectorParamTable(), p);
   if (Status s = r.Finish(); !s.ok()) {
     return s;
-  }
-  if (Status s = p.Validate(); !s.ok()) {
-    return Status(s.code(), node.Where() + ": " + s.message());
   }
   return p;
 }

@@ -56,3 +56,29 @@ std::optional<PathObstacle> NearestInSweptPath(std::span<const ScanPoint> points
 }
 
 }  // namespace cyclops::perception
+
+namespace cyclops::perception {
+namespace {
+
+using P = SweptPathParams;
+
+// The tractor's half width, the trailer's length and the lidar's place are the truck's
+// geometry, not tunables of this search: they are not rows.
+const ParamSpec<P> kRows[] = {
+    {"margin_m", [](P& p) -> double& { return p.margin_m; }, "m", 0.0, 1.0,
+     "added to the tractor's half width either side"},
+    {"max_distance_m", [](P& p) -> double& { return p.max_distance_m; }, "m", 0.0, 50.0,
+     "farther returns are not looked at", 1.0, ParamBounds::kOpenMin},
+    {"min_points", [](P& p) -> int& { return p.min_points; }, "", 1.0, 1000.0,
+     "the nearest obstacle is the n-th nearest return in the path"},
+};
+
+const ParamTable<P> kTable{"swept_path", kRows};
+
+}  // namespace
+
+const ParamTable<SweptPathParams>& SweptPathParamTable() {
+  return kTable;
+}
+
+}  // namespace cyclops::perception

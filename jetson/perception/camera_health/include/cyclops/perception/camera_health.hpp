@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "cyclops/common/config.hpp"
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/common/status.hpp"
 
 namespace cyclops::perception {
@@ -70,8 +71,13 @@ struct CameraHealthParams {
   double recovery_s = 0.1;
 };
 
-// Every key optional (defaults above); ranges checked, unknown keys refused, the key named.
-Result<CameraHealthParams> ParseCameraHealthParams(const ConfigNode& node);
+// Every key of the section `camera_health`, its unit and range (docs/params.md lists them).
+const ParamTable<CameraHealthParams>& CameraHealthParamTable();
+// Refuses values out of range; the message names the key.
+Status Validate(const CameraHealthParams& params);
+// Every key optional (over `defaults`); ranges checked, unknown keys refused, the key named.
+Result<CameraHealthParams> ParseCameraHealthParams(const ConfigNode& node,
+                                                   const CameraHealthParams& defaults = {});
 
 struct CameraFrameStats {
   double mean_dn = 0.0;

@@ -16,12 +16,14 @@
 // prior fit sum only their own spans of each row (a few dozen pixels), not the whole view.
 
 #include <array>
+#include <iosfwd>
 #include <opencv2/core/mat.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cyclops/common/config.hpp"
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/view_binariser.hpp"
 
@@ -88,8 +90,15 @@ struct LaneDetectorParams {
   Status Validate() const;
 };
 
-// Reads the detector's keys (all optional, defaults above), refusing unknown ones.
-Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node);
+// Every numeric key of the section `lane_detector`, its unit and range (docs/params.md); the
+// enums and the colour weights are read beside it.
+const ParamTable<LaneDetectorParams>& LaneDetectorParamTable();
+
+// Reads the detector's keys (all optional, over `defaults`), refusing unknown ones.
+Result<LaneDetectorParams> ParseLaneDetectorParams(const ConfigNode& node,
+                                                   const LaneDetectorParams& defaults = {});
+// The values in force as YAML that ParseLaneDetectorParams reads back, `indent` spaces in.
+void WriteLaneDetectorParamsYaml(std::ostream& out, const LaneDetectorParams& params, int indent);
 
 // The preceding trailer's rear face as the lidar measures it, in the vehicle frame.
 struct Occluder {

@@ -8,6 +8,7 @@
 
 #include "cyclops/common/config.hpp"
 #include "cyclops/common/geometry.hpp"
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/common/status.hpp"
 
 namespace cyclops::perception {
@@ -82,11 +83,15 @@ struct LidarTrackerParams {
   int max_tracks = 64;
 };
 
-// Refuses values the tracker cannot work with; the message names the field.
+// Every key of the section `lidar_tracker`, its unit and range (docs/params.md lists them).
+const ParamTable<LidarTrackerParams>& LidarTrackerParamTable();
+
+// Refuses values the tracker cannot work with; the message names the key.
 Status Validate(const LidarTrackerParams& params);
 
-// Reads a mapping of the keys above; missing keys keep their defaults, unknown keys and bad
+// Reads a mapping of the keys above; missing keys keep `defaults`, unknown keys and bad
 // values are refused with the file, the key and the reason.
-Result<LidarTrackerParams> ParseLidarTrackerParams(const ConfigNode& node);
+Result<LidarTrackerParams> ParseLidarTrackerParams(const ConfigNode& node,
+                                                   const LidarTrackerParams& defaults = {});
 
 }  // namespace cyclops::perception

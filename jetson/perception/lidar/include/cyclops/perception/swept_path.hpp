@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/perception/lidar_types.hpp"
 
 namespace cyclops::perception {
@@ -23,6 +24,9 @@ struct SweptPathParams {
   double max_distance_m = 4.0;     // farther is the slow-down zone's business at most
   int min_points = 3;
 };
+
+// The leader's section `swept_path` (docs/params.md lists it).
+const ParamTable<SweptPathParams>& SweptPathParamTable();
 
 struct PathObstacle {
   double distance_m = 0.0;  // along the path, from the lidar
