@@ -23,6 +23,7 @@ if(BUILD_TESTING)
       test/longitudinal/gap_controller_test.cpp
       test/longitudinal/speed_profile_test.cpp
       test/longitudinal/emergency_braking_test.cpp
+      test/params_test.cpp
       test/lateral/gain_schedule_test.cpp
       test/lateral/lane_keeping_test.cpp
       test/lateral/path_memory_test.cpp

@@ -369,3 +369,33 @@ std::vector<cyclops_link_Log> OpencrLink::TakeLogs() {
 }
 
 }  // namespace cyclops::comms
+
+namespace cyclops::comms {
+namespace {
+
+using P = OpencrLinkConfig;
+using Ms = std::chrono::milliseconds;
+
+// The truck id the firmware must report is the truck's identity, not a tunable.
+const ParamSpec<P> kRows[] = {
+    {"command_period_ms", [](P& p) -> Ms& { return p.command_period; }, "ms", 1.0, 1000.0,
+     "DriveCommand period while a fresh setpoint is set", 1e-3},
+    {"heartbeat_period_ms", [](P& p) -> Ms& { return p.heartbeat_period; }, "ms", 1.0, 10000.0,
+     "Heartbeat period", 1e-3},
+    {"telemetry_timeout_ms", [](P& p) -> Ms& { return p.telemetry_timeout; }, "ms", 1.0, 10000.0,
+     "no Telemetry for this long: the firmware is gone", 1e-3},
+    {"hello_retry_ms", [](P& p) -> Ms& { return p.hello_retry; }, "ms", 1.0, 10000.0,
+     "a Hello is repeated this often until the firmware answers", 1e-3},
+    {"setpoint_timeout_ms", [](P& p) -> Ms& { return p.setpoint_timeout; }, "ms", 1.0, 10000.0,
+     "an older setpoint is not sent", 1e-3},
+};
+
+const ParamTable<P> kTable{"opencr_link", kRows};
+
+}  // namespace
+
+const ParamTable<OpencrLinkConfig>& OpencrLinkParamTable() {
+  return kTable;
+}
+
+}  // namespace cyclops::comms

@@ -71,3 +71,27 @@ LaneKeepingOutput LaneKeeping::Update(double preview_error_m, double heading_err
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+// The velocity-scheduled gains are per truck (OriginalTruck) and not rows.
+const ParamSpec<LaneKeepingParams> kLaneKeepingParamsRows[] = {
+    {"lookback_m", [](LaneKeepingParams& p) -> double& { return p.lookback_m; }, "m", 0.0, 5.0,
+     "L: the heading error is taken this far behind the preview point"},
+    {"max_steer_rad", [](LaneKeepingParams& p) -> double& { return p.max_steer_rad; }, "rad", 0.0,
+     1.0, "the steering command is clamped to this", 1.0, ParamBounds::kOpenMin},
+    {"max_steer_rate_rad_per_s",
+     [](LaneKeepingParams& p) -> double& { return p.max_steer_rate_rad_per_s; }, "rad/s", 0.0,
+     100.0, "the steering command moves at most this fast", 1.0, ParamBounds::kOpenMin},
+};
+
+const ParamTable<LaneKeepingParams> kLaneKeepingParamsTable{"lane_keeping", kLaneKeepingParamsRows};
+
+}  // namespace
+
+const ParamTable<LaneKeepingParams>& LaneKeepingParamTable() {
+  return kLaneKeepingParamsTable;
+}
+
+}  // namespace cyclops::control

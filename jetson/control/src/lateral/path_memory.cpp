@@ -137,3 +137,34 @@ std::vector<double> PathMemory::StopPath() const {
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+// The wheelbase is the truck's geometry, not a row.
+const ParamSpec<PathMemoryParams> kPathMemoryParamsRows[] = {
+    {"lookahead_m", [](PathMemoryParams& p) -> double& { return p.lookahead_m; }, "m", 0.0, 5.0,
+     "pure pursuit lookahead along the remembered path", 1.0, ParamBounds::kOpenMin},
+    {"max_steer_rad", [](PathMemoryParams& p) -> double& { return p.max_steer_rad; }, "rad", 0.0,
+     1.0, "the steering command is clamped to this", 1.0, ParamBounds::kOpenMin},
+    {"spacing_m", [](PathMemoryParams& p) -> double& { return p.spacing_m; }, "m", 0.0, 1.0,
+     "a point closer than this to the last adds nothing", 1.0, ParamBounds::kOpenMin},
+    {"keep_behind_m", [](PathMemoryParams& p) -> double& { return p.keep_behind_m; }, "m", 0.0,
+     10.0, "points this far behind the rear axle are forgotten"},
+    {"plan_step_m", [](PathMemoryParams& p) -> double& { return p.plan_step_m; }, "m", 0.0, 2.0,
+     "the stop path's spacing, in wheel distance", 1.0, ParamBounds::kOpenMin},
+    {"plan_points", [](PathMemoryParams& p) -> std::size_t& { return p.plan_points; }, "", 1.0,
+     1000.0, "the stop path's points"},
+    {"rollout_step_m", [](PathMemoryParams& p) -> double& { return p.rollout_step_m; }, "m", 0.0,
+     1.0, "the rollout's integration step", 1.0, ParamBounds::kOpenMin},
+};
+
+const ParamTable<PathMemoryParams> kPathMemoryParamsTable{"path_memory", kPathMemoryParamsRows};
+
+}  // namespace
+
+const ParamTable<PathMemoryParams>& PathMemoryParamTable() {
+  return kPathMemoryParamsTable;
+}
+
+}  // namespace cyclops::control

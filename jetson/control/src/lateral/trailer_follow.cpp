@@ -38,3 +38,26 @@ TrailerFollowOutput TrailerFollow::Update(const TrailerFollowInput& input, doubl
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+// The lidar's place and the trucks' dimensions are the truck's geometry, not rows here.
+const ParamSpec<TrailerFollowParams> kTrailerFollowParamsRows[] = {
+    {"max_steer_rad", [](TrailerFollowParams& p) -> double& { return p.max_steer_rad; }, "rad", 0.0,
+     1.0, "the steering command is clamped to this", 1.0, ParamBounds::kOpenMin},
+    {"max_steer_rate_rad_per_s",
+     [](TrailerFollowParams& p) -> double& { return p.max_steer_rate_rad_per_s; }, "rad/s", 0.0,
+     100.0, "the steering command moves at most this fast", 1.0, ParamBounds::kOpenMin},
+};
+
+const ParamTable<TrailerFollowParams> kTrailerFollowParamsTable{"trailer_follow",
+                                                                kTrailerFollowParamsRows};
+
+}  // namespace
+
+const ParamTable<TrailerFollowParams>& TrailerFollowParamTable() {
+  return kTrailerFollowParamsTable;
+}
+
+}  // namespace cyclops::control

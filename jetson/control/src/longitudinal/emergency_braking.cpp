@@ -71,3 +71,43 @@ BrakingDecision EmergencyBraking::Assess(std::optional<double> obstacle_distance
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+std::optional<ParamError> EmergencyBrakingParamsRelations(const EmergencyBrakingParams& p) {
+  if (p.comfort_decel_mps2 > p.brake_decel_mps2) {
+    return ParamError{"comfort_decel_mps2", "must not exceed brake_decel_mps2"};
+  }
+  return std::nullopt;
+}
+
+// V_r^max is a platoon limit, not a row.
+const ParamSpec<EmergencyBrakingParams> kEmergencyBrakingParamsRows[] = {
+    {"brake_decel_mps2", [](EmergencyBrakingParams& p) -> double& { return p.brake_decel_mps2; },
+     "m/s^2", 0.0, 20.0, "what the truck can do at full braking", 1.0, ParamBounds::kOpenMin},
+    {"comfort_decel_mps2",
+     [](EmergencyBrakingParams& p) -> double& { return p.comfort_decel_mps2; }, "m/s^2", 0.0, 20.0,
+     "the slow-down limit's deceleration", 1.0, ParamBounds::kOpenMin},
+    {"latency_s", [](EmergencyBrakingParams& p) -> double& { return p.latency_s; }, "s", 0.0, 5.0,
+     "sensing and actuation dead time"},
+    {"standoff_m", [](EmergencyBrakingParams& p) -> double& { return p.standoff_m; }, "m", 0.0,
+     10.0, "stop this far from the obstacle"},
+    {"stop_margin_m", [](EmergencyBrakingParams& p) -> double& { return p.stop_margin_m; }, "m",
+     0.0, 10.0, "an ordinary stop aims this far beyond the standoff"},
+    {"brake_margin", [](EmergencyBrakingParams& p) -> double& { return p.brake_margin; }, "", 0.0,
+     1.0, "the emergency test allows (1 - this) of brake_decel_mps2", 1.0, ParamBounds::kOpenMax},
+    {"standstill_mps", [](EmergencyBrakingParams& p) -> double& { return p.standstill_mps; }, "m/s",
+     0.0, 1.0, "a latched brake lets go only below this speed"},
+};
+
+const ParamTable<EmergencyBrakingParams> kEmergencyBrakingParamsTable{
+    "emergency_braking", kEmergencyBrakingParamsRows, EmergencyBrakingParamsRelations};
+
+}  // namespace
+
+const ParamTable<EmergencyBrakingParams>& EmergencyBrakingParamTable() {
+  return kEmergencyBrakingParamsTable;
+}
+
+}  // namespace cyclops::control

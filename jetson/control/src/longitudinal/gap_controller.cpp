@@ -71,3 +71,34 @@ void GapController::Reset() {
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+// V_r^max is a platoon limit, not a row.
+const ParamSpec<GapControllerParams> kGapControllerParamsRows[] = {
+    {"kp_per_s", [](GapControllerParams& p) -> double& { return p.kp_per_s; }, "1/s", 0.0, 10.0,
+     "K_GP: reference speed per metre of gap error"},
+    {"kd", [](GapControllerParams& p) -> double& { return p.kd; }, "", 0.0, 10.0,
+     "K_GD: reference speed per gap-error rate"},
+    {"derivative_cutoff_hz",
+     [](GapControllerParams& p) -> double& { return p.derivative_cutoff_hz; }, "Hz", 0.0, 100.0,
+     "the gap error rate's low-pass cutoff", 1.0, ParamBounds::kOpenMin},
+    {"accel_cutoff_hz", [](GapControllerParams& p) -> double& { return p.accel_cutoff_hz; }, "Hz",
+     0.0, 100.0, "the predecessor's acceleration's low-pass cutoff", 1.0, ParamBounds::kOpenMin},
+    {"accel_deadband_mps2", [](GapControllerParams& p) -> double& { return p.accel_deadband_mps2; },
+     "m/s^2", 0.0, 10.0, "a predecessor slowing by less is taken as steady"},
+    {"time_gap_s", [](GapControllerParams& p) -> double& { return p.time_gap_s; }, "s", 0.0, 5.0,
+     "h: the gap grows by h times the speed; 0 keeps it constant"},
+};
+
+const ParamTable<GapControllerParams> kGapControllerParamsTable{"gap_controller",
+                                                                kGapControllerParamsRows};
+
+}  // namespace
+
+const ParamTable<GapControllerParams>& GapControllerParamTable() {
+  return kGapControllerParamsTable;
+}
+
+}  // namespace cyclops::control

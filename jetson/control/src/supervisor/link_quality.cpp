@@ -91,3 +91,38 @@ double LinkQuality::loss_fraction() const {
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+std::optional<ParamError> LinkQualityParamsRelations(const LinkQualityParams& p) {
+  if (p.min_samples > p.window_samples) {
+    return ParamError{"min_samples", "must not exceed window_samples"};
+  }
+  if (p.clear_below > p.lossy_above) {
+    return ParamError{"clear_below", "must not exceed lossy_above"};
+  }
+  return std::nullopt;
+}
+
+const ParamSpec<LinkQualityParams> kLinkQualityParamsRows[] = {
+    {"window_samples", [](LinkQualityParams& p) -> std::uint32_t& { return p.window_samples; }, "",
+     1.0, 100000.0, "sequence numbers the loss rate is taken over"},
+    {"min_samples", [](LinkQualityParams& p) -> std::uint32_t& { return p.min_samples; }, "", 1.0,
+     100000.0, "no verdict before the window spans this many (at most window_samples)"},
+    {"lossy_above", [](LinkQualityParams& p) -> double& { return p.lossy_above; }, "", 0.0, 1.0,
+     "loss fraction that makes the link lossy"},
+    {"clear_below", [](LinkQualityParams& p) -> double& { return p.clear_below; }, "", 0.0, 1.0,
+     "loss fraction that makes it good again (at most lossy_above)"},
+};
+
+const ParamTable<LinkQualityParams> kLinkQualityParamsTable{
+    "predecessor_link", kLinkQualityParamsRows, LinkQualityParamsRelations};
+
+}  // namespace
+
+const ParamTable<LinkQualityParams>& LinkQualityParamTable() {
+  return kLinkQualityParamsTable;
+}
+
+}  // namespace cyclops::control

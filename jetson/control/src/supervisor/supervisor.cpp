@@ -176,3 +176,34 @@ SupervisorDecision Supervisor::Step(const SupervisorInputs& in, double t_s, doub
 }
 
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+const ParamSpec<SupervisorParams> kSupervisorParamsRows[] = {
+    {"standstill_mps", [](SupervisorParams& p) -> double& { return p.standstill_mps; }, "m/s", 0.0,
+     1.0, "slower is standing still"},
+    {"controlled_decel_mps2",
+     [](SupervisorParams& p) -> double& { return p.controlled_decel_mps2; }, "m/s^2", 0.0, 10.0,
+     "SAFE_STOP and the camera-lost stop decelerate this hard", 1.0, ParamBounds::kOpenMin},
+    {"sensor_only_gap_factor",
+     [](SupervisorParams& p) -> double& { return p.sensor_only_gap_factor; }, "", 1.0, 10.0,
+     "the gap widens by this with V2V lost or lossy"},
+    {"speed_mismatch_mps", [](SupervisorParams& p) -> double& { return p.speed_mismatch_mps; },
+     "m/s", 0.0, 10.0, "measured against commanded speed: a mismatch beyond this"},
+    {"speed_mismatch_fraction",
+     [](SupervisorParams& p) -> double& { return p.speed_mismatch_fraction; }, "", 0.0, 1.0,
+     "... or this fraction of the command, if larger"},
+    {"speed_mismatch_s", [](SupervisorParams& p) -> double& { return p.speed_mismatch_s; }, "s",
+     0.0, 60.0, "... for this long is a fault", 1.0, ParamBounds::kOpenMin},
+};
+
+const ParamTable<SupervisorParams> kSupervisorParamsTable{"supervisor", kSupervisorParamsRows};
+
+}  // namespace
+
+const ParamTable<SupervisorParams>& SupervisorParamTable() {
+  return kSupervisorParamsTable;
+}
+
+}  // namespace cyclops::control

@@ -12,6 +12,7 @@
 
 #include "cyclops/common/byte_stream.hpp"
 #include "cyclops/common/clock.hpp"
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/link/endpoint.hpp"
 
 namespace cyclops::comms {
@@ -30,6 +31,9 @@ struct OpencrLinkConfig {
   // The truck this Jetson belongs to; a firmware reporting another is refused.
   std::optional<std::uint32_t> expected_truck_id;
 };
+
+// Every key of the section `opencr_link`, its unit and range (docs/params.md lists them).
+const ParamTable<OpencrLinkConfig>& OpencrLinkParamTable();
 
 enum class LinkState {
   kConnecting,  // sending Hello, waiting for the firmware's

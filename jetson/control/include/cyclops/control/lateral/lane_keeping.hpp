@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/control/lateral/gain_schedule.hpp"
 
 namespace cyclops::control {
@@ -28,6 +29,9 @@ struct LaneKeepingParams {
   // converted from deg/px at 831 px/m. Truck 0 is the LV; unknown ids get FV1's.
   static LaneKeepingParams OriginalTruck(std::uint32_t truck_id);
 };
+
+// Every key of the section `lane_keeping`, its unit and range (docs/params.md lists them).
+const ParamTable<LaneKeepingParams>& LaneKeepingParamTable();
 
 struct LaneKeepingOutput {
   double steer_rad = 0.0;

@@ -19,6 +19,8 @@
 #include <deque>
 #include <vector>
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct PathMemoryParams {
@@ -31,6 +33,9 @@ struct PathMemoryParams {
   std::size_t plan_points = 8;   // 1.6 m: a stop from 1.5 m/s coasts about 1.2 m
   double rollout_step_m = 0.02;  // the rollout's integration step
 };
+
+// Every key of the section `path_memory`, its unit and range (docs/params.md lists them).
+const ParamTable<PathMemoryParams>& PathMemoryParamTable();
 
 class PathMemory {
  public:

@@ -19,6 +19,8 @@
 // in angle and rate. Pure pursuit of a point on a circle settles on that circle, which is why
 // the aim point must be on the lane and not on the trailer.
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct TrailerFollowParams {
@@ -31,6 +33,9 @@ struct TrailerFollowParams {
   double max_steer_rad = 0.5;
   double max_steer_rate_rad_per_s = 3.0;
 };
+
+// Every key of the section `trailer_follow`, its unit and range (docs/params.md lists them).
+const ParamTable<TrailerFollowParams>& TrailerFollowParamTable();
 
 struct TrailerFollowInput {
   double gap_m = 0.0;                 // lidar to the face centre, along the follower's x axis

@@ -38,6 +38,8 @@
 
 #include <optional>
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct EmergencyBrakingParams {
@@ -52,6 +54,9 @@ struct EmergencyBrakingParams {
   double brake_margin = 0.2;
   double standstill_mps = 0.02;  // a latched brake lets go only below this speed
 };
+
+// Every key of the section `emergency_braking`, its unit and range (docs/params.md lists them).
+const ParamTable<EmergencyBrakingParams>& EmergencyBrakingParamTable();
 
 struct BrakingDecision {
   double speed_limit_mps = 0.0;  // +inf when there is no limit; 0 while braking

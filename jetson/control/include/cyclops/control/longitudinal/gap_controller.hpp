@@ -13,6 +13,8 @@
 
 #include <optional>
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct GapControllerParams {
@@ -26,6 +28,9 @@ struct GapControllerParams {
   double accel_deadband_mps2 = 0.3;
   double time_gap_s = 0.0;  // h; 0 keeps the commanded gap constant
 };
+
+// Every key of the section `gap_controller`, its unit and range (docs/params.md lists them).
+const ParamTable<GapControllerParams>& GapControllerParamTable();
 
 class GapController {
  public:

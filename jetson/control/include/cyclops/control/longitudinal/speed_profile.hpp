@@ -4,6 +4,8 @@
 // acceleration and deceleration (a step in the target must not become a step in the
 // reference: the followers feed it forward).
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct SpeedProfileParams {
@@ -11,6 +13,9 @@ struct SpeedProfileParams {
   double max_decel_mps2 = 0.5;
   double max_speed_mps = 1.4;  // V_r^max
 };
+
+// Every key of the section `speed_profile`, its unit and range (docs/params.md lists them).
+const ParamTable<SpeedProfileParams>& SpeedProfileParamTable();
 
 class SpeedProfile {
  public:

@@ -10,6 +10,8 @@
 // Verdicts have hysteresis: late above late_above_s, good again below clear_below_s; stale
 // above stale_above_s, no longer once below late_above_s.
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct LinkLatencyParams {
@@ -18,6 +20,9 @@ struct LinkLatencyParams {
   double stale_above_s = 0.15;  // four states' worth at 30 Hz: the silence that may be a crash
   double smoothing = 0.2;       // weight of a new sample in the average: about 5 states
 };
+
+// Every key of the section `predecessor_latency`, its unit and range (docs/params.md lists them).
+const ParamTable<LinkLatencyParams>& LinkLatencyParamTable();
 
 class LinkLatency {
  public:

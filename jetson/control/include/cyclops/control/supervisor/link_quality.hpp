@@ -20,6 +20,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct LinkQualityParams {
@@ -32,6 +34,9 @@ struct LinkQualityParams {
   double lossy_above = 0.10;  // loss fraction that makes the link lossy
   double clear_below = 0.05;  // loss fraction that makes it good again
 };
+
+// Every key of the section `predecessor_link`, its unit and range (docs/params.md lists them).
+const ParamTable<LinkQualityParams>& LinkQualityParamTable();
 
 class LinkQuality {
  public:

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/control/supervisor/modes.hpp"
 
 namespace cyclops::control {
@@ -47,6 +48,9 @@ struct SupervisorParams {
   double speed_mismatch_fraction = 0.3;  // of the command, if that is larger
   double speed_mismatch_s = 2.0;
 };
+
+// Every key of the section `supervisor`, its unit and range (docs/params.md lists them).
+const ParamTable<SupervisorParams>& SupervisorParamTable();
 
 // The monitors' verdicts for one cycle. Freshness is judged by the caller against each
 // input's age limit.
