@@ -14,6 +14,12 @@ target_link_libraries(cyclops_truck_perception
     cyclops_perception_camera_health)
 cyclops_set_warnings(cyclops_truck_perception)
 
+# Every module's parameters from one `params:` mapping, and docs/params.md from their tables.
+add_library(cyclops_truck_params STATIC src/params_loader.cpp)
+target_include_directories(cyclops_truck_params PUBLIC include)
+target_link_libraries(cyclops_truck_params PUBLIC cyclops_truck_perception)
+cyclops_set_warnings(cyclops_truck_params)
+
 # The program: perception and the stack behind one set of inputs, with recording and a
 # bit-exact replay of what was recorded.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)

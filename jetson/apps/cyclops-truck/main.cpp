@@ -54,6 +54,7 @@ double Seconds(Duration d) {
 
 struct Options {
   std::string config;
+  bool print_params = false;
   std::string port;
   std::string camera;
   std::string lidar;
@@ -530,7 +531,12 @@ int Main(int argc, char** argv) {
   app.add_option("--log-format", o.log_format, "text or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));
+  app.add_flag("--print-params", o.print_params,
+               "Print every module's parameters in force (YAML, the file's `params:`) and exit");
   CLI11_PARSE(app, argc, argv);
+  if (o.print_params) {
+    return cyclops::apps::PrintParams(o.config);
+  }
   return Run(o);
 }
 

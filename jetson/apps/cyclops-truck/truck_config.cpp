@@ -1,11 +1,13 @@
 #include "truck_config.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <numbers>
 
 #include "cyclops/common/config.hpp"
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/lane_detector.hpp"
+#include "cyclops/truck/params_loader.hpp"
 
 namespace cyclops::apps {
 namespace {
@@ -130,6 +132,8 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
     c.local_center = command;
   }
   c.control_rate_hz = r.NumberOr("control_rate_hz", c.control_rate_hz, 5.0, 200.0);
+  // Read last, over everything above and the perception file: what it names wins.
+  const std::optional<ConfigNode> params = r.Child("params", false);
   if (Status s = r.Finish(); !s.ok()) {
     return s;
   }
@@ -143,8 +147,23 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
     swept.lidar_forward_m = c.perception.lidar_forward_m;
     c.perception.obstacle_path = swept;
   }
+  if (params) {
+    if (Status s = truck::LoadModuleParams(*params, c.stack, c.perception); !s.ok()) {
+      return s;
+    }
+  }
   c.files = {path, perception_file};
   return c;
+}
+
+int PrintParams(const std::string& path) {
+  const Result<TruckProgramConfig> c = LoadTruckConfig(path);
+  if (!c.ok()) {
+    std::cerr << "cyclops-truck: " << c.status().message() << "\n";
+    return 2;
+  }
+  truck::WriteModuleParams(std::cout, c->stack, c->perception);
+  return 0;
 }
 
 }  // namespace cyclops::apps

@@ -40,4 +40,8 @@ struct TruckProgramConfig {
 
 Result<TruckProgramConfig> LoadTruckConfig(const std::string& path);
 
+// Loads `path` and prints every module's parameters in force as a `params:` mapping that the
+// file may carry; the exit status (2, with the reason on stderr, if the file is refused).
+int PrintParams(const std::string& path);
+
 }  // namespace cyclops::apps

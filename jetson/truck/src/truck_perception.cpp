@@ -22,6 +22,7 @@ Result<TruckPerception> TruckPerception::Create(const TruckPerceptionConfig& con
 
 TruckPerception::TruckPerception(const TruckPerceptionConfig& config)
     : lidar_(config.lidar),
+      health_(config.camera_health),
       min_range_m_(config.lidar_min_range_m),
       max_range_m_(config.lidar_max_range_m),
       lidar_forward_m_(config.lidar_forward_m),
@@ -104,6 +105,40 @@ std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_
   est.confidence = track->confidence;
   est.stamp = stamp;
   return est;
+}
+
+}  // namespace cyclops::truck
+
+namespace cyclops::truck {
+namespace {
+
+using P = TruckPerceptionConfig;
+
+std::optional<ParamError> Relations(const P& p) {
+  if (!(p.lidar_min_range_m < p.lidar_max_range_m)) {
+    return ParamError{"lidar_max_range_m", "must be above lidar_min_range_m"};
+  }
+  return std::nullopt;
+}
+
+// The lidar's place is the truck's geometry, not a row.
+const ParamSpec<P> kRows[] = {
+    {"lidar_min_range_m", [](P& p) -> double& { return p.lidar_min_range_m; }, "m", 0.0, 100.0,
+     "nearer lidar returns are dropped"},
+    {"lidar_max_range_m", [](P& p) -> double& { return p.lidar_max_range_m; }, "m", 0.0, 100.0,
+     "farther lidar returns are dropped", 1.0, ParamBounds::kOpenMin},
+    {"health_gates_lane", [](P& p) -> bool& { return p.health_gates_lane; }, "", 0.0, 0.0,
+     "an unhealthy camera yields no lane"},
+    {"original_detector", [](P& p) -> bool& { return p.original_detector; }, "", 0.0, 0.0,
+     "the original implementation's lane detector instead of ours"},
+};
+
+const ParamTable<P> kTable{"truck_perception", kRows, Relations};
+
+}  // namespace
+
+const ParamTable<TruckPerceptionConfig>& TruckPerceptionParamTable() {
+  return kTable;
 }
 
 }  // namespace cyclops::truck

@@ -370,3 +370,50 @@ void TruckStack::ControlStep(double dt_s) {
 }
 
 }  // namespace cyclops::truck
+
+namespace cyclops::truck {
+namespace {
+
+using P = TruckStackConfig;
+
+// The truck's identity and V_r^max are not rows: the truck file's truck_id and the platoon's
+// limits set them.
+const ParamSpec<P> kRows[] = {
+    {"lane_timeout_s", [](P& p) -> Duration& { return p.lane_timeout; }, "s", 0.0, 60.0,
+     "an older lane estimate is stale", 1.0, ParamBounds::kOpenMin},
+    {"camera_timeout_s", [](P& p) -> Duration& { return p.camera_timeout; }, "s", 0.0, 60.0,
+     "an older camera report is stale", 1.0, ParamBounds::kOpenMin},
+    {"camera_fault_latency_s", [](P& p) -> Duration& { return p.camera_fault_latency; }, "s", 0.0,
+     60.0, "camera health's longest latency: the lane seen in it is forgotten on a fault", 1.0,
+     ParamBounds::kOpenMin},
+    {"lidar_timeout_s", [](P& p) -> Duration& { return p.lidar_timeout; }, "s", 0.0, 60.0,
+     "an older lidar report is stale", 1.0, ParamBounds::kOpenMin},
+    {"trailer_timeout_s", [](P& p) -> Duration& { return p.trailer_timeout; }, "s", 0.0, 60.0,
+     "an older trailer track is stale", 1.0, ParamBounds::kOpenMin},
+    {"predecessor_timeout_s", [](P& p) -> Duration& { return p.predecessor_timeout; }, "s", 0.0,
+     60.0, "the predecessor's V2V silent this long is lost", 1.0, ParamBounds::kOpenMin},
+    {"predecessor_late_s", [](P& p) -> Duration& { return p.predecessor_late; }, "s", 0.0, 60.0,
+     "silent this long, the predecessor may have stopped on its own", 1.0, ParamBounds::kOpenMin},
+    {"predecessor_confirm_s", [](P& p) -> Duration& { return p.predecessor_confirm; }, "s", 0.0,
+     60.0, "coasting on that assumption this long before the lidar says", 1.0,
+     ParamBounds::kOpenMin},
+    {"center_timeout_s", [](P& p) -> Duration& { return p.center_timeout; }, "s", 0.0, 60.0,
+     "the control centre silent this long is lost", 1.0, ParamBounds::kOpenMin},
+    {"predecessor_stop_lag_s", [](P& p) -> double& { return p.predecessor_stop_lag_s; }, "s", 0.0,
+     10.0, "a coasting truck's speed follows its reference with this time constant", 1.0,
+     ParamBounds::kOpenMin},
+    {"min_lane_confidence", [](P& p) -> double& { return p.min_lane_confidence; }, "", 0.0, 1.0,
+     "a less confident lane estimate is not used"},
+    {"gap_reference_rate_mps", [](P& p) -> double& { return p.gap_reference_rate_mps; }, "m/s", 0.0,
+     10.0, "the gap reference moves at most this fast", 1.0, ParamBounds::kOpenMin},
+};
+
+const ParamTable<P> kTable{"truck_stack", kRows};
+
+}  // namespace
+
+const ParamTable<TruckStackConfig>& TruckStackParamTable() {
+  return kTable;
+}
+
+}  // namespace cyclops::truck

@@ -24,6 +24,7 @@ struct TruckPerceptionConfig {
   perception::BirdsEyeCalibration camera;  // the lens and its pose on the cab
   perception::LaneDetectorParams lane;     // its preview point and ROI mode among them
   perception::LidarTrackerParams lidar;
+  perception::CameraHealthParams camera_health;
   double lidar_forward_m = 0.30;  // the lidar ahead of the rear axle
   double lidar_min_range_m = 0.2;
   double lidar_max_range_m = 25.0;
@@ -37,6 +38,9 @@ struct TruckPerceptionConfig {
   // emergency braking, rather than a tracked trailer in the lane gate.
   std::optional<perception::SweptPathParams> obstacle_path;
 };
+
+// Its own scalars, the section `truck_perception` (docs/params.md lists them).
+const ParamTable<TruckPerceptionConfig>& TruckPerceptionParamTable();
 
 class TruckPerception {
  public:

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/control/lateral/lane_keeping.hpp"
 #include "cyclops/control/lateral/path_memory.hpp"
@@ -83,6 +84,10 @@ struct TruckStackConfig {
   static constexpr double kHighestSpeedLimitMps = 2.0;
   bool leader() const { return truck_id == 0; }
 };
+
+// Its own scalars (the ages, the predecessor's stop lag), the section `truck_stack`
+// (docs/params.md lists them); the modules' parameters have their own sections.
+const ParamTable<TruckStackConfig>& TruckStackParamTable();
 
 class TruckStack {
  public:
