@@ -8,6 +8,7 @@ add_library(cyclops_sim_runner STATIC src/scenario.cpp src/fault_schedule.cpp sr
 target_include_directories(cyclops_sim_runner PUBLIC include)
 target_link_libraries(cyclops_sim_runner
   PUBLIC cyclops_sim_world cyclops_truck_stack cyclops_truck_perception cyclops_truck_program
+    cyclops_truck_params
     cyclops_common
     cyclops_perception_lane cyclops_perception_lidar cyclops_perception_camera_health
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)

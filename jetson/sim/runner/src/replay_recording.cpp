@@ -44,7 +44,11 @@ Result<SimReplay> ReplayRecording(const std::string& path) {
     return Status(StatusCode::kInvalidArgument,
                   path + ": the scenario has no truck '" + out.truck + "' at its recorded place");
   }
-  const TruckProgramSpec spec = ProgramSpecFor(*scenario, index);
+  const Result<TruckProgramSpec> spec_or = ProgramSpecFor(*scenario, index);
+  if (!spec_or.ok()) {
+    return spec_or.status();
+  }
+  const TruckProgramSpec& spec = *spec_or;
   const truck::ProgramFactory make = [&spec](ByteStream& link, const Clock& clock,
                                              truck::RecordSink* sink) {
     return truck::TruckProgram::Create(spec.stack, spec.perception, link, clock, sink);

@@ -183,8 +183,12 @@ class Run {
           // configuration); drawing only that keeps three cameras in real time.
           const TruckSpec spec =
               TruckSpec::ForTruck(scenario.trucks[i].id, scenario.trucks[i].name);
-          Result<truck::TruckPerception> reads =
-              truck::TruckPerception::Create(PerceptionOf(scenario, config, spec, i == 0));
+          truck::TruckPerceptionConfig served = PerceptionOf(scenario, config, spec, i == 0);
+          truck::TruckStackConfig unused;
+          if (status_ = scenario.ApplyParams(i, unused, served); !status_.ok()) {
+            return;
+          }
+          Result<truck::TruckPerception> reads = truck::TruckPerception::Create(served);
           if (!reads.ok()) {
             status_ = reads.status();
             return;
@@ -390,7 +394,11 @@ class Run {
   }
 
   Status StartStack(std::size_t i) {
-    const TruckProgramSpec spec = ProgramSpecFor(scenario_, i);
+    const Result<TruckProgramSpec> spec_or = ProgramSpecFor(scenario_, i);
+    if (!spec_or.ok()) {
+      return spec_or.status();
+    }
+    const TruckProgramSpec& spec = *spec_or;
     Result<std::unique_ptr<truck::TruckProgram>> program =
         truck::TruckProgram::Create(spec.stack, spec.perception, world_.truck(i).link(),
                                     world_.clock(), sinks_.empty() ? nullptr : sinks_[i].get());
@@ -933,7 +941,7 @@ Status CheckServable(const Scenario& scenario) {
   return Status::Ok();
 }
 
-TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
+Result<TruckProgramSpec> ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   TruckProgramSpec spec;
   spec.stack = truck::TruckStackConfig::ForTruck(scenario.trucks[index].id);
   // The truck ahead in the scenario, whatever the ids.
@@ -944,6 +952,13 @@ TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
     const TruckSpec truck =
         TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);
     spec.perception = PerceptionOf(scenario, CameraConfigFor(scenario, index), truck, index == 0);
+  }
+  // Without perception the perception sections are read for their errors only.
+  truck::TruckPerceptionConfig unused;
+  if (Status s =
+          scenario.ApplyParams(index, spec.stack, spec.perception ? *spec.perception : unused);
+      !s.ok()) {
+    return s;
   }
   return spec;
 }

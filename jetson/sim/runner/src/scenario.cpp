@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "cyclops/common/config.hpp"
+#include "cyclops/truck/params_loader.hpp"
+#include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_stack.hpp"
 
 namespace cyclops::sim {
@@ -155,6 +157,9 @@ Result<Scenario> Scenario::FromConfig(const ConfigNode& root, const std::string&
     ScenarioTruck truck;
     truck.name = t.String("name");
     truck.id = static_cast<std::uint32_t>(t.Number("id", 0.0, 255.0));
+    if (const auto params = t.Child("params", false)) {
+      truck.params = std::make_shared<const ConfigNode>(*params);
+    }
     if (t.ok() && !names.insert(truck.name).second) {
       t.Fail("name", "two trucks are named '" + truck.name + "'");
     }
@@ -266,6 +271,19 @@ Result<Scenario> Scenario::FromConfig(const ConfigNode& root, const std::string&
     }
   }
 
+  if (const auto params = r.Child("params", false)) {
+    sc.params = std::make_shared<const ConfigNode>(*params);
+  }
+  // Refused here, not when a truck starts: each truck's parameters over its defaults.
+  for (std::size_t i = 0; i < sc.trucks.size() && r.ok(); ++i) {
+    truck::TruckStackConfig stack = truck::TruckStackConfig::ForTruck(sc.trucks[i].id);
+    truck::TruckPerceptionConfig perception;
+    if (i == 0) {
+      perception.obstacle_path.emplace();
+    }
+    r.Absorb(sc.ApplyParams(i, stack, perception));
+  }
+
   if (const auto outputs = r.Child("outputs", false)) {
     ConfigReader o(*outputs);
     sc.sample_rate_hz = o.NumberOr("sample_rate_hz", 20.0, 1.0, 1000.0);
@@ -340,6 +358,19 @@ Scenario::Targets Scenario::TargetsAt(double t_s) const {
     }
   }
   return out;
+}
+
+Status Scenario::ApplyParams(std::size_t index, truck::TruckStackConfig& truck_stack,
+                             truck::TruckPerceptionConfig& truck_perception) const {
+  if (params) {
+    if (Status s = truck::LoadModuleParams(*params, truck_stack, truck_perception); !s.ok()) {
+      return s;
+    }
+  }
+  if (index < trucks.size() && trucks[index].params) {
+    return truck::LoadModuleParams(*trucks[index].params, truck_stack, truck_perception);
+  }
+  return Status::Ok();
 }
 
 }  // namespace cyclops::sim

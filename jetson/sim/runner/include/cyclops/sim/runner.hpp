@@ -92,7 +92,7 @@ struct TruckProgramSpec {
   truck::TruckStackConfig stack;
   std::optional<truck::TruckPerceptionConfig> perception;
 };
-TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index);
+Result<TruckProgramSpec> ProgramSpecFor(const Scenario& scenario, std::size_t index);
 
 // Whether a TruckHost can run the scenario: not with V2V or Jetson faults, which are the
 // network's and the processes' (the reason names the file, the key and the truck).

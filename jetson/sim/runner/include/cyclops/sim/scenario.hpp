@@ -6,6 +6,7 @@
 // outputs. Every key is checked; an error names the file, the key and the reason.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,10 @@
 namespace cyclops {
 class ConfigNode;
 }
+namespace cyclops::truck {
+struct TruckStackConfig;
+struct TruckPerceptionConfig;
+}  // namespace cyclops::truck
 
 namespace cyclops::sim {
 
@@ -86,6 +91,8 @@ struct NetworkSpec {
 struct ScenarioTruck {
   std::string name;
   std::uint32_t id = 0;
+  // Its modules' parameters (the `params:` of a truck file), over the scenario's; none if null.
+  std::shared_ptr<const ConfigNode> params;
 };
 
 // Where the stacks' lane and trailer estimates come from: the simulator's ground truth at the
@@ -150,6 +157,12 @@ struct Scenario {
   bool write_csv = true;
   bool write_json = true;
   bool write_png = true;
+  // Every truck's modules' parameters (the `params:` of a truck file); none if null.
+  std::shared_ptr<const ConfigNode> params;
+
+  // The scenario's `params:`, then truck `index`'s own, over its stack's and perception's.
+  Status ApplyParams(std::size_t index, truck::TruckStackConfig& truck_stack,
+                     truck::TruckPerceptionConfig& truck_perception) const;
 
   static Result<Scenario> Load(const std::string& path);
   static Result<Scenario> Parse(const std::string& text, const std::string& name,
