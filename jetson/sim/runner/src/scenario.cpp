@@ -158,7 +158,8 @@ Result<Scenario> Scenario::FromConfig(const ConfigNode& root, const std::string&
     truck.name = t.String("name");
     truck.id = static_cast<std::uint32_t>(t.Number("id", 0.0, 255.0));
     if (const auto params = t.Child("params", false)) {
-      truck.params = std::make_shared<const ConfigNode>(*params);
+      sc.truck_params.resize(sc.trucks.size() + 1);
+      sc.truck_params.back() = std::make_shared<const ConfigNode>(*params);
     }
     if (t.ok() && !names.insert(truck.name).second) {
       t.Fail("name", "two trucks are named '" + truck.name + "'");
@@ -367,8 +368,8 @@ Status Scenario::ApplyParams(std::size_t index, truck::TruckStackConfig& truck_s
       return s;
     }
   }
-  if (index < trucks.size() && trucks[index].params) {
-    return truck::LoadModuleParams(*trucks[index].params, truck_stack, truck_perception);
+  if (index < truck_params.size() && truck_params[index]) {
+    return truck::LoadModuleParams(*truck_params[index], truck_stack, truck_perception);
   }
   return Status::Ok();
 }

@@ -4,6 +4,9 @@
 
 #include <string>
 
+#include "cyclops/truck/truck_perception.hpp"
+#include "cyclops/truck/truck_stack.hpp"
+
 namespace cyclops::sim {
 namespace {
 
@@ -209,6 +212,41 @@ TEST(Scenario, TheShippedScenariosLoad) {
     ASSERT_TRUE(s.ok()) << s.status().message();
     EXPECT_EQ(s->trucks.size(), 3u);
   }
+}
+
+TEST(Scenario, ModuleParamsApplyToEveryTruckThenToOne) {
+  const Result<Scenario> s = Parse(R"(
+name: t
+duration_s: 10
+track: tracks/oval.yaml
+trucks:
+  - {name: LV, id: 0}
+  - {name: FV1, id: 1, params: {gap_controller: {kp_per_s: 0.7}}}
+center:
+  schedule:
+    - {t_s: 0, speed_mps: 0.6, gap_m: 1.2}
+params:
+  gap_controller: {kp_per_s: 0.6, kd: 0.2}
+  lidar_tracker: {sector_half_angle_deg: 40}
+)");
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  truck::TruckStackConfig stack;
+  truck::TruckPerceptionConfig perception;
+  ASSERT_TRUE(s->ApplyParams(0, stack, perception).ok());
+  EXPECT_DOUBLE_EQ(stack.gap.kp_per_s, 0.6);
+  EXPECT_DOUBLE_EQ(stack.gap.kd, 0.2);
+  EXPECT_NEAR(perception.lidar.sector_half_angle_rad, 40.0 * kParamDegToRad, 1e-15);
+  stack = {};
+  ASSERT_TRUE(s->ApplyParams(1, stack, perception).ok());
+  EXPECT_DOUBLE_EQ(stack.gap.kp_per_s, 0.7);
+  EXPECT_DOUBLE_EQ(stack.gap.kd, 0.2);
+}
+
+TEST(Scenario, BadModuleParamsAreRefusedAtLoadWithTheKey) {
+  EXPECT_EQ(ErrorOf(kMinimal + "params: {supervisor: {speed_mismatch_s: 0}}\n"),
+            "s.yaml: params.supervisor.speed_mismatch_s: 0 is out of range (0, 60] s");
+  EXPECT_EQ(ErrorOf(kMinimal + "params: {lane_keeping: {lookback: 1}}\n"),
+            "s.yaml: params.lane_keeping.lookback: unknown key");
 }
 
 }  // namespace

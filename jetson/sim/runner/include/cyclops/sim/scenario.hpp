@@ -91,8 +91,6 @@ struct NetworkSpec {
 struct ScenarioTruck {
   std::string name;
   std::uint32_t id = 0;
-  // Its modules' parameters (the `params:` of a truck file), over the scenario's; none if null.
-  std::shared_ptr<const ConfigNode> params;
 };
 
 // Where the stacks' lane and trailer estimates come from: the simulator's ground truth at the
@@ -159,6 +157,9 @@ struct Scenario {
   bool write_png = true;
   // Every truck's modules' parameters (the `params:` of a truck file); none if null.
   std::shared_ptr<const ConfigNode> params;
+  // By truck index, a truck's own `params:`, over the scenario's (null: none; may be shorter
+  // than trucks).
+  std::vector<std::shared_ptr<const ConfigNode>> truck_params;
 
   // The scenario's `params:`, then truck `index`'s own, over its stack's and perception's.
   Status ApplyParams(std::size_t index, truck::TruckStackConfig& truck_stack,
