@@ -49,6 +49,7 @@ void OnSignal(int /*signal*/) {
 
 struct Options {
   std::string config;
+  bool print_params = false;
   std::string port;
   std::string camera;
   std::string lidar;
@@ -396,8 +397,13 @@ int Main(int argc, char** argv) {
   app.add_option("--log-format", o.log_format, "text or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));
+  app.add_flag("--print-params", o.print_params,
+               "Print every module's parameters in force (YAML, the file's `params:`) and exit");
   app.footer(cyclops::apps::kExitCodesHelp);
   CLI11_PARSE(app, argc, argv);
+  if (o.print_params) {
+    return cyclops::apps::PrintParams(o.config);
+  }
   return cyclops::apps::ToInt(Run(o));
 }
 

@@ -21,17 +21,22 @@ TEST(LidarTrackerParams, DefaultsAreValid) {
 
 TEST(LidarTrackerParams, ParsesKeysWithUnits) {
   const Result<LidarTrackerParams> p = ParseText(
-      "mount_yaw_deg: 180\nmount_x_m: 0.12\nsector_half_angle_deg: 45\nmin_group_points: 4\n"
+      "mount_yaw_deg: 180\nsector_half_angle_deg: 45\nmin_group_points: 4\n"
       "lane_gate: false\ntrack_timeout_s: 0.5\nextend_free_ends: false\n");
   ASSERT_TRUE(p.ok()) << p.status().message();
   EXPECT_NEAR(p->mount_yaw_rad, 3.14159265358979, 1e-12);
-  EXPECT_DOUBLE_EQ(p->mount_offset.x_m, 0.12);
   EXPECT_NEAR(p->sector_half_angle_rad, 45.0 * kDegToRad, 1e-12);
   EXPECT_EQ(p->min_group_points, 4);
   EXPECT_FALSE(p->lane_gate);
   EXPECT_FALSE(p->extend_free_ends);
   EXPECT_DOUBLE_EQ(p->track_timeout_s, 0.5);
   EXPECT_EQ(p->birth_hits, LidarTrackerParams{}.birth_hits);  // untouched default
+}
+
+TEST(LidarTrackerParams, TheMountIsTheTrucksGeometryNotATrackerParameter) {
+  const Result<LidarTrackerParams> p = ParseText("mount_x_m: 0.12\n");
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("mount_x_m"), std::string::npos) << p.status().message();
 }
 
 TEST(LidarTrackerParams, BadValuesAreRefusedNamingTheKey) {

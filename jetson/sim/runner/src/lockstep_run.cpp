@@ -73,7 +73,11 @@ LockstepRun::LockstepRun(const Scenario& scenario, Track track, const Road& road
 }
 
 Status LockstepRun::StartStack(std::size_t i) {
-  const TruckProgramSpec spec = ProgramSpecFor(scenario_, i);
+  const Result<TruckProgramSpec> spec_or = ProgramSpecFor(scenario_, i);
+  if (!spec_or.ok()) {
+    return spec_or.status();
+  }
+  const TruckProgramSpec& spec = *spec_or;
   Result<std::unique_ptr<truck::TruckProgram>> program =
       truck::TruckProgram::Create(spec.stack, spec.perception, world_.truck(i).link(),
                                   world_.clock(), sinks_.empty() ? nullptr : sinks_[i].get());
@@ -97,8 +101,12 @@ Status LockstepRun::SetUpCameras() {
       // The truck's process reads what its own perception would here (it runs the same
       // configuration); drawing only that keeps three cameras in real time.
       const TruckSpec spec = TruckSpec::ForTruck(scenario_.trucks[i].id, scenario_.trucks[i].name);
-      Result<truck::TruckPerception> reads =
-          truck::TruckPerception::Create(PerceptionOf(scenario_, config, spec, i == 0));
+      truck::TruckPerceptionConfig served = PerceptionOf(scenario_, config, spec, i == 0);
+      truck::TruckStackConfig unused;
+      if (Status s = scenario_.ApplyParams(i, unused, served); !s.ok()) {
+        return s;
+      }
+      Result<truck::TruckPerception> reads = truck::TruckPerception::Create(served);
       if (!reads.ok()) {
         return reads.status();
       }

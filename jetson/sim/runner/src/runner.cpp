@@ -25,7 +25,7 @@ Status CheckServable(const Scenario& scenario) {
   return Status::Ok();
 }
 
-TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
+Result<TruckProgramSpec> ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   TruckProgramSpec spec;
   spec.stack = truck::TruckStackConfig::ForTruck(scenario.trucks[index].id);
   // The truck ahead in the scenario, whatever the ids.
@@ -37,6 +37,13 @@ TruckProgramSpec ProgramSpecFor(const Scenario& scenario, std::size_t index) {
   spec.stack.geometry = truck.geometry;
   if (scenario.camera.render && scenario.perception.mode == PerceptionMode::kSensors) {
     spec.perception = PerceptionOf(scenario, CameraConfigFor(scenario, index), truck, index == 0);
+  }
+  // Without perception the perception sections are read for their errors only.
+  truck::TruckPerceptionConfig unused;
+  if (Status s =
+          scenario.ApplyParams(index, spec.stack, spec.perception ? *spec.perception : unused);
+      !s.ok()) {
+    return s;
   }
   return spec;
 }

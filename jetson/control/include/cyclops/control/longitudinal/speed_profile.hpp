@@ -6,12 +6,17 @@
 
 #include "cyclops/interfaces/truck_geometry.hpp"
 
+#include "cyclops/common/param_spec.hpp"
+
 namespace cyclops::control {
 
 struct SpeedProfileParams {
   double max_accel_mps2 = 0.3;
   double max_decel_mps2 = 0.5;
 };
+
+// Every key of the section `speed_profile`, its unit and range (docs/params.md lists them).
+const ParamTable<SpeedProfileParams>& SpeedProfileParamTable();
 
 class SpeedProfile {
  public:

@@ -8,6 +8,7 @@
 
 #include "cyclops/common/config.hpp"
 #include "cyclops/common/geometry.hpp"
+#include "cyclops/common/param_spec.hpp"
 #include "cyclops/common/status.hpp"
 
 namespace cyclops::perception {
@@ -19,7 +20,8 @@ struct LidarTrackerParams {
   // The sensor's forward relative to the truck's (the original mounts the RPLidar with its -x
   // forward: pi).
   double mount_yaw_rad = 0.0;
-  // The lidar's position in the truck frame. The gap is measured from here.
+  // The lidar's position in the truck frame. The gap is measured from here. Not a parameter:
+  // the truck perception sets it from the truck geometry (lidar_forward_m, on the centreline).
   Vec2 mount_offset;
 
   // --- Which returns: beams within this angle of the truck's forward (truck frame). The
@@ -82,11 +84,15 @@ struct LidarTrackerParams {
   int max_tracks = 64;
 };
 
-// Refuses values the tracker cannot work with; the message names the field.
+// Every key of the section `lidar_tracker`, its unit and range (docs/params.md lists them).
+const ParamTable<LidarTrackerParams>& LidarTrackerParamTable();
+
+// Refuses values the tracker cannot work with; the message names the key.
 Status Validate(const LidarTrackerParams& params);
 
-// Reads a mapping of the keys above; missing keys keep their defaults, unknown keys and bad
+// Reads a mapping of the keys above; missing keys keep `defaults`, unknown keys and bad
 // values are refused with the file, the key and the reason.
-Result<LidarTrackerParams> ParseLidarTrackerParams(const ConfigNode& node);
+Result<LidarTrackerParams> ParseLidarTrackerParams(const ConfigNode& node,
+                                                   const LidarTrackerParams& defaults = {});
 
 }  // namespace cyclops::perception

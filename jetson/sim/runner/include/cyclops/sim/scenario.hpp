@@ -6,6 +6,7 @@
 // outputs. Every key is checked; an error names the file, the key and the reason.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@
 namespace cyclops {
 class ConfigNode;
 }
+namespace cyclops::truck {
+struct TruckStackConfig;
+struct TruckPerceptionConfig;
+}  // namespace cyclops::truck
 
 namespace cyclops::sim {
 
@@ -152,6 +157,15 @@ struct Scenario {
   bool write_csv = true;
   bool write_json = true;
   bool write_png = true;
+  // Every truck's modules' parameters (the `params:` of a truck file); none if null.
+  std::shared_ptr<const ConfigNode> params;
+  // By truck index, a truck's own `params:`, over the scenario's (null: none; may be shorter
+  // than trucks).
+  std::vector<std::shared_ptr<const ConfigNode>> truck_params;
+
+  // The scenario's `params:`, then truck `index`'s own, over its stack's and perception's.
+  Status ApplyParams(std::size_t index, truck::TruckStackConfig& truck_stack,
+                     truck::TruckPerceptionConfig& truck_perception) const;
 
   static Result<Scenario> Load(const std::string& path);
   static Result<Scenario> Parse(const std::string& text, const std::string& name,
