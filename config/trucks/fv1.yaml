@@ -6,6 +6,6 @@ camera: {source: "0", fps: 30, fourcc: YUYV}  # a device, a video file, a pipeli
 lidar: {driver: rplidar, port: /dev/ttyUSB0, baud: 256000, scan_mode: express, mounting_yaw_deg: 180}
 platoon: {transport: dds, domain_id: 0, dds_config: ../dds/wifi.xml}   # docs/platoon-network.md
 control_rate_hz: 30
-# The truck's shape and the lidar's place, in metres in the rear-axle frame, e.g.
-# `geometry: {lidar_forward_m: ..., wheelbase_m: ..., trailer_width_m: ...}` (every key: TruckGeometry in
-# jetson/interfaces/include/cyclops/interfaces/truck_geometry.hpp). Unset, the 1/14-scale defaults hold.
+# Every module's parameters may be set under `params:` (docs/params.md lists them all), the
+# truck's measured geometry among them: `params: {geometry: {lidar_forward_m: ..., ...}}`.
+# Unset, the defaults hold (the 1/14-scale geometry); `cyclops-truck --print-params` prints them.

@@ -195,7 +195,7 @@ class ControlLoop {
   }
 
   void Cycle(TimePoint now) {
-    Perceive(now);
+    Perceive();
     for (const cyclops::PlatoonMessage& m : devices_.platoon->Receive()) {
       if (const auto* command = std::get_if<cyclops::CenterCommand>(&m)) {
         program_.OnCenter(*command);
@@ -219,8 +219,7 @@ class ControlLoop {
   }
 
   // The camera's frame, if a new one came, and the lidar's completed revolutions.
-  void Perceive(TimePoint now) {
-    const double t_s = ToSeconds(now - devices_.start);
+  void Perceive() {
     auto frame = devices_.camera->Grab();
     if (!frame.ok()) {
       if (frame.status().message() != camera_error_) {
@@ -229,11 +228,11 @@ class ControlLoop {
       }
     } else if (frame->has_value()) {
       camera_error_.clear();
-      (void)program_.OnFrame(cyclops::perception::MatView((*frame)->image), t_s, (*frame)->stamp,
+      (void)program_.OnFrame(cyclops::perception::MatView((*frame)->image), (*frame)->stamp,
                              stack_.measured_speed_mps());
     }
     for (const cyclops::LidarRevolution& scan : devices_.lidar->Take()) {
-      (void)program_.OnScan(scan.t_s, scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m,
+      (void)program_.OnScan(scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m,
                             scan.stamp);
     }
     const apps::RplidarSource* rplidar = devices_.rplidar;

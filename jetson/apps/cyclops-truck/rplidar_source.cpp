@@ -10,8 +10,7 @@ namespace cyclops::apps {
 
 Result<std::unique_ptr<RplidarSource>> RplidarSource::Open(const std::string& path,
                                                            const drivers::RplidarConfig& config,
-                                                           const Clock& clock, TimePoint epoch,
-                                                           int baud_rate) {
+                                                           const Clock& clock, int baud_rate) {
   // Refuse a bad configuration before touching the port.
   if (Status valid = drivers::Validate(config); !valid.ok()) {
     return valid;
@@ -23,24 +22,24 @@ Result<std::unique_ptr<RplidarSource>> RplidarSource::Open(const std::string& pa
   if (!port.ok()) {
     return Status(port.status().code(), "lidar: " + port.status().message());
   }
-  return Create(std::move(port).value(), config, clock, epoch);
+  return Create(std::move(port).value(), config, clock);
 }
 
 Result<std::unique_ptr<RplidarSource>> RplidarSource::Create(std::unique_ptr<ByteStream> stream,
                                                              const drivers::RplidarConfig& config,
-                                                             const Clock& clock, TimePoint epoch) {
+                                                             const Clock& clock) {
   Result<std::unique_ptr<drivers::Rplidar>> driver =
       drivers::Rplidar::Create(*stream, clock, config);
   if (!driver.ok()) {
     return driver.status();
   }
   return std::unique_ptr<RplidarSource>(
-      new RplidarSource(std::move(stream), std::move(driver).value(), epoch));
+      new RplidarSource(std::move(stream), std::move(driver).value()));
 }
 
 RplidarSource::RplidarSource(std::unique_ptr<ByteStream> stream,
-                             std::unique_ptr<drivers::Rplidar> driver, TimePoint epoch)
-    : stream_(std::move(stream)), driver_(std::move(driver)), epoch_(epoch) {}
+                             std::unique_ptr<drivers::Rplidar> driver)
+    : stream_(std::move(stream)), driver_(std::move(driver)) {}
 
 RplidarSource::~RplidarSource() {
   driver_->Shutdown();
@@ -51,7 +50,6 @@ std::vector<LidarRevolution> RplidarSource::Take() {
   std::vector<LidarRevolution> out;
   for (drivers::RplidarRevolution& r : driver_->TakeRevolutions()) {
     LidarRevolution revolution;
-    revolution.t_s = ToSeconds(r.stamp - epoch_);
     revolution.angle_min_rad = r.angle_min_rad;
     revolution.angle_increment_rad = r.angle_increment_rad;
     revolution.ranges_m = std::move(r.ranges_m);

@@ -20,16 +20,16 @@ class RplidarSource final : public LidarSource {
   static constexpr int kA3BaudRate = 256000;
 
   // Opens the serial port at `path` (a /dev/serial/by-id name survives a replug; the port
-  // reopens itself after one) and starts the driver on it. The revolutions' t_s count from
-  // `epoch`, the program's start. The error names the port or the bad setting.
+  // reopens itself after one) and starts the driver on it. The error names the port or the
+  // bad setting.
   static Result<std::unique_ptr<RplidarSource>> Open(const std::string& path,
                                                      const drivers::RplidarConfig& config,
-                                                     const Clock& clock, TimePoint epoch,
+                                                     const Clock& clock,
                                                      int baud_rate = kA3BaudRate);
   // The same over any stream: a pty, a simulated cable, a test's.
   static Result<std::unique_ptr<RplidarSource>> Create(std::unique_ptr<ByteStream> stream,
                                                        const drivers::RplidarConfig& config,
-                                                       const Clock& clock, TimePoint epoch);
+                                                       const Clock& clock);
   // Stops the scan and the motor.
   ~RplidarSource() override;
   RplidarSource(const RplidarSource&) = delete;
@@ -42,12 +42,10 @@ class RplidarSource final : public LidarSource {
   const drivers::Rplidar& driver() const { return *driver_; }
 
  private:
-  RplidarSource(std::unique_ptr<ByteStream> stream, std::unique_ptr<drivers::Rplidar> driver,
-                TimePoint epoch);
+  RplidarSource(std::unique_ptr<ByteStream> stream, std::unique_ptr<drivers::Rplidar> driver);
 
   std::unique_ptr<ByteStream> stream_;
   std::unique_ptr<drivers::Rplidar> driver_;  // after stream_: destroyed first
-  TimePoint epoch_;
 };
 
 }  // namespace cyclops::apps

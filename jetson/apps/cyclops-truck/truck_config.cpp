@@ -49,15 +49,7 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   c.stack.limits.max_reference_mps =
       r.NumberOr("max_speed_mps", c.stack.limits.max_reference_mps,
                  PlatoonLimits::kLowestReferenceMps, PlatoonLimits::kHighestReferenceMps);
-  if (const auto geometry = r.Child("geometry", false)) {
-    Result<TruckGeometry> parsed = ParseTruckGeometry(*geometry);
-    if (parsed.ok()) {
-      c.stack.geometry = *parsed;
-    } else {
-      r.Absorb(parsed.status());
-    }
-  }
-  c.perception.geometry = c.stack.geometry;
+
   if (const auto link = r.Child("link", true)) {
     ConfigReader l(*link);
     c.port = l.OptionalString("port").value_or("");

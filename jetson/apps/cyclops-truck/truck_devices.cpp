@@ -39,8 +39,8 @@ std::optional<StartFailure> OpenLidar(const TruckProgramConfig& config, const Cl
     devices.lidar = std::make_unique<cyclops::NoLidar>();
     return std::nullopt;
   }
-  auto opened = RplidarSource::Open(config.lidar_port, config.rplidar, clock, devices.start,
-                                    config.lidar_baud_rate);
+  auto opened =
+      RplidarSource::Open(config.lidar_port, config.rplidar, clock, config.lidar_baud_rate);
   if (!opened.ok()) {
     return StartFailure{ExitCode::kCannotOpen, "lidar: " + opened.status().message()};
   }

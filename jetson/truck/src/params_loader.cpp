@@ -12,6 +12,8 @@ namespace {
 template <class F>
 void ForEachSection(TruckStackConfig& s, TruckPerceptionConfig& p,
                     perception::SweptPathParams& swept, F&& f) {
+  f(TruckGeometryParamTable(), s.geometry,
+    "The truck's geometry, in its rear-axle frame (the simulator builds its bodies to it too)");
   f(TruckStackParamTable(), s, "Ages of the inputs and the stack's own constants");
   f(control::LaneKeepingParamTable(), s.lane_keeping, "Lane keeping (paper III-D)");
   f(control::TrailerFollowParamTable(), s.trailer_follow,
@@ -63,6 +65,7 @@ Status LoadModuleParams(const ConfigNode& params, TruckStackConfig& stack,
   if (perception.obstacle_path) {
     perception.obstacle_path = swept;
   }
+  perception.geometry = stack.geometry;  // one geometry: the stack's
   return r.Finish();
 }
 
@@ -101,8 +104,11 @@ void WriteParamsMarkdown(std::ostream& out) {
          "inside. `cyclops-truck --print-params` prints the values in force.\n\n"
          "Defaults are the structs' own; a truck may start from others (each truck's "
          "lane-keeping gains, the leader's braking, a scenario's ROI mode and preview point). "
-         "The trucks' geometry (the lidar's place, widths, lengths, wheelbase) and the platoon's "
-         "limits (V_r^max) are not listed here.\n";
+         "V_r^max, the platoon's speed limit, is the truck file's and the scenario's top-level "
+         "`max_speed_mps`: "
+      << PlatoonLimits::kLowestReferenceMps << " to " << PlatoonLimits::kHighestReferenceMps
+      << " m/s (the firmware speed loop's own limit), default " << PlatoonLimits{}.max_reference_mps
+      << ".\n";
   TruckStackConfig s;
   TruckPerceptionConfig p;
   perception::SweptPathParams swept;

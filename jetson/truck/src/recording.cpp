@@ -12,7 +12,8 @@ namespace {
 
 constexpr std::array<std::uint8_t, 8> kMagic = {'C', 'Y', 'C', 'R', 'E', 'C', '\r', '\n'};
 // 2: a V2V state carries the gap reference.
-// 3: lane estimates say where their preview point is; 4: trailer estimates carry no closing rate
+// 3: lane estimates say where their preview point is; 4: trailer estimates carry no closing
+// rate, and frames and scans one time, their stamp
 constexpr std::uint32_t kVersion = 4;
 // kind, time, length
 constexpr std::size_t kRecordHeaderBytes = 1 + 8 + 4;

@@ -218,7 +218,6 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
           program->Poll();
           break;
         case RecordKind::kFrame: {
-          const double t_s = r.F64();
           const TimePoint stamp = r.Time();
           const double speed_mps = r.F64();
           const bool deliver = r.Bool();
@@ -230,12 +229,11 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
           if (!frame.ok()) {
             return frame.status();
           }
-          (void)program->OnFrame(*frame, t_s, stamp, speed_mps, deliver);
+          (void)program->OnFrame(*frame, stamp, speed_mps, deliver);
           ++report.frames;
           break;
         }
         case RecordKind::kScan: {
-          const double t_s = r.F64();
           const double angle_min = r.F64();
           const double increment = r.F64();
           const TimePoint stamp = r.Time();
@@ -250,7 +248,7 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
           if (!r.done()) {
             return malformed(rec);
           }
-          (void)program->OnScan(t_s, angle_min, increment, ranges, stamp);
+          (void)program->OnScan(angle_min, increment, ranges, stamp);
           ++report.scans;
           break;
         }

@@ -54,8 +54,9 @@ cv::Mat TruckPerception::PixelsRead() const {
   return read;
 }
 
-std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, double t_s,
-                                                     TimePoint stamp, double speed_mps) {
+std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, TimePoint stamp,
+                                                     double speed_mps) {
+  const double t_s = ToSeconds(stamp);
   if (!health_.Update(frame, t_s, speed_mps).healthy && health_gates_lane_) {
     return std::nullopt;  // a frozen, black or washed-out frame says nothing about the lane
   }
@@ -81,11 +82,12 @@ std::optional<LaneEstimate> TruckPerception::OnFrame(const cv::Mat& frame, doubl
   return lane;
 }
 
-std::optional<TrailerEstimate> TruckPerception::OnScan(double t_s, double angle_min_rad,
+std::optional<TrailerEstimate> TruckPerception::OnScan(double angle_min_rad,
                                                        double angle_increment_rad,
                                                        std::span<const float> ranges_m,
                                                        TimePoint stamp,
                                                        double path_curvature_per_m) {
+  const double t_s = ToSeconds(stamp);
   const perception::ScanView view{t_s,      angle_min_rad, angle_increment_rad,
                                   ranges_m, min_range_m_,  max_range_m_};
   // The lane's curvature bends the tracker's lane gate round the curve; without a lane (a

@@ -105,11 +105,10 @@ void TruckProgram::Poll() {
   stack_->Poll();
 }
 
-std::optional<LaneEstimate> TruckProgram::OnFrame(const cv::Mat& frame, double t_s, TimePoint stamp,
+std::optional<LaneEstimate> TruckProgram::OnFrame(const cv::Mat& frame, TimePoint stamp,
                                                   double speed_mps, bool deliver_lane) {
   if (sink_ != nullptr) {
     PayloadWriter w;
-    w.F64(t_s);
     w.Time(stamp);
     w.F64(speed_mps);
     w.Bool(deliver_lane);
@@ -118,7 +117,7 @@ std::optional<LaneEstimate> TruckProgram::OnFrame(const cv::Mat& frame, double t
   if (!perception_) {
     return std::nullopt;  // nothing to see with: the stack's camera timeout will say so
   }
-  std::optional<LaneEstimate> lane = perception_->OnFrame(frame, t_s, stamp, speed_mps);
+  std::optional<LaneEstimate> lane = perception_->OnFrame(frame, stamp, speed_mps);
   stack_->OnCamera(perception_->Camera(stamp));
   if (lane && deliver_lane) {
     stack_->OnLane(*lane);
@@ -134,13 +133,12 @@ std::optional<LaneEstimate> TruckProgram::OnFrame(const cv::Mat& frame, double t
   return lane;
 }
 
-std::optional<TrailerEstimate> TruckProgram::OnScan(double t_s, double angle_min_rad,
+std::optional<TrailerEstimate> TruckProgram::OnScan(double angle_min_rad,
                                                     double angle_increment_rad,
                                                     std::span<const float> ranges_m,
                                                     TimePoint stamp) {
   if (sink_ != nullptr) {
     PayloadWriter w;
-    w.F64(t_s);
     w.F64(angle_min_rad);
     w.F64(angle_increment_rad);
     w.Time(stamp);
@@ -153,9 +151,8 @@ std::optional<TrailerEstimate> TruckProgram::OnScan(double t_s, double angle_min
   if (!perception_) {
     return std::nullopt;
   }
-  std::optional<TrailerEstimate> ahead =
-      perception_->OnScan(t_s, angle_min_rad, angle_increment_rad, ranges_m, stamp,
-                          stack_->state().path_curvature_per_m);
+  std::optional<TrailerEstimate> ahead = perception_->OnScan(
+      angle_min_rad, angle_increment_rad, ranges_m, stamp, stack_->state().path_curvature_per_m);
   stack_->OnLidar({stamp, ahead});
   if (sink_ != nullptr) {
     PayloadWriter w;

@@ -59,7 +59,7 @@ std::optional<TrailerEstimate> Track(TruckPerception& p, const std::vector<float
   std::optional<TrailerEstimate> last;
   for (int k = 0; k < scans; ++k) {
     const double t = k * kScanPeriodS;
-    last = p.OnScan(t, 0.0, 2.0 * std::numbers::pi / kBeams, ranges, At(t));
+    last = p.OnScan(0.0, 2.0 * std::numbers::pi / kBeams, ranges, At(t));
   }
   return last;
 }
@@ -87,7 +87,7 @@ TEST(TruckPerception, TheTrackedTrailerCutsTheLaneViewAtItsFaceInTheRearAxleFram
   const perception::BirdsEyeCalibration calibration;
   const cv::Mat grey(calibration.intrinsics.height_px, calibration.intrinsics.width_px, CV_8UC1,
                      cv::Scalar(90));
-  (void)p->OnFrame(grey, 0.6, At(0.6), 0.8);
+  (void)p->OnFrame(grey, At(0.6), 0.8);
   ASSERT_NE(p->lane_debug(), nullptr);
   // Rows cut from the far edge down to the face, less the ROI's margin: the face is the lidar's
   // place plus the gap ahead of the rear axle, where the view is drawn from.
@@ -107,13 +107,12 @@ TEST(TruckPerception, TheLeaderReportsTheNearestReturnInTheSweptPathEveryScan) {
   ASSERT_TRUE(p.ok()) << p.status().message();
   // A box in the path: seen on the first scan (no track to confirm).
   const std::optional<TrailerEstimate> in_path =
-      p->OnScan(0.0, 0.0, 2.0 * std::numbers::pi / kBeams, Scan(TrailerAhead(1.5, 0.05, 0.1)),
-                At(0.0));
+      p->OnScan(0.0, 2.0 * std::numbers::pi / kBeams, Scan(TrailerAhead(1.5, 0.05, 0.1)), At(0.0));
   ASSERT_TRUE(in_path.has_value());
   EXPECT_NEAR(in_path->gap_m, 1.5, 0.01);
   // Beside the path (the tractor's half width and the margin): nothing.
   const double beside_m = 0.5 * TruckGeometry{}.tractor_width_m + 0.04 + 0.1;
-  EXPECT_FALSE(p->OnScan(0.1, 0.0, 2.0 * std::numbers::pi / kBeams,
+  EXPECT_FALSE(p->OnScan(0.0, 2.0 * std::numbers::pi / kBeams,
                          Scan(TrailerAhead(1.5, beside_m, 0.1)), At(0.1))
                    .has_value());
 }
@@ -122,7 +121,7 @@ TEST(TruckPerception, AMalformedScanIsCountedAndReportsNothing) {
   Result<TruckPerception> p = TruckPerception::Create(Follower(TruckGeometry{}));
   ASSERT_TRUE(p.ok());
   const std::vector<float> ranges(16, 1.0f);
-  EXPECT_FALSE(p->OnScan(0.0, 0.0, 0.0, ranges, At(0.0)).has_value());  // no increment
+  EXPECT_FALSE(p->OnScan(0.0, 0.0, ranges, At(0.0)).has_value());  // no increment
   EXPECT_EQ(p->scans_rejected(), 1u);
 }
 
@@ -134,7 +133,7 @@ TEST(TruckPerception, ABlackCameraYieldsNoLaneAndSaysSo) {
                       cv::Scalar(0, 0, 0));
   for (int k = 0; k < 30; ++k) {
     const double t = k / 30.0;
-    EXPECT_FALSE(p->OnFrame(black, t, At(t), 0.8).has_value());
+    EXPECT_FALSE(p->OnFrame(black, At(t), 0.8).has_value());
   }
   EXPECT_FALSE(p->Camera(At(1.0)).healthy);
 }

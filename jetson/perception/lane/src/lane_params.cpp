@@ -90,18 +90,6 @@ const ParamNote kNotes[] = {
 
 const ParamTable<P> kTable{"lane_detector", kRows, Relations, kNotes};
 
-const char* Name(RoiMode mode) {
-  switch (mode) {
-    case RoiMode::kStatic:
-      return "static";
-    case RoiMode::kRows:
-      return "rows";
-    case RoiMode::kWedge:
-      return "wedge";
-  }
-  return "wedge";
-}
-
 }  // namespace
 
 const ParamTable<LaneDetectorParams>& LaneDetectorParamTable() {
@@ -123,7 +111,7 @@ void WriteLaneDetectorParamsYaml(std::ostream& out, const LaneDetectorParams& pa
   WriteYamlLine(out, indent, "colour_weights_bgr", weights);
   WriteYamlLine(out, indent, "binarisation",
                 params.binarisation == Binarisation::kGlobal ? "global" : "adaptive");
-  WriteYamlLine(out, indent, "roi_mode", Name(params.roi_mode));
+  WriteYamlLine(out, indent, "roi_mode", ToString(params.roi_mode));
 }
 
 }  // namespace cyclops::perception

@@ -23,7 +23,7 @@ std::vector<ArcLengthUnwrapper> Unwrappers(const Scenario& scenario, const Road&
 
 FaultDriver::FaultDriver(const Scenario& scenario, const Road& road, const Lane& lane)
     : road_(road),
-      schedule_(scenario, TruckSpec::ForTruck(0, "").geometry.lidar_forward_m, LapOf(road),
+      schedule_(scenario, scenario.GeometryOf(0).lidar_forward_m, LapOf(road),
                 ObstaclePlaces(scenario, road, lane)),
       progress_(scenario.trucks.size()),
       unwrappers_(Unwrappers(scenario, road)),

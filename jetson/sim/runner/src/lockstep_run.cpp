@@ -100,7 +100,8 @@ Status LockstepRun::SetUpCameras() {
     } else if (host_ != nullptr) {
       // The truck's process reads what its own perception would here (it runs the same
       // configuration); drawing only that keeps three cameras in real time.
-      const TruckSpec spec = TruckSpec::ForTruck(scenario_.trucks[i].id, scenario_.trucks[i].name);
+      TruckSpec spec = TruckSpec::ForTruck(scenario_.trucks[i].id, scenario_.trucks[i].name);
+      spec.geometry = scenario_.GeometryOf(i);
       truck::TruckPerceptionConfig served = PerceptionOf(scenario_, config, spec, i == 0);
       truck::TruckStackConfig unused;
       if (Status s = scenario_.ApplyParams(i, unused, served); !s.ok()) {

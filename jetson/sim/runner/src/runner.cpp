@@ -32,8 +32,8 @@ Result<TruckProgramSpec> ProgramSpecFor(const Scenario& scenario, std::size_t in
   spec.stack.predecessor_id = index > 0 ? scenario.trucks[index - 1].id : spec.stack.truck_id;
   spec.stack.limits = scenario.limits;
   spec.stack.gap.time_gap_s = scenario.time_gap_s;
-  const TruckSpec truck =
-      TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);
+  TruckSpec truck = TruckSpec::ForTruck(scenario.trucks[index].id, scenario.trucks[index].name);
+  truck.geometry = scenario.GeometryOf(index);
   spec.stack.geometry = truck.geometry;
   if (scenario.camera.render && scenario.perception.mode == PerceptionMode::kSensors) {
     spec.perception = PerceptionOf(scenario, CameraConfigFor(scenario, index), truck, index == 0);
@@ -86,10 +86,8 @@ std::string Metres(double v) {
 
 Status CheckFits(const Scenario& scenario, const Road& road) {
   const std::vector<double> starts = StartArcLengths(scenario);
-  const TractorTrailerGeometry lead =
-      TruckSpec::ForTruck(scenario.trucks.front().id, scenario.trucks.front().name).geometry;
-  const TractorTrailerGeometry tail =
-      TruckSpec::ForTruck(scenario.trucks.back().id, scenario.trucks.back().name).geometry;
+  const TruckGeometry lead = scenario.GeometryOf(0);
+  const TruckGeometry tail = scenario.GeometryOf(scenario.trucks.size() - 1);
   const double nose_m = starts.front() + lead.wheelbase_m + lead.tractor_front_m;
   const double tail_m =
       starts.back() - (tail.trailer_length_m + tail.hitch_offset_m + tail.trailer_rear_m);

@@ -377,4 +377,12 @@ Status Scenario::ApplyParams(std::size_t index, truck::TruckStackConfig& truck_s
   return Status::Ok();
 }
 
+TruckGeometry Scenario::GeometryOf(std::size_t index) const {
+  truck::TruckStackConfig truck_stack;
+  truck::TruckPerceptionConfig truck_perception;
+  // Load refused a scenario whose params do not apply, so this cannot fail here.
+  (void)ApplyParams(index, truck_stack, truck_perception);
+  return truck_stack.geometry;
+}
+
 }  // namespace cyclops::sim

@@ -56,16 +56,17 @@ void TruckInputs::FeedLane(std::size_t i, double t_s, truck::TruckProgram& progr
 
 void TruckInputs::FeedPerceivedLane(std::size_t i, double t_s, truck::TruckProgram& program) {
   const double speed = static_cast<double>(world_.truck(i).plant().speed_mps());
-  const std::optional<LaneEstimate> lane = program.OnFrame(
-      frames_[i], world_.time_s(), world_.clock().Now(), speed, !faults_.lane_out[i]);
+  const std::optional<LaneEstimate> lane =
+      program.OnFrame(frames_[i], world_.clock().Now(), speed, !faults_.lane_out[i]);
   metrics_.OnFrame(i, t_s, program.perception()->health().healthy, lane, truth_);
 }
 
 void TruckInputs::FeedPerceivedScan(std::size_t i, LidarScan& scan, truck::TruckProgram& program) {
   sensor_faults_.Degrade(i, faults_, scan);
   const std::uint64_t rejected = program.perception()->scans_rejected();
-  const std::optional<TrailerEstimate> trailer = program.OnScan(
-      scan.start_time_s, 0.0, scan.angle_step_rad, scan.ranges_m, world_.clock().Now());
+  // Stamped when the revolution completes, as the RPLidar driver stamps its revolutions.
+  const std::optional<TrailerEstimate> trailer =
+      program.OnScan(0.0, scan.angle_step_rad, scan.ranges_m, world_.clock().Now());
   metrics_.OnScan(i, program.perception()->scans_rejected() - rejected, trailer, truth_);
 }
 

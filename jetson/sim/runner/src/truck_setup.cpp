@@ -44,11 +44,9 @@ std::vector<double> StartArcLengths(const Scenario& sc) {
   double s = sc.start_s_m;
   for (std::size_t i = 0; i < sc.trucks.size(); ++i) {
     if (i > 0) {
-      const TractorTrailerGeometry g =
-          TruckSpec::ForTruck(sc.trucks[i - 1].id, sc.trucks[i - 1].name).geometry;
+      const TruckGeometry g = sc.GeometryOf(i - 1);
       const double rear_overhang = g.trailer_length_m + g.hitch_offset_m + g.trailer_rear_m;
-      s -= rear_overhang + sc.initial_gap_m +
-           TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name).geometry.lidar_forward_m;
+      s -= rear_overhang + sc.initial_gap_m + sc.GeometryOf(i).lidar_forward_m;
     }
     starts.push_back(s);
   }
@@ -61,6 +59,7 @@ std::vector<TruckSpec> StartSpecs(const Scenario& sc, const Road& road, const La
   const std::vector<double> starts = StartArcLengths(sc);
   for (std::size_t i = 0; i < sc.trucks.size(); ++i) {
     TruckSpec spec = TruckSpec::ForTruck(sc.trucks[i].id, sc.trucks[i].name);
+    spec.geometry = sc.GeometryOf(i);
     const double s = starts[i];
     const Pose2 centre = road.PoseAt(s);
     spec.start.rear_axle = road.PointAt(s, lane.offset_m);

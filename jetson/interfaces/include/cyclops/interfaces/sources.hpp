@@ -41,9 +41,9 @@ class CameraSource {
   virtual CameraCounters counters() const { return {}; }
 };
 
-// One lidar revolution: beam i at angle_min + i * increment (sensor frame).
+// One lidar revolution: beam i at angle_min + i * increment (sensor frame), measured at
+// `stamp` (one time for it, as for a camera frame).
 struct LidarRevolution {
-  double t_s = 0.0;
   double angle_min_rad = 0.0;
   double angle_increment_rad = 0.0;
   std::vector<float> ranges_m;

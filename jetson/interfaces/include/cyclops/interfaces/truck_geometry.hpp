@@ -1,13 +1,13 @@
 #pragma once
 
 // The truck's shape and where its sensors sit, and the platoon's speed limits: one definition,
-// loaded from the truck's YAML (`geometry`, `limits`) or a scenario's, and passed to every
+// loaded from the truck's YAML (`params: {geometry: ...}`, `max_speed_mps`) or a scenario's
+// (`params:`, `max_speed_mps`), and passed to every
 // consumer (perception's gates and ROI, trailer following, emergency braking, the simulator's
 // bodies and sensors). Positions are in the tractor's rear-axle frame: x forward from the
 // tandem centre, y left.
 
-#include "cyclops/common/config.hpp"
-#include "cyclops/common/status.hpp"
+#include "cyclops/common/param_spec.hpp"
 
 namespace cyclops {
 
@@ -42,8 +42,7 @@ struct PlatoonLimits {
   static constexpr double kHighestReferenceMps = 2.0;
 };
 
-// Reads a truck file's `geometry` mapping over `geometry` (missing keys keep its values):
-// unknown keys and lengths out of range are refused with the file, the key and the reason.
-Result<TruckGeometry> ParseTruckGeometry(const ConfigNode& node, TruckGeometry geometry = {});
+// The `geometry` section of a truck file's or a scenario's `params:` (docs/params.md).
+const ParamTable<TruckGeometry>& TruckGeometryParamTable();
 
 }  // namespace cyclops

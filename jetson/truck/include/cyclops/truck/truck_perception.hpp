@@ -47,14 +47,15 @@ class TruckPerception {
  public:
   static Result<TruckPerception> Create(const TruckPerceptionConfig& config);
 
-  std::optional<LaneEstimate> OnFrame(const cv::Mat& frame, double t_s, TimePoint stamp,
-                                      double speed_mps);
-  // One revolution: beam i at angle_min + i * increment (sensor frame), taken from t_s;
+  // One time for each measurement, its stamp: the instant the frame was captured or the
+  // revolution completed. The filters run on it, and the estimates carry it.
+  std::optional<LaneEstimate> OnFrame(const cv::Mat& frame, TimePoint stamp, double speed_mps);
+  // One revolution: beam i at angle_min + i * increment (sensor frame);
   // `path_curvature_per_m` is what the truck drives (its lane's, or its steering's), which
   // the leader's swept path follows, and a follower's lane gate when it has no lane.
-  std::optional<TrailerEstimate> OnScan(double t_s, double angle_min_rad,
-                                        double angle_increment_rad, std::span<const float> ranges_m,
-                                        TimePoint stamp, double path_curvature_per_m = 0.0);
+  std::optional<TrailerEstimate> OnScan(double angle_min_rad, double angle_increment_rad,
+                                        std::span<const float> ranges_m, TimePoint stamp,
+                                        double path_curvature_per_m = 0.0);
 
   // The frame's pixels that camera health and the lane detector read.
   cv::Mat PixelsRead() const;

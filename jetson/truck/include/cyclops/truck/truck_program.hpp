@@ -56,15 +56,14 @@ class TruckProgram {
   // Services the firmware link (handshake, telemetry, commands due).
   void Poll();
 
-  // Perception on a camera frame: camera health and the lane detector. The camera's verdict
-  // goes to the stack, and the lane estimate too unless `deliver_lane` is false (a simulated
-  // lane-loss fault).
-  std::optional<LaneEstimate> OnFrame(const cv::Mat& frame, double t_s, TimePoint stamp,
-                                      double speed_mps, bool deliver_lane = true);
-  // Perception on a lidar revolution; its verdict goes to the stack.
-  std::optional<TrailerEstimate> OnScan(double t_s, double angle_min_rad,
-                                        double angle_increment_rad, std::span<const float> ranges_m,
-                                        TimePoint stamp);
+  // Perception on a camera frame captured at `stamp`: camera health and the lane detector. The
+  // camera's verdict goes to the stack, and the lane estimate too unless `deliver_lane` is false
+  // (a simulated lane-loss fault).
+  std::optional<LaneEstimate> OnFrame(const cv::Mat& frame, TimePoint stamp, double speed_mps,
+                                      bool deliver_lane = true);
+  // Perception on a lidar revolution measured at `stamp`; its verdict goes to the stack.
+  std::optional<TrailerEstimate> OnScan(double angle_min_rad, double angle_increment_rad,
+                                        std::span<const float> ranges_m, TimePoint stamp);
 
   void OnLane(const LaneEstimate& lane);
   void OnCamera(const CameraReport& camera);

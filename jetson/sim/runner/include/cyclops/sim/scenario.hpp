@@ -166,6 +166,9 @@ struct Scenario {
   // The scenario's `params:`, then truck `index`'s own, over its stack's and perception's.
   Status ApplyParams(std::size_t index, truck::TruckStackConfig& truck_stack,
                      truck::TruckPerceptionConfig& truck_perception) const;
+  // Truck `index`'s geometry: the defaults, under its `params:` geometry section. The
+  // simulator's body, sensors and start places are built to it, as the truck's stack is.
+  TruckGeometry GeometryOf(std::size_t index) const;
 
   static Result<Scenario> Load(const std::string& path);
   static Result<Scenario> Parse(const std::string& text, const std::string& name,
