@@ -83,7 +83,7 @@ std::string FormatYaml(const RowInfo& info, double si, bool (*holds)(const void*
   const double magnitude = std::fabs(yaml);
   const int digits = magnitude >= 1.0 ? static_cast<int>(std::floor(std::log10(magnitude))) + 1 : 1;
   for (int precision = std::min(digits, 17); precision <= 17; ++precision) {
-    const std::string text = Number(yaml, precision);
+    std::string text = Number(yaml, precision);
     if (holds(context, std::strtod(text.c_str(), nullptr) * info.scale)) {
       return text;
     }
@@ -96,7 +96,7 @@ std::string FormatBound(const RowInfo& info, bool upper) {
     return "";
   }
   const bool open = upper ? MaxOpen(info.bounds) : MinOpen(info.bounds);
-  const std::string value = Number(upper ? info.max : info.min, 6);
+  std::string value = Number(upper ? info.max : info.min, 6);
   if (!open) {
     return value;
   }

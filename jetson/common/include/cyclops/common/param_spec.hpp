@@ -49,12 +49,12 @@ using ParamMember =
 
 template <class P>
 struct ParamSpec {
-  const char* key;
+  const char* key = "";
   ParamMember<P> member;
-  const char* unit;  // of the YAML value; "" for counts, ratios and switches
-  double min;        // in YAML units (ignored for a bool)
-  double max;
-  const char* description;
+  const char* unit = "";  // of the YAML value; "" for counts, ratios and switches
+  double min = 0.0;       // in YAML units (ignored for a bool)
+  double max = 0.0;
+  const char* description = "";
   double scale = 1.0;  // SI value = YAML value * scale
   ParamBounds bounds = ParamBounds::kClosed;
 };
@@ -75,7 +75,7 @@ struct ParamError {
 
 template <class P>
 struct ParamTable {
-  const char* section;  // the YAML section under `params:`, and the prefix Validate names
+  const char* section = "";  // the YAML section under `params:`, and the prefix Validate names
   std::span<const ParamSpec<P>> rows;
   // Relations between fields a range cannot state (one bound at least another field); null
   // when there are none. Run by ParseParams and ValidateParams alike.
