@@ -33,7 +33,7 @@ if(CYCLOPS_BENCHMARKS)
   find_package(benchmark REQUIRED)
   find_package(OpenCV 4 REQUIRED COMPONENTS calib3d imgcodecs)
   add_executable(bench_lane_detector bench/bench_lane_detector.cpp)
-  target_link_libraries(bench_lane_detector PRIVATE cyclops_perception_lane cyclops_sim_sensors
+  target_link_libraries(bench_lane_detector PRIVATE cyclops_perception_lane cyclops_interfaces cyclops_sim_sensors
     opencv_imgcodecs opencv_imgproc opencv_calib3d benchmark::benchmark)
   target_compile_definitions(bench_lane_detector PRIVATE
     CYCLOPS_SHARED_DATA="${CYCLOPS_SHARED_DATA}" CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -57,7 +57,7 @@ void AddBox(std::vector<Wall>& world, Vec2 rear_centre, double width_m, double l
 }
 
 std::vector<float> MakeScan(int beams, std::uint64_t seed) {
-  const double trailer_width_m = TruckGeometry{}.trailer_width_m;
+  const double trailer_width_m = cyclops::TruckGeometry{}.trailer_width_m;
   std::vector<Wall> world;
   AddBox(world, {0.8, 0.0}, trailer_width_m, 0.6);   // the trailer
   AddBox(world, {0.5, 0.35}, trailer_width_m, 0.6);  // a truck in the next lane
