@@ -9,7 +9,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(cyclops_calibration STATIC motor_map_fit.cpp motor_report.cpp motor_sweep.cpp
   speed_ladder.cpp steering_trim.cpp text_format.cpp)
 target_include_directories(cyclops_calibration PUBLIC .)
-target_link_libraries(cyclops_calibration PUBLIC cyclops_opencr_link cyclops_common
+target_link_libraries(cyclops_calibration PUBLIC cyclops_opencr_link cyclops_interfaces cyclops_common
   PRIVATE Eigen3::Eigen)
 cyclops_set_warnings(cyclops_calibration)
 

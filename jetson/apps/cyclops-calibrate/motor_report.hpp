@@ -6,15 +6,16 @@
 #include <optional>
 #include <string>
 
+#include "cyclops/interfaces/truck_geometry.hpp"
 #include "motor_map_fit.hpp"
 #include "motor_sweep.hpp"
 
 namespace cyclops::calibration {
 
-// The speeds the platoon drives at (the paper's V_r^max is 1.4 m/s), over which a map's
+// The speeds the platoon drives at, up to the platform's envelope, over which a map's
 // predictions are judged.
 inline constexpr double kJudgedMinMps = 0.3;
-inline constexpr double kJudgedMaxMps = 1.5;
+inline constexpr double kJudgedMaxMps = PlatoonLimits{}.envelope_speed_mps;
 
 struct FitEvaluation {
   // The fit against the fitted points whose speed lies in the judged range.

@@ -118,7 +118,7 @@ Result<TruckProgramConfig> LoadTruckConfig(const std::string& path) {
   if (const auto center = r.Child("local_center", false)) {
     ConfigReader k(*center);
     CenterCommand command;
-    command.target_speed_mps = k.Number("speed_mps", 0.0, 1.5);
+    command.target_speed_mps = k.Number("speed_mps", 0.0, PlatoonLimits{}.envelope_speed_mps);
     command.target_gap_m = k.NumberOr("gap_m", command.target_gap_m, 0.2, 5.0);
     if (k.ok() && id != 0) {
       k.Fail("speed_mps", "only the leader (truck_id 0) takes a local centre");

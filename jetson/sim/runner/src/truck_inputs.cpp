@@ -64,9 +64,12 @@ void TruckInputs::FeedPerceivedLane(std::size_t i, double t_s, truck::TruckProgr
 void TruckInputs::FeedPerceivedScan(std::size_t i, LidarScan& scan, truck::TruckProgram& program) {
   sensor_faults_.Degrade(i, faults_, scan);
   const std::uint64_t rejected = program.perception()->scans_rejected();
-  // Stamped when the revolution completes, as the RPLidar driver stamps its revolutions.
-  const std::optional<TrailerEstimate> trailer =
-      program.OnScan(0.0, scan.angle_step_rad, scan.ranges_m, world_.clock().Now());
+  // Stamped when the revolution completed: its start and one period, not the step it is read
+  // in, which would jitter the tracker's time steps by up to a control cycle.
+  const double completed_s = scan.start_time_s + 1.0 / world_.truck(i).spec().lidar.rate_hz;
+  const std::optional<TrailerEstimate> trailer = program.OnScan(
+      0.0, scan.angle_step_rad, scan.ranges_m,
+      TimePoint(std::chrono::duration_cast<Duration>(std::chrono::duration<double>(completed_s))));
   metrics_.OnScan(i, program.perception()->scans_rejected() - rejected, trailer, truth_);
 }
 
