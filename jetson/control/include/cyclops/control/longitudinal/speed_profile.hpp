@@ -4,9 +4,8 @@
 // acceleration and deceleration (a step in the target must not become a step in the
 // reference: the followers feed it forward), up to V_r^max.
 
-#include "cyclops/interfaces/truck_geometry.hpp"
-
 #include "cyclops/common/param_spec.hpp"
+#include "cyclops/interfaces/truck_geometry.hpp"
 
 namespace cyclops::control {
 
