@@ -7,6 +7,15 @@ target_link_libraries(cyclops-rplidar-emu PRIVATE cyclops_rplidar_emulator cyclo
 cyclops_set_warnings(cyclops-rplidar-emu)
 
 if(BUILD_TESTING)
+  # The program on a pty, read through libserialport (with the test shim) and the driver: the
+  # path a truck runs, with a pty for the USB adapter.
+  cyclops_add_gtest(rplidar_emulator_test
+    SOURCES test/rplidar_emulator_test.cpp
+    LIBS cyclops_rplidar cyclops_serial
+    LABELS protocol distributed
+    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+  # Real-time processes: one at a time (tests/CMakeLists.txt).
+  set_tests_properties(rplidar_emulator_test PROPERTIES RESOURCE_LOCK real_time_processes)
   target_compile_definitions(rplidar_emulator_test PRIVATE
     CYCLOPS_RPLIDAR_EMU="$<TARGET_FILE:cyclops-rplidar-emu>")
   add_dependencies(rplidar_emulator_test cyclops-rplidar-emu)

@@ -34,15 +34,4 @@ if(BUILD_TESTING)
             test/rplidar_emulated_device_test.cpp
     LIBS cyclops_rplidar cyclops_rplidar_emulator
     LABELS unit)
-  # The emulator program on a pty, read through libserialport (with the test shim) and the
-  # driver: the path a truck runs, with a pty for the USB adapter.
-  cyclops_add_gtest(rplidar_emulator_test
-    SOURCES test/rplidar_emulator_test.cpp
-    LIBS cyclops_rplidar cyclops_serial
-    LABELS protocol distributed
-    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
-  # Real-time processes: one at a time (tests/CMakeLists.txt).
-  set_tests_properties(rplidar_emulator_test PROPERTIES RESOURCE_LOCK real_time_processes)
-  # The program is built in apps/cyclops-rplidar-emu (it casts its box scene with the
-  # simulator's lidar, which a driver may not depend on); that folder wires this test to it.
 endif()
