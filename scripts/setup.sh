@@ -14,6 +14,8 @@ packages=(
   g++ cmake ninja-build pkg-config git ccache
   # fuzzing (libFuzzer, sanitizers) and formatting / static analysis
   clang libclang-rt-14-dev clang-format clang-tidy
+  # the dependency-rule check (scripts/check_layers.py), in lint and the dependency_layers test
+  python3
   # OpenCR cross toolchain (Cortex-M7, newlib-nano)
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   # firmware in the loop (mps2-an500, Cortex-M7) and flashing the OpenCR over its ROM bootloader
