@@ -50,6 +50,9 @@ as_root() {
 
 log() { printf 'setup: %s\n' "$*"; }
 
+# shellcheck source=scripts/lib/debian_archive.sh
+. "$repo_root/scripts/lib/debian_archive.sh"
+
 install_packages() {
   local missing=() p
   for p in "${packages[@]}"; do
@@ -62,40 +65,6 @@ install_packages() {
   log "installing: ${missing[*]}"
   as_root env DEBIAN_FRONTEND=noninteractive apt-get update -q
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
-}
-
-# Prints "URI|keyring" of the machine's main Debian archive (the entry serving the release's own
-# suite), from deb822 .sources files or one-line sources.list entries.
-debian_archive_entry() {
-  local codename=$1 f
-  for f in /etc/apt/sources.list.d/*.sources; do
-    [ -f "$f" ] || continue
-    awk -v want="$codename" '
-      function flush() {
-        if (types ~ /(^| )deb( |$)/ && (" " suites " ") ~ (" " want " ") && uri != "") {
-          print uri "|" key; found = 1; exit
-        }
-        types = ""; suites = ""; uri = ""; key = ""
-      }
-      /^[[:space:]]*$/ { flush(); next }
-      /^Types:/      { sub(/^Types:[[:space:]]*/, ""); types = $0 }
-      /^URIs:/       { uri = $2 }
-      /^Suites:/     { sub(/^Suites:[[:space:]]*/, ""); suites = $0 }
-      /^Signed-By:/  { key = $2 }
-      END { if (!found) flush() }
-    ' "$f" | head -n 1
-  done
-  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
-    [ -f "$f" ] || continue
-    awk -v want="$codename" '
-      $1 == "deb" {
-        i = 2; key = ""
-        if ($2 ~ /^\[/) { while ($i !~ /\]$/) { if ($i ~ /signed-by=/) { key = $i }; i++ }
-                         if ($i ~ /signed-by=/) { key = $i }; i++ }
-        sub(/.*signed-by=/, "", key); sub(/\]$/, "", key)
-        if ($(i + 1) == want) { print $i "|" key; exit }
-      }' "$f"
-  done
 }
 
 fetch_nanopb_sources() {
