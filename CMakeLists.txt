@@ -16,6 +16,14 @@ if(CYCLOPS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CYCLOPS_CCACHE}")
 endif()
 
+# The opencr preset builds bare-metal firmware; every other build (the host's, and the jetson
+# preset's cross build for Linux on aarch64) has an OS, and builds the Jetson tier and its tests.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(CYCLOPS_BARE_METAL ON)
+else()
+  set(CYCLOPS_BARE_METAL OFF)
+endif()
+
 option(CYCLOPS_WERROR "Treat warnings as errors (CI)" OFF)
 set(CYCLOPS_SANITIZE "" CACHE STRING "Sanitizers for host builds, e.g. address,undefined")
 option(CYCLOPS_FUZZ "Build libFuzzer harnesses (clang only)" OFF)
@@ -26,7 +34,7 @@ include(CyclopsSanitizers)
 include(CyclopsBuildInfo)
 include(CyclopsNanopb)
 
-if(CMAKE_CROSSCOMPILING)
+if(CYCLOPS_BARE_METAL)
   # The opencr preset: the firmware and what it links, nothing of the Jetson tier.
   add_subdirectory(proto)
   add_subdirectory(firmware-opencr)

@@ -23,7 +23,7 @@ add_library(cyclops_nanopb STATIC
 target_include_directories(cyclops_nanopb SYSTEM PUBLIC "${CYCLOPS_NANOPB_SOURCE_DIR}")
 # Buffers only: the link never streams a message through callbacks.
 target_compile_definitions(cyclops_nanopb PUBLIC PB_BUFFER_ONLY)
-if(CMAKE_CROSSCOMPILING)
+if(CYCLOPS_BARE_METAL)
   # Error strings cost flash and nobody reads them on the MCU.
   target_compile_definitions(cyclops_nanopb PUBLIC PB_NO_ERRMSG)
 endif()

@@ -3,7 +3,7 @@
 add_subdirectory(core)
 add_subdirectory(bsp/sim)
 
-if(CMAKE_CROSSCOMPILING)
+if(CYCLOPS_BARE_METAL)
   # Everything the firmware image will link, checked for what bare metal must not have.
   set(_fw_libs cyclops_fw_core cyclops_link cyclops_framing cyclops_link_proto cyclops_nanopb)
   set(_fw_lib_files "")
@@ -19,7 +19,7 @@ if(CMAKE_CROSSCOMPILING)
     VERBATIM)
 endif()
 
-if(CMAKE_CROSSCOMPILING)
+if(CYCLOPS_BARE_METAL)
   add_subdirectory(app/opencr)
   add_subdirectory(app/qemu)
 else()

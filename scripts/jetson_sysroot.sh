@@ -26,7 +26,8 @@ packages=(
 )
 
 codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
-stamp="arm64 $codename ${packages[*]}"
+# The layout's version: bumped when what is done to the extracted tree changes.
+stamp="v2 arm64 $codename ${packages[*]}"
 if [ -f "$sysroot/.cyclops-sysroot" ] && [ "$(cat "$sysroot/.cyclops-sysroot")" = "$stamp" ]; then
   log "present in $sysroot"
   exit 0
@@ -60,6 +61,11 @@ for lib in blas/libblas.so.3 lapack/liblapack.so.3; do
     ln -s "$lib" "$libdir/$(basename "$lib")"
   fi
 done
+# A sysroot is headers and libraries. qemu-aarch64 -L looks a path up in it before the real root,
+# so its own /dev (device nodes mmdebstrap made, a ptmx outside any devpts), /tmp and the rest
+# would shadow the machine's for every emulated test.
+rm -rf "$sysroot.tmp"/{dev,proc,sys,run,tmp,var}
+
 # Absolute links (libc's, some -dev packages') would point into this machine's root; the
 # toolchain's --sysroot resolves them only when they are relative.
 find "$sysroot.tmp" -type l -lname '/*' | while read -r link; do

@@ -16,6 +16,9 @@ packages=(
   clang libclang-rt-14-dev clang-format clang-tidy
   # the dependency-rule check (scripts/check_layers.py), in lint and the dependency_layers test
   python3
+  # the Jetson (aarch64) cross build: compiler, the arm64 sysroot's bootstrapper
+  # (scripts/jetson_sysroot.sh), user-mode emulation for its tests, `file` to check the programs
+  g++-aarch64-linux-gnu mmdebstrap qemu-user file
   # OpenCR cross toolchain (Cortex-M7, newlib-nano)
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   # firmware in the loop (mps2-an500, Cortex-M7) and flashing the OpenCR over its ROM bootloader

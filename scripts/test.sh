@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: set up, then build and test each preset - host (debug, ASan + UBSan: unit,
-# protocol, fuzz-corpus replay), the OpenCR cross build (freestanding check and size), the fuzz
+# protocol, fuzz-corpus replay), the OpenCR cross build (freestanding check and size), the
+# Jetson cross build (aarch64, its unit and protocol tests under qemu-aarch64), the fuzz
 # preset (libFuzzer corpus replay and a timed run of every harness), and release (benchmark
 # budgets, and the benchmark figures).
 #   FUZZ_SECONDS=20 (default) sets the timed fuzz run per harness; CYCLOPS_WERROR=ON is the CI
@@ -23,6 +24,11 @@ bash scripts/lint.sh build/host
 
 section "opencr: firmware cross build"
 cmake --workflow --preset opencr
+
+section "jetson: aarch64 cross build, unit and protocol tests under qemu-aarch64"
+bash scripts/jetson_sysroot.sh
+cmake --workflow --preset jetson
+bash scripts/check_jetson_programs.sh build/jetson
 
 section "fuzz: libFuzzer corpus replay, then ${FUZZ_SECONDS} s per harness"
 cmake --workflow --preset fuzz

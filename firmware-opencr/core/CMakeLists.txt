@@ -16,12 +16,12 @@ add_library(cyclops_fw_core STATIC
 target_include_directories(cyclops_fw_core PUBLIC include)
 target_link_libraries(cyclops_fw_core PUBLIC cyclops_fw_hal cyclops_link)
 cyclops_set_warnings(cyclops_fw_core)
-if(CMAKE_CROSSCOMPILING)
+if(CYCLOPS_BARE_METAL)
   # The F746 FPU is single precision: a double in the control path would be emulated.
   target_compile_options(cyclops_fw_core PRIVATE -Wdouble-promotion)
 endif()
 
-if(BUILD_TESTING AND NOT CMAKE_CROSSCOMPILING)
+if(BUILD_TESTING AND NOT CYCLOPS_BARE_METAL)
   cyclops_add_gtest(fw_core_test
     SOURCES
       test/command_gate_test.cpp

@@ -5,8 +5,12 @@
 // has no entry for /dev/pts/N, and reads the modem lines with TIOCMGET, which a pty refuses with
 // ENOTTY. The shim points the sysfs lookups at the ptmx entry (a virtual tty) and answers the
 // modem-line ioctls with fixed lines (DTR, RTS, CTS, DSR) when the kernel says ENOTTY. Real serial
-// ports have both, so the shim changes nothing for them. Never used outside tests.
+// ports have both, so the shim changes nothing for them. Under qemu-user (the jetson preset's
+// tests), whose 7.2 does not translate the termios2 ioctls libserialport sets the baud rate with
+// (ENOSYS), it carries them out with the plain termios ones, which a pty's speed ignores anyway.
+// Never used outside tests.
 #define _GNU_SOURCE
+#include <asm/termbits.h>
 #include <dlfcn.h>
 #include <errno.h>
 #include <stdarg.h>
@@ -59,6 +63,40 @@ ssize_t readlink(const char* path, char* buf, size_t size) {
   return real(Redirect(path, scratch, sizeof scratch), buf, size);
 }
 
+// The speed the last termios2 call set: what the next one reads back.
+static speed_t g_termios2_speed = 9600;
+
+static int Termios2ByTermios(int (*real)(int, unsigned long, ...), int fd, unsigned long request,
+                             struct termios2* t2) {
+  struct termios t;
+  if (request == TCGETS2) {
+    if (real(fd, TCGETS, &t) != 0) {
+      return -1;
+    }
+    t2->c_iflag = t.c_iflag;
+    t2->c_oflag = t.c_oflag;
+    t2->c_cflag = (t.c_cflag & ~(tcflag_t)CBAUD) | BOTHER;
+    t2->c_lflag = t.c_lflag;
+    t2->c_line = t.c_line;
+    memcpy(t2->c_cc, t.c_cc, sizeof t2->c_cc);
+    t2->c_ispeed = g_termios2_speed;
+    t2->c_ospeed = g_termios2_speed;
+    return 0;
+  }
+  t.c_iflag = t2->c_iflag;
+  t.c_oflag = t2->c_oflag;
+  t.c_cflag = (t2->c_cflag & ~(tcflag_t)CBAUD) | B38400;
+  t.c_lflag = t2->c_lflag;
+  t.c_line = t2->c_line;
+  memcpy(t.c_cc, t2->c_cc, sizeof t.c_cc);
+  const unsigned long plain = request == TCSETS2 ? TCSETS : request == TCSETSW2 ? TCSETSW : TCSETSF;
+  if (real(fd, plain, &t) != 0) {
+    return -1;
+  }
+  g_termios2_speed = t2->c_ospeed;
+  return 0;
+}
+
 int ioctl(int fd, unsigned long request, ...) {
   static int (*real)(int, unsigned long, ...);
   if (real == NULL) {
@@ -69,6 +107,10 @@ int ioctl(int fd, unsigned long request, ...) {
   void* arg = va_arg(args, void*);
   va_end(args);
   const int result = real(fd, request, arg);
+  if (result == -1 && errno == ENOSYS && arg != NULL &&
+      (request == TCGETS2 || request == TCSETS2 || request == TCSETSW2 || request == TCSETSF2)) {
+    return Termios2ByTermios(real, fd, request, (struct termios2*)arg);
+  }
   if (result == -1 && errno == ENOTTY &&
       (request == TIOCMGET || request == TIOCMSET || request == TIOCMBIS || request == TIOCMBIC)) {
     if (request == TIOCMGET && arg != NULL) {

@@ -27,7 +27,7 @@ target_link_libraries(cyclops-calibrate PRIVATE cyclops_link_commands cyclops_pe
 cyclops_set_warnings(cyclops-calibrate)
 
 if(BUILD_TESTING)
-  set(_tool $<TARGET_FILE:cyclops-calibrate>)
+  cyclops_program(_tool cyclops-calibrate)
   add_test(NAME cyclops_calibrate_help COMMAND sh -c
     "\"$0\" --help && \"$0\" camera --help && \"$0\" lane --help && \"$0\" motor --help \
      && \"$0\" steering --help"
@@ -103,10 +103,12 @@ if(BUILD_TESTING)
     ${_tool})
   set_tests_properties(cyclops_calibrate_motor_usage PROPERTIES LABELS "unit")
   # Over a real port: the virtual OpenCR on a pty through libserialport, in real time.
+  cyclops_program(_opencr_host cyclops-opencr-host)
+  cyclops_program(_link cyclops-link)
   add_test(NAME cyclops_calibrate_motor_port
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/test/motor_port.sh" ${_tool}
-            "$<TARGET_FILE:cyclops-opencr-host>" "$<TARGET_FILE:cyclops-link>")
+            "${_opencr_host}" "${_link}")
   set_tests_properties(cyclops_calibrate_motor_port PROPERTIES LABELS "protocol" TIMEOUT 60
     RESOURCE_LOCK real_time_processes
-    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+    ENVIRONMENT "${CYCLOPS_PTY_SHIM_ENV}")
 endif()

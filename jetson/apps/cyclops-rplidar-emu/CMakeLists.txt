@@ -13,10 +13,10 @@ if(BUILD_TESTING)
     SOURCES test/rplidar_emulator_test.cpp
     LIBS cyclops_rplidar cyclops_serial
     LABELS protocol distributed
-    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+    ENVIRONMENT "${CYCLOPS_PTY_SHIM_ENV}")
   # Real-time processes: one at a time (tests/CMakeLists.txt).
   set_tests_properties(rplidar_emulator_test PROPERTIES RESOURCE_LOCK real_time_processes)
-  target_compile_definitions(rplidar_emulator_test PRIVATE
-    CYCLOPS_RPLIDAR_EMU="$<TARGET_FILE:cyclops-rplidar-emu>")
+  cyclops_program(_emulator cyclops-rplidar-emu)
+  target_compile_definitions(rplidar_emulator_test PRIVATE CYCLOPS_RPLIDAR_EMU="${_emulator}")
   add_dependencies(rplidar_emulator_test cyclops-rplidar-emu)
 endif()

@@ -23,8 +23,13 @@ if(NOT CYCLOPS_DDS_SECURITY_DIR)
   message(FATAL_ERROR "Cyclone DDS's security plugins (libdds_security_auth.so) not found: "
     "Debian's libddsc0debian has them; set CYCLOPS_DDS_SECURITY_DIR to their folder")
 endif()
+# A cross build finds them in its sysroot; the program loads them from the target's own root.
+set(_dds_security_dir "${CYCLOPS_DDS_SECURITY_DIR}")
+if(CMAKE_SYSROOT)
+  string(REGEX REPLACE "^${CMAKE_SYSROOT}" "" _dds_security_dir "${_dds_security_dir}")
+endif()
 target_compile_definitions(cyclops_platoon PRIVATE
-  CYCLOPS_DDS_SECURITY_DIR="${CYCLOPS_DDS_SECURITY_DIR}")
+  CYCLOPS_DDS_SECURITY_DIR="${_dds_security_dir}")
 target_link_libraries(cyclops_platoon
   PUBLIC cyclops_interfaces cyclops_common cyclops_platoon_types
   PRIVATE OpenSSL::Crypto)
@@ -57,8 +62,9 @@ if(BUILD_TESTING)
     LIBS cyclops_platoon
     LABELS distributed
     ENVIRONMENT CYCLOPS_TEST_DDS_DOMAIN=203)
+  cyclops_program(_member security_member)
   target_compile_definitions(platoon_security_test PRIVATE
     CYCLOPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CYCLOPS_SECURITY_MEMBER="$<TARGET_FILE:security_member>")
+    CYCLOPS_SECURITY_MEMBER="${_member}")
   add_dependencies(platoon_security_test security_member)
 endif()

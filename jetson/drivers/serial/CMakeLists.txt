@@ -12,5 +12,5 @@ if(BUILD_TESTING)
     SOURCES test/serial_port_test.cpp
     LIBS cyclops_serial
     LABELS unit
-    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:cyclops_pty_shim>;ASAN_OPTIONS=verify_asan_link_order=0")
+    ENVIRONMENT "${CYCLOPS_PTY_SHIM_ENV}")
 endif()

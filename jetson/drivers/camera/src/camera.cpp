@@ -77,11 +77,12 @@ VideoCamera::~VideoCamera() {
   }
 }
 
-TimePoint VideoCamera::StampOfLatest() {
-  const TimePoint now = clock_.Now();
+TimePoint VideoCamera::StampOfLatest(TimePoint read_started) {
+  // A file's frame is taken when its period comes, before the decoder's time is spent on it.
   if (paced_) {
-    return now;
+    return read_started;
   }
+  const TimePoint now = clock_.Now();
   // V4L2 stamps its buffers on CLOCK_MONOTONIC, the steady clock's, in ms here; anything far
   // from now is another clock (a pipeline's running time) and not used.
   const double ms = capture_.get(cv::CAP_PROP_POS_MSEC);
@@ -101,8 +102,11 @@ void VideoCamera::CaptureLoop() {
             std::min<Duration>(next_due - now, std::chrono::milliseconds(5)));
         continue;
       }
-      next_due += period_;
+      // A read that came late (the first, which opens the decoder; a busy or emulated core) is
+      // not made up for by frames back to back, which no camera sends: the pace starts anew.
+      next_due = now - next_due > period_ / 4 ? now + period_ : next_due + period_;
     }
+    const TimePoint read_started = clock_.Now();
     cv::Mat image;
     if (!capture_.read(image) || image.empty()) {
       mailbox_.Fail(Status(StatusCode::kUnavailable,
@@ -110,7 +114,7 @@ void VideoCamera::CaptureLoop() {
                                   : "camera: no frame (unplugged, or the stream ended)"));
       return;
     }
-    const TimePoint stamp = StampOfLatest();
+    const TimePoint stamp = StampOfLatest(read_started);
     if (image.cols != options_.width_px || image.rows != options_.height_px) {
       mailbox_.Fail(SizeError("camera", image, options_.width_px, options_.height_px));
       return;

@@ -51,8 +51,8 @@ class VideoCamera final : public CameraSource {
   VideoCamera(const CaptureOptions& options, const Clock& clock, bool paced);
   void CaptureLoop();
   // The capture's own stamp of the frame just read (V4L2's buffer time, on the steady clock),
-  // or the clock's now.
-  TimePoint StampOfLatest();
+  // or the clock's now; a paced file's frame: when its read started.
+  TimePoint StampOfLatest(TimePoint read_started);
 
   cv::VideoCapture capture_;
   CaptureOptions options_;
