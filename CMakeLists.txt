@@ -25,6 +25,7 @@ include(CyclopsWarnings)
 include(CyclopsSanitizers)
 include(CyclopsBuildInfo)
 include(CyclopsNanopb)
+include(CyclopsVectorKernels)
 
 if(CMAKE_CROSSCOMPILING)
   # The opencr preset: the firmware and what it links, nothing of the Jetson tier.

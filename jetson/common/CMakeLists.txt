@@ -1,7 +1,8 @@
 find_package(yaml-cpp REQUIRED)
 
 add_library(cyclops_common STATIC
-  src/config.cpp src/frame_wire.cpp src/param_spec.cpp src/status.cpp)
+  src/config.cpp src/cpu_features.cpp src/frame_wire.cpp src/param_spec.cpp src/status.cpp)
+cyclops_vector_kernels(cyclops_common OPERATIONS src/cpu_features)
 target_include_directories(cyclops_common PUBLIC include)
 target_link_libraries(cyclops_common PUBLIC yaml-cpp)
 cyclops_set_warnings(cyclops_common)

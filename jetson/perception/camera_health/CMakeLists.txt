@@ -8,9 +8,11 @@ target_include_directories(cyclops_perception_camera_health PUBLIC include)
 target_link_libraries(cyclops_perception_camera_health PUBLIC cyclops_common opencv_core)
 target_include_directories(cyclops_perception_camera_health SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 cyclops_set_warnings(cyclops_perception_camera_health)
-# Its sums over the grid are written to be vectorised, which GCC does at -O3 (not in Debug).
-set_source_files_properties(src/camera_health.cpp
-  PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
+# Its sums over the grid are written to be vectorised, which GCC does at -O3 (not in Debug), for
+# the baseline and for the CPU family's wider vectors.
+cyclops_vector_kernels(cyclops_perception_camera_health
+  OPERATIONS src/camera_health
+  COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 
 if(BUILD_TESTING)
   cyclops_add_gtest(perception_camera_health_test

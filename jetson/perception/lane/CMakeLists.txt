@@ -40,7 +40,9 @@ if(CYCLOPS_BENCHMARKS)
   cyclops_set_warnings(bench_lane_detector)
 endif()
 
-# The fused per-pixel loops are written to be vectorised, which GCC does at -O3 (its -O2 only
-# vectorises loops whose trip count it knows). Not in Debug: sanitiser builds stay as they are.
-set_source_files_properties(src/view_binariser.cpp src/bilinear_remap.cpp src/row_scan.cpp
-  PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
+# The per-pixel loops, portable and the CPU family's: written to be vectorised, which GCC does
+# at -O3 (its -O2 only vectorises loops whose trip count it knows). Not in Debug: sanitiser
+# builds stay as they are.
+cyclops_vector_kernels(cyclops_perception_lane
+  OPERATIONS src/bilinear_remap src/row_scan src/view_binariser
+  COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")

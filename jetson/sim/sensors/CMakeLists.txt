@@ -8,10 +8,12 @@ target_link_libraries(cyclops_sim_sensors
   PRIVATE opencv_imgproc)
 target_include_directories(cyclops_sim_sensors SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 cyclops_set_warnings(cyclops_sim_sensors)
-# The floor's vector paths must give the one-point path's bits: no multiply and add fused into
-# one FMA (GCC fuses them, intrinsics included, wherever the target has FMA, as AVX-512 does).
-set_source_files_properties(src/floor_texture.cpp src/camera_renderer.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+# The floor's and the exposure's vector kernels must give the one-point path's bits: no multiply
+# and add fused into one FMA (GCC fuses them, intrinsics included, wherever the target has FMA,
+# as AVX-512 and AArch64 do).
+cyclops_vector_kernels(cyclops_sim_sensors
+  OPERATIONS src/floor_texture src/camera_renderer
+  COMPILE_OPTIONS -ffp-contract=off)
 
 if(BUILD_TESTING)
   cyclops_add_gtest(sim_sensors_test

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "cyclops/common/cpu_features.hpp"
+#include "camera_health_kernels.hpp"
 
 namespace cyclops::perception {
 namespace {
@@ -18,34 +18,21 @@ inline std::uint8_t Luma(const std::uint8_t* bgr) {
   return static_cast<std::uint8_t>((29U * bgr[0] + 150U * bgr[1] + 77U * bgr[2] + 128U) >> 8U);
 }
 
-// Sums over samples [0, n): n is at most kChunk, so that 32 bits hold the squares' sum.
-constexpr std::size_t kChunk = 65536;
-struct ChunkSums {
-  std::uint32_t sum = 0;
-  std::uint32_t sum_sq = 0;
-  std::uint32_t saturated = 0;
-  std::uint32_t abs_diff = 0;
-};
+using health::ChunkSums;
+using health::kChunk;
 
-CYCLOPS_VECTOR_CLONES ChunkSums SumChunk(const std::uint8_t* samples, const std::uint8_t* previous,
-                                         std::size_t n, std::uint32_t level) {
-  std::uint32_t sum = 0;
-  std::uint32_t sum_sq = 0;
-  std::uint32_t saturated = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t v = samples[i];
-    sum += v;
-    sum_sq += v * v;
-    saturated += v >= level ? 1U : 0U;
-  }
-  std::uint32_t abs_diff = 0;
-  if (previous != nullptr) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const int d = int{samples[i]} - int{previous[i]};
-      abs_diff += static_cast<std::uint32_t>(d < 0 ? -d : d);
-    }
-  }
-  return {sum, sum_sq, saturated, abs_diff};
+// The loop built for the baseline, where the CPU family has no wider vectors.
+namespace portable {
+#define CYCLOPS_LOOPS_TARGET
+#include "camera_health_loops.inc"
+#undef CYCLOPS_LOOPS_TARGET
+}  // namespace portable
+
+ChunkSums SumChunk(const std::uint8_t* samples, const std::uint8_t* previous, std::size_t n,
+                   std::uint32_t level) {
+  static const health::Kernels* const vectors = health::VectorKernels(VectorWidth::k512);
+  return vectors != nullptr ? vectors->sum_chunk(samples, previous, n, level)
+                            : portable::SumChunk(samples, previous, n, level);
 }
 
 }  // namespace

@@ -154,7 +154,9 @@ Status BirdsEyeView::Build() {
   // Fixed point: remap then reads integer offsets and a 5-bit interpolation table, about
   // twice as fast as float maps.
   cv::convertMaps(map_x, map_y, map_xy_, map_frac_, CV_16SC2);
-  // Its own remap's tables (some 300 KB) only where it runs: with vectors (see Warp).
+  // Its own remap's tables (some 300 KB) only where it runs: with vectors (see Warp). On the
+  // Jetson that is NEON, the same per-pixel reads as cv::remap's own NEON loop, without the
+  // blocks and border tests that cv::remap redoes every frame.
   if (CpuVectorWidth() != VectorWidth::kNone) {
     remap_ = BilinearRemap(map_xy_, map_frac_, {in.width_px, in.height_px});
   }

@@ -134,6 +134,13 @@ const LaneDetection& LaneDetector::Process(const cv::Mat& frame, double stamp_s,
   return detection_;
 }
 
+void LaneDetector::AllowVectors(VectorWidth widest) {
+  view_.AllowVectors(widest);
+  if (binariser_) {
+    binariser_->AllowVectors(widest);
+  }
+}
+
 void LaneDetector::Reset() {
   detection_ = LaneDetection{};
   last_valid_s_.reset();

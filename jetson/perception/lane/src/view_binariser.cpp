@@ -4,8 +4,8 @@
 #include <bit>
 #include <cstring>
 
-#include "cyclops/common/cpu_features.hpp"
 #include "row_scan.hpp"
+#include "view_binariser_kernels.hpp"
 
 namespace cyclops::perception {
 namespace {
@@ -22,79 +22,20 @@ int Clamped(int i, int n) {
   return std::clamp(i, 0, n - 1);
 }
 
-// The kernels below are whole rows, each a loop the compiler vectorises.
-
-CYCLOPS_VECTOR_CLONES void AcrossFive(const std::uint8_t* p, std::size_t n, std::uint16_t* out) {
-  for (std::size_t u = 0; u < n; ++u) {
-    out[u] = static_cast<std::uint16_t>(p[u] + 4 * (p[u + 1] + p[u + 3]) + 6 * p[u + 2] + p[u + 4]);
-  }
-}
-
-CYCLOPS_VECTOR_CLONES void AcrossThree(const std::uint8_t* p, std::size_t n, std::uint16_t* out) {
-  for (std::size_t u = 0; u < n; ++u) {
-    out[u] = static_cast<std::uint16_t>(p[u] + 2 * p[u + 1] + p[u + 2]);
-  }
-}
-
-// 1-4-6-4-1 squared sums to 256: at most 65280 before the rounding, so 16 bits hold it.
-CYCLOPS_VECTOR_CLONES void DownFive(const std::uint16_t* a, const std::uint16_t* b,
-                                    const std::uint16_t* c, const std::uint16_t* d,
-                                    const std::uint16_t* e, std::size_t n, std::uint8_t* out) {
-  for (std::size_t u = 0; u < n; ++u) {
-    const auto sum = static_cast<std::uint16_t>(a[u] + 4 * (b[u] + d[u]) + 6 * c[u] + e[u] + 128);
-    out[u] = static_cast<std::uint8_t>(sum >> 8U);
-  }
-}
-
-CYCLOPS_VECTOR_CLONES void DownThree(const std::uint16_t* a, const std::uint16_t* b,
-                                     const std::uint16_t* c, std::size_t n, std::uint8_t* out) {
-  for (std::size_t u = 0; u < n; ++u) {
-    const auto sum = static_cast<std::uint16_t>(a[u] + 2 * b[u] + c[u] + 8);
-    out[u] = static_cast<std::uint8_t>(sum >> 4U);
-  }
-}
-
-// out[u] = running[u + box] - running[u]: modulo 2^16, exact since a box's sum is below it.
-CYCLOPS_VECTOR_CLONES void Differences(const std::uint16_t* running, std::size_t box, std::size_t n,
-                                       std::uint16_t* out) {
-  for (std::size_t u = 0; u < n; ++u) {
-    out[u] = static_cast<std::uint16_t>(running[u + box] - running[u]);
-  }
-}
-
-CYCLOPS_VECTOR_CLONES void AddRow(const std::uint16_t* row, std::size_t n, std::uint32_t* sums) {
-  for (std::size_t u = 0; u < n; ++u) {
-    sums[u] += row[u];
-  }
-}
-
-// The box's sums move down a row (`enter` comes in, `leave` goes out); then paint where
-// blurred - round(box / area) > t, i.e. round(box / area) <= blurred - t - 1, which for an odd
-// area is box <= area * (blurred - t - 1) + (area - 1) / 2: no division.
-CYCLOPS_VECTOR_CLONES void MoveDownAndCompare(const std::uint16_t* enter,
-                                              const std::uint16_t* leave,
-                                              const std::uint8_t* blurred,
-                                              const std::uint8_t* valid, std::int32_t area,
-                                              std::int32_t t, std::size_t n, std::uint32_t* sums,
-                                              std::uint8_t* out) {
-  const std::int32_t half = (area - 1) / 2;
-  for (std::size_t u = 0; u < n; ++u) {
-    const std::uint32_t box = sums[u] + enter[u] - leave[u];
-    sums[u] = box;
-    const std::int32_t limit = area * (static_cast<std::int32_t>(blurred[u]) - t - 1) + half;
-    out[u] = static_cast<std::uint8_t>(
-        valid[u] & static_cast<std::uint8_t>(static_cast<std::int32_t>(box) <= limit));
-  }
-}
-
-CYCLOPS_VECTOR_CLONES void AboveLevel(const std::uint8_t* blurred, const std::uint8_t* valid,
-                                      std::int32_t t, std::size_t n, std::uint8_t* out) {
-  for (std::size_t u = 0; u < n; ++u) {
-    out[u] = static_cast<std::uint8_t>(valid[u] & static_cast<std::uint8_t>(blurred[u] > t));
-  }
-}
+// The loops built for the baseline: SSE2 on x86-64, NEON on AArch64.
+namespace portable {
+#define CYCLOPS_LOOPS_TARGET
+#include "view_binariser_loops.inc"
+#undef CYCLOPS_LOOPS_TARGET
+constexpr binarise::Kernels kKernels{&AcrossFive,  &AcrossThree, &DownFive,           &DownThree,
+                                     &Differences, &AddRow,      &MoveDownAndCompare, &AboveLevel};
+}  // namespace portable
 
 }  // namespace
+
+const binarise::Kernels& binarise::PortableKernels() {
+  return portable::kKernels;
+}
 
 bool ViewBinariser::Supports(const Params& params) {
   const bool blur =
@@ -104,7 +45,15 @@ bool ViewBinariser::Supports(const Params& params) {
   return blur && box && params.threshold_dn >= 0 && params.threshold_dn <= 255;
 }
 
-ViewBinariser::ViewBinariser(const Params& params) : params_(params) {}
+ViewBinariser::ViewBinariser(const Params& params) : params_(params) {
+  AllowVectors(VectorWidth::k512);
+}
+
+void ViewBinariser::AllowVectors(VectorWidth widest) {
+  const binarise::Kernels* vectors = binarise::VectorKernels(widest);
+  kernels_ = vectors != nullptr ? vectors : &binarise::PortableKernels();
+  row_kernels_ = row_scan::VectorKernels(widest);
+}
 
 void ViewBinariser::Blur(const cv::Mat& view) {
   const int w = width_;
@@ -131,7 +80,7 @@ void ViewBinariser::Blur(const cv::Mat& view) {
       p[r + w - 1 + i] = row[Mirrored(w - 1 + i, w)];
     }
     std::uint16_t* out = across_.data() + static_cast<std::size_t>(v) * wu;
-    (k == 5 ? AcrossFive : AcrossThree)(p, wu, out);
+    (k == 5 ? kernels_->across_five : kernels_->across_three)(p, wu, out);
   }
   const auto across_row = [&](int v) {
     return across_.data() + static_cast<std::size_t>(Mirrored(v, h)) * wu;
@@ -139,10 +88,10 @@ void ViewBinariser::Blur(const cv::Mat& view) {
   for (int v = 0; v < h; ++v) {
     std::uint8_t* out = blurred_.data() + static_cast<std::size_t>(v) * wu;
     if (k == 5) {
-      DownFive(across_row(v - 2), across_row(v - 1), across_row(v), across_row(v + 1),
-               across_row(v + 2), wu, out);
+      kernels_->down_five(across_row(v - 2), across_row(v - 1), across_row(v), across_row(v + 1),
+                          across_row(v + 2), wu, out);
     } else {
-      DownThree(across_row(v - 1), across_row(v), across_row(v + 1), wu, out);
+      kernels_->down_three(across_row(v - 1), across_row(v), across_row(v + 1), wu, out);
     }
   }
 }
@@ -163,8 +112,8 @@ void ViewBinariser::BoxAlongRows() {
     std::memset(p, row[0], r);
     std::memcpy(p + r, row, wu);
     std::memset(p + r + wu, row[wu - 1], r);
-    RunningSums(p, padded_n, running_.data() + 1);
-    Differences(running_.data(), box, wu, row_box_.data() + v * wu);
+    RunningSums(p, padded_n, running_.data() + 1, row_kernels_);
+    kernels_->differences(running_.data(), box, wu, row_box_.data() + v * wu);
   }
 }
 
@@ -182,7 +131,8 @@ void ViewBinariser::Apply(const cv::Mat& view, const cv::Mat& valid, cv::Mat& bi
   const int t = params_.threshold_dn;
   if (!params_.adaptive) {
     for (int v = 0; v < h; ++v) {
-      AboveLevel(blurred_row(v), valid.ptr<std::uint8_t>(v), t, wu, binary.ptr<std::uint8_t>(v));
+      kernels_->above_level(blurred_row(v), valid.ptr<std::uint8_t>(v), t, wu,
+                            binary.ptr<std::uint8_t>(v));
     }
     return;
   }
@@ -193,13 +143,13 @@ void ViewBinariser::Apply(const cv::Mat& view, const cv::Mat& valid, cv::Mat& bi
   const int r = params_.box_px / 2;
   box_.assign(wu, 0);
   for (int i = -r - 1; i < r; ++i) {  // the box above row 0, so that row 0 moves it down
-    AddRow(box_row(i), wu, box_.data());
+    kernels_->add_row(box_row(i), wu, box_.data());
   }
   const std::int32_t area = params_.box_px * params_.box_px;
   for (int v = 0; v < h; ++v) {
-    MoveDownAndCompare(box_row(v + r), box_row(v - r - 1), blurred_row(v),
-                       valid.ptr<std::uint8_t>(v), area, t, wu, box_.data(),
-                       binary.ptr<std::uint8_t>(v));
+    kernels_->move_down_and_compare(box_row(v + r), box_row(v - r - 1), blurred_row(v),
+                                    valid.ptr<std::uint8_t>(v), area, t, wu, box_.data(),
+                                    binary.ptr<std::uint8_t>(v));
   }
 }
 

@@ -83,7 +83,7 @@ TEST_P(BilinearRemapPath, EqualsCvRemapBitForBitAtEveryFractionAndBorder) {
 }
 
 // A smooth map, as a bird's-eye view's is: most sixteens' reads lie in a window of three rows
-// (read with byte permutes where the CPU has AVX-512 VBMI), some do not, at every width.
+// (read with byte permutes where the kernels read windows), some do not, at every width.
 TEST_P(BilinearRemapPath, EqualsCvRemapBitForBitOnSmoothMaps) {
   const cv::Size frame_size(640, 480);
   const cv::Size view_size(193, 120);
@@ -116,10 +116,7 @@ TEST_P(BilinearRemapPath, EqualsCvRemapBitForBitOnSmoothMaps) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, BilinearRemapPath,
-                         ::testing::Values(VectorWidth::kAvx512, VectorWidth::kAvx2,
-                                           VectorWidth::kNone),
-                         VectorPathName);
+INSTANTIATE_TEST_SUITE_P(Paths, BilinearRemapPath, AllVectorPaths(), VectorPathName);
 
 TEST(BilinearRemap, RefusesFramesItWasNotMadeFor) {
   cv::Mat map_xy;

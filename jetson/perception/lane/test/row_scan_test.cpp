@@ -5,12 +5,18 @@
 #include <random>
 #include <vector>
 
+#include "cyclops/common/testing/vector_paths.hpp"
+
 namespace cyclops::perception {
 namespace {
 
+class RunningSumsPath : public VectorPathTest {};
+
 // Every length from empty to past the vector path's limit, so that the vector path, its
 // one-by-one tail and the one-by-one path for wide rows all meet the naive sums.
-TEST(RowScan, RunningSumsMatchTheNaiveOnesAtEveryLength) {
+TEST_P(RunningSumsPath, MatchTheNaiveOnesAtEveryLength) {
+  const row_scan::Kernels* vectors = row_scan::VectorKernels(GetParam());
+  ASSERT_EQ(vectors == nullptr, GetParam() == VectorWidth::kNone);
   std::mt19937 rng(3);
   for (std::size_t n = 0; n <= 420; ++n) {
     std::vector<std::uint8_t> in(n);
@@ -18,7 +24,7 @@ TEST(RowScan, RunningSumsMatchTheNaiveOnesAtEveryLength) {
       b = static_cast<std::uint8_t>(rng());
     }
     std::vector<std::uint16_t> out(n);
-    RunningSums(in.data(), n, out.data());
+    RunningSums(in.data(), n, out.data(), vectors);
     std::uint16_t sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
       sum = static_cast<std::uint16_t>(sum + in[i]);  // modulo 2^16, as promised
@@ -26,6 +32,8 @@ TEST(RowScan, RunningSumsMatchTheNaiveOnesAtEveryLength) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, RunningSumsPath, AllVectorPaths(), VectorPathName);
 
 // Every span of rows up to past a vector's width, so that a vectorised loop's body and tail
 // both meet the naive sums.

@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "cyclops/common/testing/vector_paths.hpp"
+
 namespace cyclops::perception {
 namespace {
 
@@ -50,7 +52,10 @@ void MakeView(cv::Size size, std::uint32_t seed, cv::Mat& view, cv::Mat& valid) 
   }
 }
 
-TEST(ViewBinariser, EqualsOpenCvsBlurThresholdAndMaskBitForBit) {
+// Each path (the loops built for each width, and for the baseline) against OpenCV.
+class ViewBinariserPath : public VectorPathTest {};
+
+TEST_P(ViewBinariserPath, EqualsOpenCvsBlurThresholdAndMaskBitForBit) {
   int compared = 0;
   for (const cv::Size size : {cv::Size(192, 272), cv::Size(37, 23), cv::Size(16, 16)}) {
     for (const int blur : {1, 3, 5}) {
@@ -66,6 +71,7 @@ TEST(ViewBinariser, EqualsOpenCvsBlurThresholdAndMaskBitForBit) {
             cv::Mat valid;
             MakeView(size, static_cast<std::uint32_t>(compared + 1), view, valid);
             ViewBinariser binariser(p);
+            binariser.AllowVectors(GetParam());
             cv::Mat mine;
             binariser.Apply(view, valid, mine);
             const cv::Mat expected = ThroughOpenCv(view, valid, p);
@@ -81,6 +87,8 @@ TEST(ViewBinariser, EqualsOpenCvsBlurThresholdAndMaskBitForBit) {
   }
   EXPECT_EQ(compared, 3 * 3 * (3 * 4 + 4));
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, ViewBinariserPath, AllVectorPaths(), VectorPathName);
 
 TEST(ViewBinariser, ReusedAcrossViewsOfOtherSizes) {
   const ViewBinariser::Params p{5, true, 25, 30};

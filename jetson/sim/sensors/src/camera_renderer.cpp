@@ -8,20 +8,16 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
-#include "cyclops/common/cpu_features.hpp"
+#include "camera_renderer_kernels.hpp"
 
 namespace cyclops::sim {
 namespace {
 
-// Small enough to stay in cache; a frame reads it from a random start. The table carries the
-// first kNoiseWrap samples again after the last, so that a vector of them (sixteen with AVX-512)
-// is one load wherever it starts.
-constexpr std::size_t kNoiseSamples = 1 << 16;
-constexpr std::size_t kNoiseWrap = 16;
+using expose::ExposeOne;
+using expose::kNoiseSamples;
+using expose::kNoiseWrap;
+using expose::kOutsideLens;
+using expose::NoiseWalk;
 
 std::uint64_t SplitMix(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -30,149 +26,14 @@ std::uint64_t SplitMix(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-// A level that marks a pixel outside the lens's image circle, drawn black.
-constexpr float kOutsideLens = -1.0f;
-
-// Pixel i's noise is sample (start + i) of the run: the same whatever else is drawn. The table
-// is readable kNoiseWrap samples past any start, so that a vector of them is one load.
-struct NoiseWalk {
-  const float* samples;
-  std::size_t start;
-  const float* At(std::size_t pixel) const {
-    return samples + ((start + pixel) & (kNoiseSamples - 1));
-  }
-};
-
-// Levels exposed into 8-bit pixels: level * gain + noise, clamped and rounded.
-void ExposeOne(float level, float gain, float noise, std::uint8_t* out) {
-  if (level == kOutsideLens) {
-    *out = 0;
-    return;
-  }
-  // Non-negative after the clamp, so adding a half and truncating rounds, without the libm call
-  // that lround is per pixel.
-  const float clipped = std::clamp(level * gain + noise, 0.0f, 255.0f) + 0.5f;
-  *out = static_cast<std::uint8_t>(clipped);  // NOLINT(bugprone-incorrect-roundings)
-}
-
-#if defined(__x86_64__)
-// ExposeOne for eight pixels, operation for operation: their 8-bit levels, in the low 8 bytes.
-__attribute__((target("avx2"))) __m128i ExposedEightAvx2(__m256 level, __m256 gain, __m256 noise) {
-  __m256 value = _mm256_add_ps(_mm256_mul_ps(level, gain), noise);
-  const __m256 outside = _mm256_cmp_ps(level, _mm256_set1_ps(kOutsideLens), _CMP_EQ_OQ);
-  value = _mm256_blendv_ps(value, _mm256_setzero_ps(), outside);
-  value = _mm256_max_ps(_mm256_min_ps(value, _mm256_set1_ps(255.0f)), _mm256_setzero_ps());
-  const __m256i ints = _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
-  const __m128i words =
-      _mm_packus_epi32(_mm256_castsi256_si128(ints), _mm256_extracti128_si256(ints, 1));
-  return _mm_packus_epi16(words, words);
-}
-
-// Pixels [0, n) of a run, eight at a time: returns how many it exposed (a multiple of 8).
-__attribute__((target("avx2"))) int ExposeRunAvx2(const float* level, const float* gain,
-                                                  const NoiseWalk& noise, std::size_t pixel, int n,
-                                                  std::uint8_t* out) {
-  int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const __m128i bytes =
-        ExposedEightAvx2(_mm256_loadu_ps(level + i), _mm256_loadu_ps(gain + i),
-                         _mm256_loadu_ps(noise.At(pixel + static_cast<std::size_t>(i))));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + i), bytes);  // NOLINT: unaligned 8 bytes
-  }
-  return i;
-}
-
-// The last n < 8 pixels of a run as one eight.
-__attribute__((target("avx2"))) void ExposeTailAvx2(const float* level, const float* gain,
-                                                    const NoiseWalk& noise, std::size_t pixel,
-                                                    int n, std::uint8_t* out) {
-  // The noise run is readable kNoiseWrap samples past any start (it repeats its first ones).
-  const __m256i used =
-      _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-  alignas(16) std::array<std::uint8_t, 16> bytes{};
-  _mm_store_si128(reinterpret_cast<__m128i*>(bytes.data()),  // NOLINT: an aligned store
-                  ExposedEightAvx2(_mm256_maskload_ps(level, used), _mm256_maskload_ps(gain, used),
-                                   _mm256_loadu_ps(noise.At(pixel))));
-  for (int k = 0; k < n; ++k) {
-    out[k] = bytes[static_cast<std::size_t>(k)];
-  }
-}
-
-// The same for n pixels of a row that are not side by side, eight at a time: `column` holds
-// theirs, and the noise is each one's own sample. Returns how many it exposed.
-__attribute__((target("avx2"))) int ExposeScatteredAvx2(const float* level, const float* gain,
-                                                        const NoiseWalk& noise,
-                                                        std::size_t row_pixel,
-                                                        const std::uint16_t* column, int n,
-                                                        std::uint8_t* row) {
-  const __m256i start =
-      _mm256_set1_epi32(static_cast<int>((noise.start + row_pixel) & (kNoiseSamples - 1)));
-  const __m256i mask = _mm256_set1_epi32(static_cast<int>(kNoiseSamples - 1));
-  int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const __m256i index = _mm256_and_si256(
-        _mm256_add_epi32(start, _mm256_cvtepu16_epi32(_mm_loadu_si128(
-                                    reinterpret_cast<const __m128i*>(column + i)))),  // NOLINT
-        mask);
-    const __m256 noise_dn = _mm256_i32gather_ps(noise.samples, index, 4);
-    const __m128i bytes =
-        ExposedEightAvx2(_mm256_loadu_ps(level + i), _mm256_loadu_ps(gain + i), noise_dn);
-    alignas(16) std::array<std::uint8_t, 16> out{};
-    _mm_store_si128(reinterpret_cast<__m128i*>(out.data()), bytes);  // NOLINT: an aligned store
-    for (std::size_t k = 0; k < 8; ++k) {
-      row[column[static_cast<std::size_t>(i) + k]] = out[k];
-    }
-  }
-  return i;
-}
-
-CYCLOPS_AVX512_BEGIN
-// ExposeOne for a run, sixteen pixels at a time, operation for operation (this file is built
-// without contracting multiplies and adds into FMAs); the last few as a masked sixteen.
-CYCLOPS_AVX512 void ExposeRunAvx512(const float* level, const float* gain, const NoiseWalk& noise,
-                                    std::size_t pixel, int n, std::uint8_t* out) {
-  const __m512 outside = _mm512_set1_ps(kOutsideLens);
-  const __m512 top = _mm512_set1_ps(255.0f);
-  const __m512 zero = _mm512_setzero_ps();
-  const __m512 half = _mm512_set1_ps(0.5f);
-  const float* samples = noise.samples;
-  const std::size_t start = noise.start;
-  for (int i = 0; i < n; i += 16) {
-    const auto used = static_cast<__mmask16>(n - i >= 16 ? 0xFFFFu : (1u << (n - i)) - 1u);
-    const __m512 l = _mm512_maskz_loadu_ps(used, level + i);
-    const __m512 g = _mm512_maskz_loadu_ps(used, gain + i);
-    const __m512 e = _mm512_maskz_loadu_ps(
-        used, samples + ((start + pixel + static_cast<std::size_t>(i)) & (kNoiseSamples - 1)));
-    const __mmask16 seen = _mm512_cmp_ps_mask(l, outside, _CMP_NEQ_UQ);
-    const __m512 value = _mm512_maskz_mov_ps(seen, _mm512_add_ps(_mm512_mul_ps(l, g), e));
-    const __m512 clipped = _mm512_max_ps(_mm512_min_ps(value, top), zero);
-    _mm512_mask_cvtepi32_storeu_epi8(out + i, used,
-                                     _mm512_cvttps_epi32(_mm512_add_ps(clipped, half)));
-  }
-}
-CYCLOPS_AVX512_END
-#endif
-
+// Levels exposed into 8-bit pixels, by the vector kernels where there are any.
 void Expose(const float* level, const float* gain, const NoiseWalk& noise, std::size_t pixel, int n,
-            VectorWidth vectors, std::uint8_t* out) {
-  int i = 0;
-#if defined(__x86_64__)
-  if (vectors == VectorWidth::kAvx512) {
-    ExposeRunAvx512(level, gain, noise, pixel, n, out);
+            const expose::Kernels* vectors, std::uint8_t* out) {
+  if (vectors != nullptr) {
+    vectors->run(level, gain, noise, pixel, n, out);
     return;
   }
-  if (vectors == VectorWidth::kAvx2) {
-    i = ExposeRunAvx2(level, gain, noise, pixel, n, out);
-    if (i < n) {
-      ExposeTailAvx2(level + i, gain + i, noise, pixel + static_cast<std::size_t>(i), n - i,
-                     out + i);
-    }
-    return;
-  }
-#else
-  (void)vectors;
-#endif
-  for (; i < n; ++i) {
+  for (int i = 0; i < n; ++i) {
     ExposeOne(level[i], gain[i], *noise.At(pixel + static_cast<std::size_t>(i)), out + i);
   }
 }
@@ -292,7 +153,7 @@ CameraRenderer::CameraRenderer(const CameraRenderer& kind, std::uint64_t seed)
       vectors_(kind.vectors_) {}
 
 void CameraRenderer::AllowVectors(bool allow) {
-  AllowVectors(allow ? VectorWidth::kAvx512 : VectorWidth::kNone);
+  AllowVectors(allow ? VectorWidth::k512 : VectorWidth::kNone);
 }
 
 void CameraRenderer::AllowVectors(VectorWidth widest) {
@@ -601,6 +462,7 @@ const cv::Mat& CameraRenderer::RenderFrame(const Pose2& vehicle, std::span<const
 void CameraRenderer::Draw(const Pose2& vehicle, std::span<const SceneBox> boxes, cv::Mat& image,
                           bool whole_frame, bool clear_outside_region) {
   const Tables& tb = *tables_;
+  const expose::Kernels* vectors = expose::VectorKernels(vectors_);
   const CameraIntrinsics& in = config_.intrinsics;
   image.create(in.height_px, in.width_px, CV_8UC1);
   const bool sparse = !whole_frame && !region_.empty();
@@ -674,7 +536,7 @@ void CameraRenderer::Draw(const Pose2& vehicle, std::span<const SceneBox> boxes,
       }
       // Exposed, vignetted and noised.
       Expose(row_levels_.data() + u_begin, tb.gain.data() + first, frame.noise, first,
-             u_end - u_begin, vectors_, row + u_begin);
+             u_end - u_begin, vectors, row + u_begin);
     }
   }
   if (sparse) {
@@ -704,6 +566,7 @@ void CameraRenderer::HitBox(const Frame& frame, std::size_t k, std::size_t pixel
 
 void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
   Scattered& sc = scattered_;
+  const expose::Kernels* vectors = expose::VectorKernels(vectors_);
   const auto n = static_cast<int>(sc.column.size());
   if (n == 0) {
     return;
@@ -748,13 +611,11 @@ void CameraRenderer::RenderScattered(const Frame& frame, cv::Mat& image) {
     const std::size_t base = row * static_cast<std::size_t>(width);
     std::uint32_t j = sc.row_first[row];
     const std::uint32_t end = sc.row_first[row + 1];
-#if defined(__x86_64__)
-    if (vectors_ != VectorWidth::kNone) {
-      j += static_cast<std::uint32_t>(ExposeScatteredAvx2(sc.levels.data() + j, sc.gain.data() + j,
-                                                          frame.noise, base, sc.column.data() + j,
-                                                          static_cast<int>(end - j), out));
+    if (vectors != nullptr) {
+      j += static_cast<std::uint32_t>(vectors->scattered(sc.levels.data() + j, sc.gain.data() + j,
+                                                         frame.noise, base, sc.column.data() + j,
+                                                         static_cast<int>(end - j), out));
     }
-#endif
     for (; j < end; ++j) {
       const std::size_t u = sc.column[j];
       ExposeOne(sc.levels[j], sc.gain[j], *frame.noise.At(base + u), out + u);

@@ -407,9 +407,7 @@ TEST_P(CameraRendererPath, VectorisedFramesMatchTheOnePixelPath) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, CameraRendererPath,
-                         ::testing::Values(VectorWidth::kAvx2, VectorWidth::kAvx512),
-                         VectorPathName);
+INSTANTIATE_TEST_SUITE_P(Paths, CameraRendererPath, VectorPathsOnly(), VectorPathName);
 
 // A twin shares its kind's tables and floor and draws the same view, with noise of its own.
 TEST(CameraRenderer, ATwinDrawsTheSameViewWithItsOwnNoise) {

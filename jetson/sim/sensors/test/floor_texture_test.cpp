@@ -185,9 +185,7 @@ TEST_P(FloorTexturePath, DenseRunsAcrossTheGridsEdgesMatchTheOnePointPathBitForB
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, FloorTexturePath,
-                         ::testing::Values(VectorWidth::kAvx2, VectorWidth::kAvx512),
-                         VectorPathName);
+INSTANTIATE_TEST_SUITE_P(Paths, FloorTexturePath, VectorPathsOnly(), VectorPathName);
 
 // A floor with no roads has no tiles: the vector path finds every point off the grid.
 TEST(FloorTexture, WithoutRoadsEveryPathShadesPointByPoint) {

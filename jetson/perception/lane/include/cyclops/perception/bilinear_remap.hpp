@@ -2,17 +2,16 @@
 
 // The bird's-eye warp of a grey frame, bit for bit what cv::remap gives for the same fixed-point
 // maps (cv::convertMaps' CV_16SC2 and CV_16UC1, INTER_LINEAR, a constant border of 0), in a
-// fraction of its time on x86 (docs/perception.md has the figures): the work cv::remap redoes
-// on every frame (splitting the maps into blocks, testing each pixel against the border) is
-// done once here, and what is left is each view pixel's four reads and their weights, sixteen
-// pixels at a time where the CPU has AVX-512, eight where it has AVX2. Where it has AVX-512
-// VBMI, sixteen pixels whose reads lie in 64 bytes of three rows (most of a bird's-eye view)
-// read them with three loads and two byte permutes instead of two gathers.
-// The interpolation is exactly OpenCV's: 1/32-pixel fractions, weights (32 - fy)(32 - fx) and
-// so on, and the sum rounded to nearest. Elsewhere the same loop runs one pixel at a time (for
-// tests; the bird's-eye view then uses cv::remap).
+// fraction of its time where the CPU has vectors (docs/perception.md has the figures): the work
+// cv::remap redoes on every frame (splitting the maps into blocks, testing each pixel against
+// the border) is done once here, and what is left is each view pixel's four reads and their
+// weights, many pixels at a time (the kernels: bilinear_remap_x86.cpp, bilinear_remap_neon.cpp).
+// Where the kernels read windows, sixteen pixels whose reads lie in 64 bytes of three rows (most
+// of a bird's-eye view) read them with three wide loads and byte permutes instead of sixteen
+// pairs of reads. The interpolation is exactly OpenCV's: 1/32-pixel fractions, weights
+// (32 - fy)(32 - fx) and so on, and the sum rounded to nearest. Without vectors the same loop
+// runs one pixel at a time (for tests; the bird's-eye view then uses cv::remap).
 
-#include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -20,6 +19,10 @@
 #include "cyclops/common/cpu_features.hpp"
 
 namespace cyclops::perception {
+
+namespace remap {
+struct Kernels;
+}
 
 class BilinearRemap {
  public:
@@ -33,12 +36,12 @@ class BilinearRemap {
   // Writes the view (reallocated to the maps' size if needed). `frame` must be accepted.
   void Apply(const cv::Mat& frame, cv::Mat& view) const;
   // The widest vectors Apply may use where the CPU has them (the default: the widest it has),
-  // or none, one pixel at a time: for tests.
+  // or none, one pixel at a time: for tests and benchmarks.
   void AllowVectors(VectorWidth widest);
-  void AllowVectors(bool allow) { AllowVectors(allow ? VectorWidth::kAvx512 : VectorWidth::kNone); }
+  void AllowVectors(bool allow) { AllowVectors(allow ? VectorWidth::k512 : VectorWidth::kNone); }
   // Whether Apply runs many pixels at a time. One by one it is slower than cv::remap, which
-  // has its own vector code on every CPU (NEON on the Jetson): callers use that instead.
-  bool vectorised() const { return vectors_ != VectorWidth::kNone; }
+  // has its own vector code on every CPU: callers use that instead.
+  bool vectorised() const { return kernels_ != nullptr; }
 
  private:
   // A view pixel whose four reads are not all inside the frame, or whose 4-byte reads would
@@ -50,11 +53,6 @@ class BilinearRemap {
     std::uint16_t frac;
   };
 
-  void ApplyScalar(const std::uint8_t* frame, std::uint8_t* view, std::size_t first) const;
-  // Return how many pixels, from the first, they wrote.
-  std::size_t ApplyAvx2(const std::uint8_t* frame, std::uint8_t* view, std::size_t first) const;
-  std::size_t ApplyAvx512(const std::uint8_t* frame, std::uint8_t* view) const;
-  std::size_t ApplyAvx512Windows(const std::uint8_t* frame, std::uint8_t* view) const;
   void FindWindows();
 
   cv::Size frame_size_;
@@ -64,16 +62,13 @@ class BilinearRemap {
   std::vector<std::int32_t> offsets_;
   std::vector<std::uint16_t> fracs_;
   std::vector<EdgePixel> edges_;
-  // Per sixteen view pixels, where the CPU has AVX-512 VBMI: the frame index `base` of a window
-  // of 64 bytes by three rows that holds all their reads (-1 where none does), and the byte of
-  // each one's top-left read in its first two rows (bit 6: the second), at bytes 4k and 4k + 2
-  // for pixel k, the right-hand reads.
-  struct Window {
-    std::int32_t base = -1;
-    std::array<std::uint8_t, 64> index{};
-  };
-  std::vector<Window> windows_;
-  VectorWidth vectors_ = VectorWidth::kNone;
+  // Made only for kernels that read them: per sixteen view pixels, the frame index of a window
+  // of 64 bytes by three rows that holds all their reads (-1 where none does), and 64 bytes
+  // of where in it each one's reads lie (remap::Run says how).
+  std::vector<std::int32_t> window_bases_;
+  std::vector<std::uint8_t> window_reads_;
+  // The vector kernels, or nullptr: one pixel at a time.
+  const remap::Kernels* kernels_ = nullptr;
 };
 
 }  // namespace cyclops::perception

@@ -22,6 +22,7 @@
 
 #include "cyclops/common/camera_model.hpp"
 #include "cyclops/common/config.hpp"
+#include "cyclops/common/cpu_features.hpp"
 #include "cyclops/common/status.hpp"
 #include "cyclops/perception/bilinear_remap.hpp"
 
@@ -80,6 +81,9 @@ class BirdsEyeView {
   // `frame` is the camera's grey frame at the intrinsics' size (CV_8UC1); `view` is
   // reallocated if needed. Pixels the camera cannot see are 0, and `valid()` says which.
   void Warp(const cv::Mat& frame, cv::Mat& view) const;
+  // The widest vectors Warp may use where the CPU has them (the default: the widest it has),
+  // or none: then it is cv::remap's. For benchmarks of the portable path.
+  void AllowVectors(VectorWidth widest) { remap_.AllowVectors(widest); }
   // 255 where the view sees the floor through the lens's valid field, 0 elsewhere.
   const cv::Mat& valid() const { return valid_; }
   // 255 at the frame's pixels that Warp reads (each view pixel's four interpolation

@@ -173,6 +173,10 @@ class LaneDetector {
   // Forgets the previous fits and the filter (a camera restart, a jump in the scene).
   void Reset();
   const LaneDebug& debug() const { return debug_; }
+  // The widest vectors the warp and the binarisation may use where the CPU has them (the
+  // default: the widest it has), or none: cv::remap and the loops as built for the baseline,
+  // for benchmarks of the portable path.
+  void AllowVectors(VectorWidth widest);
 
  private:
   struct Sample {

@@ -10,13 +10,23 @@
 //   border replicated) by more than the offset; global: where it exceeds the level;
 // - and only where the valid mask (0/1) is 1.
 // Those libraries' general filters spend most of their time on bookkeeping for kernels of any
-// size and type; these loops are the few sums that are left, and the compiler vectorises them.
+// size and type; these loops are the few sums that are left, and the compiler vectorises them,
+// for the build's baseline and for the CPU's widest vectors.
 
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
 #include <vector>
 
+#include "cyclops/common/cpu_features.hpp"
+
 namespace cyclops::perception {
+
+namespace binarise {
+struct Kernels;
+}
+namespace row_scan {
+struct Kernels;
+}
 
 class ViewBinariser {
  public:
@@ -38,6 +48,10 @@ class ViewBinariser {
   // needed and receives 0 or 1.
   void Apply(const cv::Mat& view, const cv::Mat& valid, cv::Mat& binary);
 
+  // The widest vectors Apply may use where the CPU has them (the default: the widest it has),
+  // or none, the loops as built for the baseline: for tests and benchmarks.
+  void AllowVectors(VectorWidth widest);
+
  private:
   void Blur(const cv::Mat& view);
   void BoxAlongRows();
@@ -51,6 +65,8 @@ class ViewBinariser {
   std::vector<std::uint16_t> running_;  // adaptive: one padded row's running sums
   std::vector<std::uint16_t> row_box_;  // adaptive: the box's sums along each row
   std::vector<std::uint32_t> box_;      // adaptive: the whole box's sums at the current row
+  const binarise::Kernels* kernels_ = nullptr;
+  const row_scan::Kernels* row_kernels_ = nullptr;  // nullptr: one by one
 };
 
 }  // namespace cyclops::perception

@@ -110,7 +110,7 @@ class CameraRenderer {
   // A mask of another size or type is refused (and the whole frame drawn).
   [[nodiscard]] Status SetRegion(const cv::Mat& mask);
 
-  // Whether Render may use AVX2 and AVX-512, or the widest it may use (on CPUs that have them;
+  // Whether Render may use vectors, or the widest it may use (on CPUs that have them;
   // the frames are the same bits either way, which tests check with this).
   void AllowVectors(bool allow);
   void AllowVectors(VectorWidth widest);

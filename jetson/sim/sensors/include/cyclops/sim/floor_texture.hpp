@@ -4,9 +4,9 @@
 // of value noise) and the track's white markings, baked into tiles of 8-bit levels on the paint
 // map's grid the first time a camera looks at them. A pixel then costs one bilinear lookup in a
 // tile instead of three (two octaves and the paint). One floor serves every truck, as on the
-// real floor, and is deterministic for its seed. Spans of points are sampled sixteen at a time
-// with AVX-512, or eight with AVX2, where the CPU has them, with results identical to the
-// one-point path.
+// real floor, and is deterministic for its seed. Spans of points are sampled many at a time
+// where the CPU family's kernels have vectors for it (floor_texture_x86.cpp; on AArch64, none:
+// the simulator runs on the workstation), with results identical to the one-point path.
 
 #include <cmath>
 #include <cstdint>
@@ -93,7 +93,7 @@ class FloorTexture {
                      const float* otherwise, int n, float* out) const;
   // The widest vectors SampleRotated may use (on CPUs that have them); for tests of the paths.
   void AllowVectors(VectorWidth widest);
-  void AllowVectors(bool allow) { AllowVectors(allow ? VectorWidth::kAvx512 : VectorWidth::kNone); }
+  void AllowVectors(bool allow) { AllowVectors(allow ? VectorWidth::k512 : VectorWidth::kNone); }
   VectorWidth vectors() const { return vectors_; }
 
   double origin_x_m() const { return origin_x_m_; }
@@ -101,7 +101,7 @@ class FloorTexture {
   double texel_m() const { return texel_m_; }
   std::size_t tiles_baked() const { return tiles_baked_; }
 
-  // A tile's texel columns in the mottle's tables (for Bake; public for its vector helper).
+  // A tile's texel columns in the mottle's tables (for Bake and its kernels).
   struct MottleColumns;
 
   // The tiled layout, for the vectorised sampler.
@@ -125,26 +125,18 @@ class FloorTexture {
   MottleRow MottleAt(double y_m) const;
   float Shade(const MottleRow& row, double x_m, float paint) const;
   float Shade(const MottleRow& row, const MottleColumns& columns, std::size_t i, float paint) const;
-  // A row of Bake's levels eight texels at a time (AVX2): returns how many, from the first.
-  std::size_t ShadeRowAvx2(const MottleRow& mottle, const MottleColumns& columns,
-                           const float* paint, std::uint8_t* out) const;
   float LevelOffGrid(float gx, float gy) const;
   // Bakes a tile into the arena and returns its offset there.
   std::int32_t Bake(std::int32_t tx, std::int32_t ty) const;
-  // SampleRotated point by point, and eight at a time with AVX2.
+  // SampleRotated point by point.
   void SampleOne(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
                  const float* otherwise, int n, float* out) const;
-  void SampleRotatedAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
-                         const float* otherwise, int n, float* out) const;
-  // Returns false, having written nothing, where a point needs the one-point path (off the
-  // grid, or a tile not baked yet). Fewer `lanes` than eight: only those are read and written.
-  bool SampleEightAvx2(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
-                       const float* otherwise, float* out, int lanes = 8) const;
-  // The same sixteen at a time with AVX-512; eights it cannot take go to the AVX2 path.
-  void SampleRotatedAvx512(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
-                           const float* otherwise, int n, float* out) const;
-  bool SampleSixteenAvx512(float gx0, float gy0, float c, float s, const float* fx, const float* fy,
-                           const float* otherwise, float* out, int lanes = 16) const;
+  // The kernels: what they do (Kernels, floor_texture_kernels.hpp) and the CPU family's
+  // (Vectors, in its file), nested so that they reach the tiles. VectorKernels gives the
+  // family's of the widest width up to `width` that the CPU runs, or nullptr.
+  struct Kernels;
+  struct Vectors;
+  static const Kernels* VectorKernels(VectorWidth width);
 
   const PaintMap& paint_;
   FloorLook look_;
@@ -167,6 +159,7 @@ class FloorTexture {
   mutable std::vector<std::uint8_t> arena_;
   mutable std::size_t tiles_baked_ = 0;
   VectorWidth vectors_ = VectorWidth::kNone;
+  const Kernels* kernels_ = nullptr;  // nullptr: one point at a time
 };
 
 }  // namespace cyclops::sim
