@@ -7,7 +7,10 @@ perception and control never on each other; comms and drivers never on each othe
 and control include no OpenCV, DDS or libserialport; perception no DDS or libserialport; comms
 talks to a ByteStream, never to libserialport. cyclops-center links no OpenCV, perception or truck
 library, even indirectly. A module's own tests (test/ folders, *_test and bench_* targets) may
-also use the simulator as a fixture: it renders their images and scans.
+also use the simulator as a fixture: it renders their images and scans. Vector code sits in a CPU
+family's files: only *_x86.cpp and *_neon.cpp (and headers named *_x86.hpp or *_neon.hpp, which
+only they include) include intrinsics or build functions for other instruction sets, and no
+other header names an instruction set in code.
 
   usage: check_layers.py <repo> [<build dir with deps.dot from cmake --graphviz>]
 Prints every broken rule with the file and line (or the two targets) and exits 1 if any.
@@ -31,6 +34,11 @@ FORBIDDEN_CLOSURE = {
     "cyclops-center": [r"^opencv_", r"^cyclops_perception", r"^cyclops_truck"],
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]')
+# What only a CPU family's files may hold: intrinsics headers, target attributes, ISA macros.
+FAMILY_ONLY = re.compile(r'#\s*include\s*<(\w*intrin|arm_neon|arm_sve)\.h>|__attribute__\s*\(\(\s*target|'
+                         r'target_clones|#\s*pragma\s+GCC\s+target|'
+                         r'__(x86_64|AVX\w*|SSE\w*|ARM_NEON|aarch64)__|\b_?_?m(128|256|512)\w*\b')
+FAMILY_FILE = re.compile(r'_(x86|neon)\.(cpp|hpp)$')
 
 
 def layer_of(path: pathlib.Path, jetson: pathlib.Path):
@@ -86,6 +94,20 @@ def check_includes(repo: pathlib.Path, problems: list):
                 problems.append(f"{where}: {src} includes {name} from {dst}")
 
 
+def check_vector_code(repo: pathlib.Path, problems: list):
+    jetson = repo / "jetson"
+    for source in sorted(jetson.rglob("*")):
+        if source.suffix not in (".cpp", ".hpp", ".inc") or FAMILY_FILE.search(source.name):
+            continue
+        if is_test(source) and source.suffix == ".cpp":
+            continue  # a test may name the paths it checks
+        for number, line in enumerate(source.read_text(encoding="utf-8").splitlines(), 1):
+            code = line.split("//", 1)[0]
+            if FAMILY_ONLY.search(code):
+                problems.append(f"{source.relative_to(repo)}:{number}: vector code outside a "
+                                f"CPU family's file (*_x86.cpp, *_neon.cpp)")
+
+
 def target_layers(repo: pathlib.Path):
     """Maps each target to the layer whose CMakeLists.txt defines it, and whether it is a test."""
     jetson = repo / "jetson"
@@ -137,12 +159,13 @@ def main() -> int:
     repo = pathlib.Path(sys.argv[1]).resolve()
     problems: list = []
     check_includes(repo, problems)
+    check_vector_code(repo, problems)
     if len(sys.argv) > 2:
         check_links(repo, pathlib.Path(sys.argv[2]), problems)
     for problem in problems:
         print(problem)
     if problems:
-        print(f"layers: {len(problems)} dependencies break ARCHITECTURE.md section 2", file=sys.stderr)
+        print(f"layers: {len(problems)} breaks of ARCHITECTURE.md section 2", file=sys.stderr)
         return 1
     print("layers: every include" + (" and link" if len(sys.argv) > 2 else "") +
           " between Jetson folders follows the dependency rules")
