@@ -1,6 +1,10 @@
 // The lane pipeline's cost per 640x480 frame, whole and per stage, on a synthetic track frame
 // (the simulator's renderer, a trailer 0.8 m ahead) and on the real Udacity frames resized to
-// 640x480. One thread, as on a truck's busy Jetson core.
+// 640x480. One thread, as on a truck's busy Jetson core. Each on two paths, side by side:
+// - portable: vectors forced off, i.e. cv::remap (with OpenCV's own vector code) and the
+//   detector's loops as built for the baseline (SSE2 here, NEON on the Jetson);
+// - vectors: the CPU's widest kernels, which the label names (AVX-512 or AVX2 on x86, NEON on
+//   the Jetson).
 //
 //   build/release/jetson/perception/lane/bench_lane_detector
 
@@ -13,12 +17,19 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../test/sim_scene.hpp"
+#include "cyclops/common/cpu_features.hpp"
 #include "cyclops/perception/lane_detector.hpp"
 
 namespace cyclops::perception {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Which path a benchmark runs, and its label: what the widest kernels are here.
+void UseVectors(benchmark::State& state, VectorWidth widest, LaneDetector& detector) {
+  detector.AllowVectors(widest);
+  state.SetLabel(ToString(AtMostCpus(widest)));
+}
 
 struct Synthetic {
   testing::SimScene scene;
@@ -64,35 +75,45 @@ Real& RealFrames() {
   return r;
 }
 
-void BM_LanePipeline_Synthetic(benchmark::State& state) {
+void BM_LanePipeline_Synthetic(benchmark::State& state, VectorWidth widest) {
   cv::setNumThreads(1);
   Synthetic& s = SyntheticFrame();
+  UseVectors(state, widest, s.detector);
+  s.detector.Reset();
   double t = 0.0;
   for (auto _ : state) {
     t += 1.0 / 30.0;
     benchmark::DoNotOptimize(s.detector.Process(s.frame, t, s.face).valid);
   }
 }
-BENCHMARK(BM_LanePipeline_Synthetic)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LanePipeline_Synthetic, portable, VectorWidth::kNone)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LanePipeline_Synthetic, vectors, VectorWidth::k512)
+    ->Unit(benchmark::kMicrosecond);
 
 // Every frame from scratch: the histogram and window search, not the prior's.
-void BM_LanePipeline_SyntheticNoPrior(benchmark::State& state) {
+void BM_LanePipeline_SyntheticNoPrior(benchmark::State& state, VectorWidth widest) {
   cv::setNumThreads(1);
   Synthetic& s = SyntheticFrame();
+  UseVectors(state, widest, s.detector);
   for (auto _ : state) {
     benchmark::DoNotOptimize(s.detector.Process(s.frame, 0.0, s.face).valid);
     s.detector.Reset();
   }
 }
-BENCHMARK(BM_LanePipeline_SyntheticNoPrior)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LanePipeline_SyntheticNoPrior, portable, VectorWidth::kNone)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LanePipeline_SyntheticNoPrior, vectors, VectorWidth::k512)
+    ->Unit(benchmark::kMicrosecond);
 
-void BM_LanePipeline_Real(benchmark::State& state) {
+void BM_LanePipeline_Real(benchmark::State& state, VectorWidth widest) {
   cv::setNumThreads(1);
   Real& r = RealFrames();
   if (r.frames.empty()) {
     state.SkipWithError("shared/data/udacity is absent");
     return;
   }
+  UseVectors(state, widest, *r.detector);
   std::size_t i = 0;
   for (auto _ : state) {
     // Frames of different scenes: each one is searched from scratch.
@@ -101,19 +122,25 @@ void BM_LanePipeline_Real(benchmark::State& state) {
     ++i;
   }
 }
-BENCHMARK(BM_LanePipeline_Real)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LanePipeline_Real, portable, VectorWidth::kNone)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LanePipeline_Real, vectors, VectorWidth::k512)->Unit(benchmark::kMicrosecond);
 
 // The stages on the synthetic frame.
-void BM_Stage_Warp(benchmark::State& state) {
+void BM_Stage_Warp(benchmark::State& state, VectorWidth widest) {
   cv::setNumThreads(1);
   Synthetic& s = SyntheticFrame();
+  UseVectors(state, widest, s.detector);
   cv::Mat view;
   for (auto _ : state) {
     s.detector.view().Warp(s.frame, view);
     benchmark::DoNotOptimize(view.data);
   }
 }
-BENCHMARK(BM_Stage_Warp)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage_Warp, portable, VectorWidth::kNone)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage_Warp, vectors, VectorWidth::k512)->Unit(benchmark::kMicrosecond);
+// The 256-bit kernels, where the CPU has wider ones too.
+BENCHMARK_CAPTURE(BM_Stage_Warp, vectors_256, VectorWidth::k256)->Unit(benchmark::kMicrosecond);
 
 void BM_Stage_BlurAndThreshold(benchmark::State& state) {
   cv::setNumThreads(1);
@@ -136,19 +163,26 @@ void BM_Stage_BlurAndThreshold(benchmark::State& state) {
 BENCHMARK(BM_Stage_BlurAndThreshold)->Unit(benchmark::kMicrosecond);
 
 // The same binarisation (and the valid mask) in the detector's own fused loops.
-void BM_Stage_FusedBinarise(benchmark::State& state) {
+void BM_Stage_FusedBinarise(benchmark::State& state, VectorWidth widest) {
   Synthetic& s = SyntheticFrame();
   cv::Mat view;
   s.detector.view().Warp(s.frame, view);
   const cv::Mat valid = s.detector.view().valid() / 255;
   ViewBinariser binariser({5, true, 25, 30});
+  binariser.AllowVectors(widest);
+  state.SetLabel(ToString(AtMostCpus(widest)));
   cv::Mat binary;
   for (auto _ : state) {
     binariser.Apply(view, valid, binary);
     benchmark::DoNotOptimize(binary.data);
   }
 }
-BENCHMARK(BM_Stage_FusedBinarise)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage_FusedBinarise, portable, VectorWidth::kNone)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage_FusedBinarise, vectors, VectorWidth::k512)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Stage_FusedBinarise, vectors_256, VectorWidth::k256)
+    ->Unit(benchmark::kMicrosecond);
 
 // For comparison: the original's two steps, undistortion then a full-frame perspective warp.
 void BM_Original_UndistortThenWarp(benchmark::State& state) {
