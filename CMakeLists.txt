@@ -33,6 +33,7 @@ include(CyclopsWarnings)
 include(CyclopsSanitizers)
 include(CyclopsBuildInfo)
 include(CyclopsNanopb)
+include(CyclopsVectorKernels)
 
 if(CYCLOPS_BARE_METAL)
   # The opencr preset: the firmware and what it links, nothing of the Jetson tier.
