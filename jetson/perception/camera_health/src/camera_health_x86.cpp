@@ -24,16 +24,7 @@ constexpr Kernels kKernels{&SumChunk};
 }  // namespace
 
 const Kernels* VectorKernels(VectorWidth width) {
-  switch (AtMostCpus(width)) {
-    case VectorWidth::k512:
-      return &avx512::kKernels;
-    case VectorWidth::k256:
-      return &avx2::kKernels;
-    case VectorWidth::k128:
-    case VectorWidth::kNone:
-      break;
-  }
-  return nullptr;
+  return X86Kernels<Kernels>(width, &avx512::kKernels, &avx2::kKernels);
 }
 
 }  // namespace cyclops::perception::health

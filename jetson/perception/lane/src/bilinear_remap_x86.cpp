@@ -160,16 +160,7 @@ constexpr Kernels kAvx512Windows{&BlendAvx512Windows, true};
 }  // namespace
 
 const Kernels* VectorKernels(VectorWidth width) {
-  switch (AtMostCpus(width)) {
-    case VectorWidth::k512:
-      return CpuHasAvx512Vbmi() ? &kAvx512Windows : &kAvx512;
-    case VectorWidth::k256:
-      return &kAvx2;
-    case VectorWidth::k128:
-    case VectorWidth::kNone:
-      break;
-  }
-  return nullptr;
+  return X86Kernels<Kernels>(width, CpuHasAvx512Vbmi() ? &kAvx512Windows : &kAvx512, &kAvx2);
 }
 
 }  // namespace cyclops::perception::remap

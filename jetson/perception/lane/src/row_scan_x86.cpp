@@ -45,15 +45,7 @@ constexpr Kernels kAvx2{&RunningSumsAvx2};
 }  // namespace
 
 const Kernels* VectorKernels(VectorWidth width) {
-  switch (AtMostCpus(width)) {
-    case VectorWidth::k512:
-    case VectorWidth::k256:
-      return &kAvx2;
-    case VectorWidth::k128:
-    case VectorWidth::kNone:
-      break;
-  }
-  return nullptr;
+  return X86Kernels<Kernels>(width, nullptr, &kAvx2);
 }
 
 }  // namespace cyclops::perception::row_scan

@@ -120,16 +120,7 @@ constexpr Kernels kAvx512{&ExposeRunAvx512, &ExposeScatteredAvx2};
 }  // namespace
 
 const Kernels* VectorKernels(VectorWidth width) {
-  switch (AtMostCpus(width)) {
-    case VectorWidth::k512:
-      return &kAvx512;
-    case VectorWidth::k256:
-      return &kAvx2;
-    case VectorWidth::k128:
-    case VectorWidth::kNone:
-      break;
-  }
-  return nullptr;
+  return X86Kernels<Kernels>(width, &kAvx512, &kAvx2);
 }
 
 }  // namespace cyclops::sim::expose

@@ -345,16 +345,7 @@ CYCLOPS_AVX512_END
 const FloorTexture::Kernels* FloorTexture::VectorKernels(VectorWidth width) {
   static constexpr Kernels kAvx2{&Vectors::ShadeRowAvx2, &Vectors::SampleRotatedAvx2};
   static constexpr Kernels kAvx512{&Vectors::ShadeRowAvx2, &Vectors::SampleRotatedAvx512};
-  switch (AtMostCpus(width)) {
-    case VectorWidth::k512:
-      return &kAvx512;
-    case VectorWidth::k256:
-      return &kAvx2;
-    case VectorWidth::k128:
-    case VectorWidth::kNone:
-      break;
-  }
-  return nullptr;
+  return X86Kernels<Kernels>(width, &kAvx512, &kAvx2);
 }
 
 }  // namespace cyclops::sim

@@ -3,6 +3,8 @@
 // For x86-64 kernel files (*_x86.cpp) only: what the CPU has, and the attributes that build a
 // function for it. The rest of the build asks cpu_features.hpp, which names widths.
 
+#include "cyclops/common/cpu_features.hpp"
+
 namespace cyclops {
 
 bool CpuHasAvx2();
@@ -11,6 +13,23 @@ bool CpuHasAvx2();
 bool CpuHasAvx512();
 // AVX-512 with VBMI's byte permutes too (Ice Lake, Sapphire Rapids, Zen 4).
 bool CpuHasAvx512Vbmi();
+
+// An operation's x86 table for `width`: its AVX-512 one where the CPU runs 512-bit vectors, the
+// width allows them and there is one (null: none of its own), else its AVX2 one where the CPU
+// runs 256-bit vectors; null for the portable kernels.
+template <typename Kernels>
+const Kernels* X86Kernels(VectorWidth width, const Kernels* avx512, const Kernels* avx2) {
+  switch (AtMostCpus(width)) {
+    case VectorWidth::k512:
+      return avx512 != nullptr ? avx512 : avx2;
+    case VectorWidth::k256:
+      return avx2;
+    case VectorWidth::k128:
+    case VectorWidth::kNone:
+      break;
+  }
+  return nullptr;
+}
 
 }  // namespace cyclops
 
