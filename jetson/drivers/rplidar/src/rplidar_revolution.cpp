@@ -105,7 +105,7 @@ std::optional<RplidarRevolution> RevolutionAssembler::Add(const rplidar::Measure
   if (m.new_revolution) {
     if (started_ && !samples_.empty()) {
       RplidarRevolution r;
-      r.stamp = stamp_;
+      r.stamp = stamp;
       r.angle_min_rad = grid_.angle_min_rad;
       r.angle_increment_rad = grid_.angle_increment_rad;
       r.measurements = samples_.size();
@@ -116,7 +116,6 @@ std::optional<RplidarRevolution> RevolutionAssembler::Add(const rplidar::Measure
     samples_.clear();
     returns_ = 0;
     started_ = true;
-    stamp_ = stamp;
   }
   if (!started_) {
     return done;

@@ -166,9 +166,10 @@ TEST_F(RplidarDriver, RevolutionsAreOnTheGridInTheRobotsConvention) {
   const auto revolutions = lidar_->TakeRevolutions();
   ASSERT_EQ(revolutions.size(), 2u);
   const RplidarRevolution& r = revolutions[0];
-  // The first revolution's start node arrived with the first tenth, 20 ms in.
-  EXPECT_EQ(r.stamp, before + milliseconds(20));
-  EXPECT_EQ(revolutions[1].stamp, before + milliseconds(120));
+  // Stamped when complete: the first when the second's start node arrived with its first tenth,
+  // 120 ms in; the second when the start node that ends the feed did, 211 ms in.
+  EXPECT_EQ(r.stamp, before + milliseconds(120));
+  EXPECT_EQ(revolutions[1].stamp, before + milliseconds(211));
   EXPECT_DOUBLE_EQ(r.angle_min_rad, -std::numbers::pi);
   EXPECT_DOUBLE_EQ(r.angle_increment_rad, 0.225 * std::numbers::pi / 180.0);
   ASSERT_EQ(r.ranges_m.size(), 1600u);

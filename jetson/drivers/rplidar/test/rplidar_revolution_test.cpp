@@ -118,7 +118,7 @@ rplidar::Measurement M(double deg, double mm, bool start = false, std::uint8_t q
   return {deg, mm, quality, start};
 }
 
-TEST(RplidarAssembler, RevolutionsRunFromStartToStartStampedByTheirFirstMeasurement) {
+TEST(RplidarAssembler, RevolutionsRunFromStartToStartStampedWhenTheNextOneStarts) {
   RevolutionGrid grid;
   grid.angle_increment_rad = 1.0 * kDeg;
   RevolutionAssembler a(grid);
@@ -132,7 +132,7 @@ TEST(RplidarAssembler, RevolutionsRunFromStartToStartStampedByTheirFirstMeasurem
   }
   const std::optional<RplidarRevolution> r = a.Add(M(0.4, 1000, true), at(110));
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->stamp, at(10));
+  EXPECT_EQ(r->stamp, at(110));
   EXPECT_EQ(r->measurements, 360u);
   EXPECT_EQ(r->returns, 360u - 3u);  // too far, too near, no quality
   ASSERT_EQ(r->ranges_m.size(), 360u);

@@ -35,7 +35,10 @@ std::size_t BeamCount(const RevolutionGrid& grid);
 double RobotAngleRad(const RevolutionGrid& grid, double device_angle_deg);
 
 struct RplidarRevolution {
-  TimePoint stamp{};  // when its first measurement arrived
+  // When it was complete: the arrival of the next one's first measurement. The simulator stamps
+  // its revolutions so too (a start and one period), and the tracker's time steps and the
+  // supervisor's age checks read them alike.
+  TimePoint stamp{};
   double angle_min_rad = 0.0;
   double angle_increment_rad = 0.0;
   // Beam i at angle_min + i * increment; NaN for no return, or a range outside the limits.
@@ -70,7 +73,6 @@ class RevolutionAssembler {
   RevolutionGrid grid_;
   std::vector<GridSample> samples_;
   bool started_ = false;
-  TimePoint stamp_{};
   std::size_t returns_ = 0;
 };
 
