@@ -33,17 +33,13 @@ if [ -f "$sysroot/.cyclops-sysroot" ] && [ "$(cat "$sysroot/.cyclops-sysroot")" 
   exit 0
 fi
 
-entry=$(debian_archive_entry "$codename" | head -n 1)
-if [ -z "$entry" ]; then
+source_line=$(debian_archive_line deb "$codename")
+if [ -z "$source_line" ]; then
   echo "jetson-sysroot: no apt source for Debian '$codename' found in /etc/apt" >&2
   exit 1
 fi
-uri=${entry%%|*}
-key=${entry#*|}
-source_line="deb $uri $codename main"
-[ -n "$key" ] && source_line="deb [signed-by=$key] $uri $codename main"
 
-log "extracting ${#packages[@]} arm64 packages and their dependencies from $uri into $sysroot"
+log "extracting ${#packages[@]} arm64 packages and their dependencies ($source_line) into $sysroot"
 rm -rf "$sysroot.tmp"
 mkdir -p "$(dirname "$sysroot")"
 include=$(

@@ -81,24 +81,18 @@ fetch_nanopb_sources() {
     return
   fi
 
-  local codename entry uri key work
+  local codename line work
   codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
-  entry=$(debian_archive_entry "$codename" | head -n 1)
-  if [ -z "$entry" ]; then
+  line=$(debian_archive_line deb-src "$codename")
+  if [ -z "$line" ]; then
     echo "setup: no apt source for Debian '$codename' found in /etc/apt; cannot derive a deb-src entry for nanopb" >&2
     exit 1
   fi
-  uri=${entry%%|*}
-  key=${entry#*|}
-  log "fetching the nanopb $version source package from $uri (private deb-src list)"
+  log "fetching the nanopb $version source package ($line, a private list)"
 
   work="$deps_dir/apt"
   mkdir -p "$work/lists/partial" "$work/archives"
-  if [ -n "$key" ]; then
-    printf 'deb-src [signed-by=%s] %s %s main\n' "$key" "$uri" "$codename" >"$work/sources.list"
-  else
-    printf 'deb-src %s %s main\n' "$uri" "$codename" >"$work/sources.list"
-  fi
+  printf '%s\n' "$line" >"$work/sources.list"
   local apt_opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=/dev/null"
     -o "Dir::State::Lists=$work/lists" -o "Dir::Cache::Archives=$work/archives" -q)
   apt-get "${apt_opts[@]}" update

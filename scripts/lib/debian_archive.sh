@@ -34,3 +34,18 @@ debian_archive_entry() {
       }' "$f"
   done
 }
+
+# Prints the one-line apt source "<type> [signed-by=KEY] URI CODENAME main" of that archive (type
+# deb or deb-src), or nothing where /etc/apt has no entry for the release.
+debian_archive_line() {
+  local type=$1 codename=$2 entry uri key
+  entry=$(debian_archive_entry "$codename" | head -n 1)
+  [ -n "$entry" ] || return 0
+  uri=${entry%%|*}
+  key=${entry#*|}
+  if [ -n "$key" ]; then
+    printf '%s [signed-by=%s] %s %s main\n' "$type" "$key" "$uri" "$codename"
+  else
+    printf '%s %s %s main\n' "$type" "$uri" "$codename"
+  fi
+}
