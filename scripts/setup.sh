@@ -33,8 +33,11 @@ packages=(
   cyclonedds-dev cyclonedds-tools libcpp-httplib-dev
   # the platoon's credentials: signatures (libcrypto) and the script that makes them
   libssl-dev openssl
-  # the dashboard's browser test: headless Chromium through WebDriver
-  chromium chromium-driver
+  # the dashboard's browser test: headless Chromium through Selenium's WebDriver client
+  chromium chromium-driver python3-selenium
+  # the field's viewers: MCAP chunks compressed with zstd, the Foxglove WebSocket server on
+  # Boost.Beast (header-only)
+  libzstd-dev libboost-dev
   # the distributed simulation: network namespaces and veth pairs, loss by nftables, delay by
   # NFQUEUE (iptables-nft's target; the kernel has no netem) and tests/support/net_delay; the
   # script reads the scenario's trucks with PyYAML
@@ -116,5 +119,25 @@ fetch_nanopb_sources() {
   log "nanopb $upstream runtime sources unpacked in $dest"
 }
 
+# The npm registry's packages (package.json): the tests' independent MCAP and Foxglove readers
+# and the dashboard's plots, exactly as package-lock.json pins them. Node.js and npm come from
+# Debian when the machine has no Node.js of its own.
+install_node_packages() {
+  if ! command -v npm >/dev/null; then
+    log "installing Debian's nodejs and npm"
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get update -q
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends nodejs npm
+  fi
+  local stamp="$repo_root/node_modules/.cyclops-lock"
+  if [ -f "$stamp" ] && cmp -s "$stamp" "$repo_root/package-lock.json"; then
+    log "npm packages present (package-lock.json unchanged)"
+    return
+  fi
+  log "installing the npm packages of package-lock.json"
+  (cd "$repo_root" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$repo_root/package-lock.json" "$stamp"
+}
+
 install_packages
 fetch_nanopb_sources
+install_node_packages

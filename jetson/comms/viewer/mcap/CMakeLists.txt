@@ -1,0 +1,1 @@
+# MCAP writer: see the helper's work

@@ -1,0 +1,1 @@
+# Foxglove WebSocket server: see the helper's work
