@@ -23,11 +23,12 @@ packages=(
   libopencv-dev libeigen3-dev libyaml-cpp-dev libserialport-dev libspdlog-dev libcli11-dev
   cyclonedds-dev libssl-dev libcpp-httplib-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
+  libzstd-dev
 )
 
 codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
 # The layout's version: bumped when what is done to the extracted tree changes.
-stamp="v2 arm64 $codename ${packages[*]}"
+stamp="v3 arm64 $codename ${packages[*]}"
 if [ -f "$sysroot/.cyclops-sysroot" ] && [ "$(cat "$sysroot/.cyclops-sysroot")" = "$stamp" ]; then
   log "present in $sysroot"
   exit 0
