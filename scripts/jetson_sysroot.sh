@@ -23,7 +23,7 @@ packages=(
   libopencv-dev libeigen3-dev libyaml-cpp-dev libserialport-dev libspdlog-dev libcli11-dev
   cyclonedds-dev libssl-dev libcpp-httplib-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
-  libzstd-dev
+  libzstd-dev zlib1g-dev
 )
 
 codename=$(. /etc/os-release && echo "$VERSION_CODENAME")

@@ -35,9 +35,9 @@ packages=(
   libssl-dev openssl
   # the dashboard's browser test: headless Chromium through Selenium's WebDriver client
   chromium chromium-driver python3-selenium
-  # the field's viewers: MCAP chunks compressed with zstd, the Foxglove WebSocket server on
-  # Boost.Beast (header-only)
-  libzstd-dev libboost-dev
+  # the field's viewers: MCAP chunks compressed with zstd (and their CRC-32 from zlib), the
+  # Foxglove WebSocket server on Boost.Beast (header-only)
+  libzstd-dev zlib1g-dev libboost-dev
   # the distributed simulation: network namespaces and veth pairs, loss by nftables, delay by
   # NFQUEUE (iptables-nft's target; the kernel has no netem) and tests/support/net_delay; the
   # script reads the scenario's trucks with PyYAML
