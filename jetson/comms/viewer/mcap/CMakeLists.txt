@@ -1,1 +1,30 @@
-# MCAP writer: see the helper's work
+# The MCAP file writer (no C++ MCAP library is packaged in Debian): records, chunks compressed
+# with zstd on a worker thread, message and chunk indexes, the summary. zlib for its CRC-32.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # its CRC-32
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+add_library(cyclops_mcap STATIC
+  src/chunk_builder.cpp
+  src/chunk_pipeline.cpp
+  src/mcap_output.cpp
+  src/mcap_records.cpp
+  src/mcap_writer.cpp)
+target_include_directories(cyclops_mcap PUBLIC include)
+target_link_libraries(cyclops_mcap PUBLIC cyclops_viewer_sink cyclops_common
+  PRIVATE PkgConfig::ZSTD ZLIB::ZLIB Threads::Threads)
+cyclops_set_warnings(cyclops_mcap)
+
+if(BUILD_TESTING)
+  cyclops_add_gtest(mcap_writer_test
+    SOURCES test/mcap_writer_test.cpp test/mcap_test_reader.cpp
+    LIBS cyclops_mcap PkgConfig::ZSTD
+    LABELS unit)
+  # Its own program: it replaces the global operator new to count allocations.
+  cyclops_add_gtest(mcap_allocation_test
+    SOURCES test/mcap_allocation_test.cpp
+    LIBS cyclops_mcap
+    LABELS unit)
+endif()
+
