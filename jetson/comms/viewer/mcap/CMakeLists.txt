@@ -26,5 +26,22 @@ if(BUILD_TESTING)
     SOURCES test/mcap_allocation_test.cpp
     LIBS cyclops_mcap
     LABELS unit)
+
+  # A file with known channels and counts, read by an independent reader (@mcap/core in Node).
+  add_executable(mcap_sample test/mcap_sample.cpp)
+  target_link_libraries(mcap_sample PRIVATE cyclops_mcap)
+  cyclops_set_warnings(mcap_sample)
+
+  find_program(CYCLOPS_NODE node)
+  if(NOT CYCLOPS_NODE OR NOT EXISTS "${PROJECT_SOURCE_DIR}/node_modules/@mcap/core/package.json")
+    message(FATAL_ERROR "node or ${PROJECT_SOURCE_DIR}/node_modules is missing (the MCAP reader "
+      "test runs @mcap/core in Node): run scripts/setup.sh")
+  endif()
+  cyclops_program(_mcap_sample mcap_sample)
+  add_test(NAME mcap_read_by_mcap_core
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test/read_by_mcap_core.sh" "${_mcap_sample}"
+            "${CYCLOPS_NODE}" "${PROJECT_SOURCE_DIR}/tests/viewers/mcap_check.mjs"
+            "${CMAKE_CURRENT_BINARY_DIR}/mcap_read_by_mcap_core")
+  set_tests_properties(mcap_read_by_mcap_core PROPERTIES LABELS unit)
 endif()
 
