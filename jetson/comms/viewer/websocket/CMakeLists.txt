@@ -1,1 +1,25 @@
-# Foxglove WebSocket server: see the helper's work
+# The live Foxglove WebSocket server (foxglove.websocket.v1) on Boost.Beast: the protocol's
+# messages (foxglove_encode/decode.cpp), a client's session and bounded queue, the hub that
+# holds channels, services and subscriptions, and the server's thread.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(cyclops_foxglove_ws STATIC
+  src/foxglove_encode.cpp src/foxglove_decode.cpp src/send_queue.cpp src/client_session.cpp
+  src/server_hub.cpp src/foxglove_server.cpp)
+target_include_directories(cyclops_foxglove_ws PUBLIC include PRIVATE src)
+target_link_libraries(cyclops_foxglove_ws
+  PUBLIC cyclops_viewer_sink cyclops_common
+  PRIVATE Boost::headers Threads::Threads nlohmann_json::nlohmann_json)
+cyclops_set_warnings(cyclops_foxglove_ws)
+
+if(BUILD_TESTING)
+  cyclops_add_gtest(foxglove_server_test
+    SOURCES test/foxglove_protocol_test.cpp test/send_queue_test.cpp
+      test/foxglove_server_test.cpp test/ws_test_client.cpp
+    LIBS cyclops_foxglove_ws Boost::headers Threads::Threads nlohmann_json::nlohmann_json
+    LABELS unit)
+  target_include_directories(foxglove_server_test PRIVATE src)
+  set_tests_properties(foxglove_server_test PROPERTIES TIMEOUT 120)
+endif()
