@@ -22,4 +22,21 @@ if(BUILD_TESTING)
     LABELS unit)
   target_include_directories(foxglove_server_test PRIVATE src)
   set_tests_properties(foxglove_server_test PROPERTIES TIMEOUT 120)
+
+  # A server with a few channels and a service, for checks that speak the protocol from outside
+  # (tests/viewers/foxglove_live_check.mjs with Foxglove's own client).
+  add_executable(foxglove_sample_server test/foxglove_sample_server.cpp)
+  target_link_libraries(foxglove_sample_server PRIVATE cyclops_foxglove_ws)
+  cyclops_set_warnings(foxglove_sample_server)
+
+  find_program(CYCLOPS_NODE node)
+  if(NOT CYCLOPS_NODE OR NOT EXISTS "${PROJECT_SOURCE_DIR}/node_modules/@foxglove/ws-protocol")
+    message(FATAL_ERROR "node or node_modules/@foxglove/ws-protocol not found: run "
+      "scripts/setup.sh (it installs Node and runs npm ci)")
+  endif()
+  cyclops_program(_sample_server foxglove_sample_server)
+  add_test(NAME foxglove_live_by_ws_protocol
+    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/viewers/foxglove_live_by_ws_protocol.sh"
+            "${_sample_server}" "${CYCLOPS_NODE}" "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(foxglove_live_by_ws_protocol PROPERTIES LABELS unit TIMEOUT 60)
 endif()
