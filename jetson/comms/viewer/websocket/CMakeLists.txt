@@ -40,3 +40,11 @@ if(BUILD_TESTING)
             "${_sample_server}" "${CYCLOPS_NODE}" "${PROJECT_SOURCE_DIR}")
   set_tests_properties(foxglove_live_by_ws_protocol PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+if(CYCLOPS_BENCHMARKS)
+  # Write()'s cost to the caller and a local viewer's delivery rate (BENCH lines).
+  add_executable(bench_foxglove_write test/bench_foxglove_write.cpp test/ws_test_client.cpp)
+  target_link_libraries(bench_foxglove_write PRIVATE cyclops_foxglove_ws Boost::headers
+    Threads::Threads nlohmann_json::nlohmann_json)
+  cyclops_set_warnings(bench_foxglove_write)
+endif()
