@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Makes the arm64 sysroot the `jetson` preset cross-builds against: Debian 12's arm64 libraries
 # and headers (what the Jetson tier links: OpenCV, Eigen, yaml-cpp, libserialport, spdlog, Cyclone
-# DDS, OpenSSL, GoogleTest ...), extracted by mmdebstrap from this machine's own Debian archive.
+# DDS, OpenSSL, Boost, GoogleTest ...), extracted by mmdebstrap from this machine's own Debian
+# archive.
 # Multiarch cannot do it: libopencv-dev:arm64 and libopencv-dev:amd64 are not co-installable.
 #
 #   usage: jetson_sysroot.sh [dir]   (default build/sysroot/arm64; CYCLOPS_JETSON_SYSROOT too)
@@ -21,13 +22,13 @@ log() { printf 'jetson-sysroot: %s\n' "$*"; }
 packages=(
   libc6-dev libstdc++-12-dev
   libopencv-dev libeigen3-dev libyaml-cpp-dev libserialport-dev libspdlog-dev libcli11-dev
-  cyclonedds-dev libssl-dev libcpp-httplib-dev nlohmann-json3-dev
+  cyclonedds-dev libssl-dev libcpp-httplib-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev
 )
 
 codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
 # The layout's version: bumped when what is done to the extracted tree changes.
-stamp="v2 arm64 $codename ${packages[*]}"
+stamp="v3 arm64 $codename ${packages[*]}"
 if [ -f "$sysroot/.cyclops-sysroot" ] && [ "$(cat "$sysroot/.cyclops-sysroot")" = "$stamp" ]; then
   log "present in $sysroot"
   exit 0
