@@ -130,6 +130,10 @@ sign governance
 state=rt/cyclops/truck_state
 command=rt/cyclops/platoon_command
 event=rt/cyclops/platoon_event
+# For the centre's viewers only: where the trucks are (the simulator, a motion-capture system)
+# and their cameras' lane pictures. A truck writes them and never reads them.
+pose=rt/cyclops/truck_pose
+preview=rt/cyclops/camera_preview
 members=(center LV)
 for i in $(seq 1 "$followers"); do members+=("FV$i"); done
 members+=("${extra[@]}")
@@ -164,9 +168,11 @@ for m in "${members[@]}"; do
     anything="$(topics '*')<partitions><partition>*</partition></partitions>"
     permissions "$m" "$anything" "$anything"
   elif [ "$m" = center ]; then
-    permissions "$m" "$(topics "$command")" "$(topics "$state" "$event" "$command")"
+    permissions "$m" "$(topics "$command")" \
+      "$(topics "$state" "$event" "$command" "$pose" "$preview")"
   else
-    permissions "$m" "$(topics "$state" "$event")" "$(topics "$state" "$event" "$command")"
+    permissions "$m" "$(topics "$state" "$event" "$pose" "$preview")" \
+      "$(topics "$state" "$event" "$command")"
   fi
 done
 rm -f "$out/identity_ca.srl"

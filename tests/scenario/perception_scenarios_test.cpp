@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "cyclops/sim/runner.hpp"
 
@@ -42,6 +44,36 @@ void Print(const RunRecord& run) {
   std::printf("real-time factor %.2f\n", run.real_time_factor());
 }
 
+// What the truck says of its offset from the lane centre at the rear axle (its state's
+// lane_offset_m, the dashboard's and the viewers' lateral error) is the offset the world has:
+// known nearly always, within a centimetre or two, in the curves as on the straights. (The
+// lane-keeping law's error, which the state once carried under that name, is 14 cm off in the
+// K-Track's curves.)
+void ExpectLaneOffsetEstimated(const std::string& name, const std::vector<Sample>& samples) {
+  double sq[2] = {0.0, 0.0};
+  std::size_t n[2] = {0, 0};
+  std::size_t unknown = 0;
+  for (const Sample& s : samples) {
+    if (std::isnan(s.lane_offset_estimate_m)) {
+      ++unknown;
+      continue;
+    }
+    const int curve = s.in_curve ? 1 : 0;
+    sq[curve] += std::pow(s.lane_offset_estimate_m - s.lateral_error_m, 2);
+    ++n[curve];
+  }
+  EXPECT_LE(unknown, samples.size() / 50) << name << ": lane offset unknown too often";
+  for (int curve = 0; curve < 2; ++curve) {
+    if (n[curve] == 0) {
+      continue;
+    }
+    const double rms_m = std::sqrt(sq[curve] / static_cast<double>(n[curve]));
+    std::printf("%s: lane offset estimate vs truth %.2f cm rms on %s (%zu samples)\n", name.c_str(),
+                rms_m * 100, curve ? "curves" : "straights", n[curve]);
+    EXPECT_LT(rms_m, 0.015) << name << (curve ? " in curves" : " on straights");
+  }
+}
+
 // Every truck in its lane and clear of the others, its perception valid and accurate (the
 // lidar's gap to within `gap_rms_m`).
 void ExpectHealthyPerception(const RunRecord& run, double gap_rms_m = 0.005) {
@@ -52,6 +84,7 @@ void ExpectHealthyPerception(const RunRecord& run, double gap_rms_m = 0.005) {
     EXPECT_TRUE(m.lane_departures_s.empty()) << m.name;
     EXPECT_TRUE(m.collisions_s.empty()) << m.name;
     EXPECT_LT(m.lateral_error_max_m, 0.06) << m.name;
+    ExpectLaneOffsetEstimated(run.trucks[i].name, run.samples[i]);
     EXPECT_GE(p.lane_valid, p.frames * 99 / 100) << m.name;
     EXPECT_LT(p.lane_error_rms_m, 0.01) << m.name;
     EXPECT_LT(p.heading_error_rms_rad, 0.0175) << m.name;

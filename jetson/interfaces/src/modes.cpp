@@ -46,4 +46,14 @@ std::string FaultNames(std::uint32_t faults) {
   return out;
 }
 
+std::string ModeChangeText(std::string_view truck, Mode from, Mode to, std::uint32_t cause) {
+  std::string text(truck);
+  text += from == to ? std::string(" in ") + ToString(to)
+                     : std::string(" ") + ToString(from) + " -> " + ToString(to);
+  if (cause != kFaultNone) {
+    text += " (" + FaultNames(cause) + ")";
+  }
+  return text;
+}
+
 }  // namespace cyclops

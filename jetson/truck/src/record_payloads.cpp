@@ -91,6 +91,25 @@ std::string PayloadReader::String() {
   return {reinterpret_cast<const char*>(b.data()), b.size()};
 }
 
+namespace {
+
+// A value that may be unknown: a presence byte, then the value when present.
+void PutOptional(PayloadWriter& w, const std::optional<double>& v) {
+  w.Bool(v.has_value());
+  if (v) {
+    w.F64(*v);
+  }
+}
+
+std::optional<double> GetOptional(PayloadReader& r) {
+  if (!r.Bool()) {
+    return std::nullopt;
+  }
+  return r.F64();
+}
+
+}  // namespace
+
 void Put(PayloadWriter& w, const LaneEstimate& v) {
   w.F64(v.preview_m);
   w.F64(v.preview_error_m);
@@ -131,7 +150,8 @@ void Put(PayloadWriter& w, const PlatoonState& v) {
   w.F64(v.reference_mps);
   w.F64(v.gap_m);
   w.F64(v.gap_reference_m);
-  w.F64(v.lateral_error_m);
+  PutOptional(w, v.lane_offset_m);
+  PutOptional(w, v.lane_keeping_error_m);
   w.F64(v.target_speed_mps);
   w.F64(v.target_gap_m);
   w.F64(v.path_curvature_per_m);
@@ -195,7 +215,8 @@ PlatoonState GetPlatoonState(PayloadReader& r) {
   v.reference_mps = r.F64();
   v.gap_m = r.F64();
   v.gap_reference_m = r.F64();
-  v.lateral_error_m = r.F64();
+  v.lane_offset_m = GetOptional(r);
+  v.lane_keeping_error_m = GetOptional(r);
   v.target_speed_mps = r.F64();
   v.target_gap_m = r.F64();
   v.path_curvature_per_m = r.F64();

@@ -14,7 +14,7 @@ constexpr std::array<std::uint8_t, 8> kMagic = {'C', 'Y', 'C', 'R', 'E', 'C', '\
 // 2: a V2V state carries the gap reference.
 // 3: lane estimates say where their preview point is; 4: trailer estimates carry no closing
 // rate, and frames and scans one time, their stamp
-constexpr std::uint32_t kVersion = 4;
+constexpr std::uint32_t kVersion = 5;
 // kind, time, length
 constexpr std::size_t kRecordHeaderBytes = 1 + 8 + 4;
 // A record larger than this is corruption, not data (a raw 4K frame is 25 MB).

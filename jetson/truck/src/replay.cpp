@@ -177,7 +177,8 @@ Result<cv::Mat> DecodeFrame(std::span<const std::uint8_t> png) {
 
 }  // namespace
 
-Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_program) {
+Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_program,
+                            ReplayObserver* observer) {
   ReplayReport report;
   Cursor cursor(reader);
   ReplayLink link(cursor);
@@ -230,6 +231,9 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
             return frame.status();
           }
           (void)program->OnFrame(*frame, stamp, speed_mps, deliver);
+          if (observer != nullptr) {
+            observer->OnFrame(stamp, *frame, *program);
+          }
           ++report.frames;
           break;
         }
@@ -249,6 +253,9 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
             return malformed(rec);
           }
           (void)program->OnScan(angle_min, increment, ranges, stamp);
+          if (observer != nullptr) {
+            observer->OnScan(stamp, angle_min, increment, ranges);
+          }
           ++report.scans;
           break;
         }
@@ -269,6 +276,9 @@ Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_
           break;
         case RecordKind::kControlStep:
           program->ControlStep(r.F64());
+          if (observer != nullptr) {
+            observer->OnControlStep(rec.at, *program);
+          }
           ++report.control_steps;
           break;
         case RecordKind::kShutdown:

@@ -1,5 +1,7 @@
 #include "cyclops/truck/truck_perception.hpp"
 
+#include "cyclops/perception/lane_overlay.hpp"
+
 namespace cyclops::truck {
 namespace {
 
@@ -45,6 +47,13 @@ TruckPerception::TruckPerception(const TruckPerceptionConfig& config)
 CameraReport TruckPerception::Camera(TimePoint stamp) const {
   // Unchecked (the original trucks), every frame is taken for a good one.
   return {stamp, health_.status().healthy || !health_gates_lane_};
+}
+
+std::optional<cv::Mat> TruckPerception::LaneOverlay(const cv::Mat& frame) const {
+  if (!lane_) {
+    return std::nullopt;
+  }
+  return perception::DrawLaneOverlay(*lane_, frame);
 }
 
 cv::Mat TruckPerception::PixelsRead() const {

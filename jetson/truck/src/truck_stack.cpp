@@ -219,7 +219,7 @@ void TruckStack::Lateral(double dt_s, double speed_mps) {
       const control::LaneKeepingOutput out =
           lane_keeping_.Update(lane_->preview_error_m, lane_->heading_error_rad, speed_mps, dt_s);
       steer_rad_ = out.steer_rad;
-      lateral_error_m_ = out.lateral_error_m;
+      lane_keeping_error_m_ = out.lateral_error_m;
       trailer_follow_.Reset(steer_rad_);
       return;
     }
@@ -350,7 +350,15 @@ void TruckStack::ControlStep(double dt_s) {
   state_.reference_mps = reference;
   state_.gap_m = ahead_ && !config_.leader() ? ahead_->gap_m : 0.0;
   state_.gap_reference_m = config_.leader() ? 0.0 : gap_reference_m_;
-  state_.lateral_error_m = lateral_error_m_;
+  // Where the truck has driven over the path it saw, the path alongside its axle; before then
+  // (starting out), carried back from the fresh lane estimate.
+  state_.lane_offset_m = path_.OffsetHere();
+  if (!state_.lane_offset_m && inputs.lane_fresh) {
+    state_.lane_offset_m = lane_->RearAxleOffsetM();
+  }
+  state_.lane_keeping_error_m = decision_.lateral == control::LateralSource::kLaneKeeping
+                                    ? std::optional(lane_keeping_error_m_)
+                                    : std::nullopt;
   state_.target_speed_mps = target_speed;
   state_.target_gap_m = target_gap;
   state_.path_curvature_per_m = decision_.lateral == control::LateralSource::kLaneKeeping

@@ -227,7 +227,8 @@ TEST(RecordPayloadsTest, MessagesRoundTripBitForBit) {
   s.speed_mps = 0.1 + 0.2;  // not representable exactly: the bits must survive
   s.reference_mps = -0.0;
   s.gap_m = std::numeric_limits<double>::quiet_NaN();
-  s.lateral_error_m = 1e-300;
+  s.lane_offset_m = 1e-300;
+  // lane_keeping_error_m unknown: absent, and so it must come back
   s.target_speed_mps = 1.2;
   s.target_gap_m = 0.6;
   s.path_curvature_per_m = -0.19;
@@ -244,6 +245,8 @@ TEST(RecordPayloadsTest, MessagesRoundTripBitForBit) {
   EXPECT_TRUE(std::signbit(back.reference_mps));
   EXPECT_TRUE(std::isnan(back.gap_m));
   EXPECT_EQ(back.speed_mps, 0.1 + 0.2);
+  EXPECT_EQ(back.lane_offset_m, 1e-300);
+  EXPECT_FALSE(back.lane_keeping_error_m.has_value());
 
   LidarReport report;
   report.stamp = TimePoint(Duration(5));

@@ -206,7 +206,7 @@ bool PlatoonCredentials::Verify(const std::string& signer, std::span<const std::
 std::vector<std::uint8_t> SignedBytes(const WireState& s) {
   std::vector<std::uint8_t> out;
   out.reserve(128);
-  constexpr std::string_view kTag = "cyclops/truck_state/2";
+  constexpr std::string_view kTag = "cyclops/truck_state/3";
   out.insert(out.end(), kTag.begin(), kTag.end());
   Put(out, s.truck_id);
   Put(out, s.sequence_number);
@@ -215,8 +215,8 @@ std::vector<std::uint8_t> SignedBytes(const WireState& s) {
   Put(out, s.faults);
   Put(out, s.cause);
   for (const double v :
-       {s.speed_mps, s.reference_mps, s.gap_m, s.gap_reference_m, s.lateral_error_m,
-        s.target_speed_mps, s.target_gap_m, s.path_curvature_per_m}) {
+       {s.speed_mps, s.reference_mps, s.gap_m, s.gap_reference_m, s.lane_offset_m,
+        s.lane_keeping_error_m, s.target_speed_mps, s.target_gap_m, s.path_curvature_per_m}) {
     Put(out, v);
   }
   Put(out, static_cast<std::uint8_t>(s.stop_platoon ? 1 : 0));

@@ -112,6 +112,17 @@ Qos CommandQos() {
   return q;
 }
 
+// The viewers' topics: the newest of each truck's, nothing kept for a late reader.
+Qos ViewerQos() {
+  Qos q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP);
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
+
 Qos EventQos() {
   Qos q(dds_create_qos());
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kReliableBlock);
@@ -169,16 +180,21 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
     dds_entity_t* writer;
     dds_entity_t* reader;
     bool written;  // by this member's role
+    bool read = true;
   };
   const bool trucks_write = options.role != MemberRole::kCenter;
   const bool center_writes = options.role != MemberRole::kTruck;
-  std::array<Endpoint, 3> endpoints = {
+  std::array<Endpoint, 5> endpoints = {
       Endpoint{&cyclops_msg_dds__TruckState__desc, kStateTopic, StateQos(), StateReaderQos(),
                &state_writer_, &state_reader_, trucks_write},
       Endpoint{&cyclops_msg_dds__PlatoonCommand__desc, kCommandTopic, CommandQos(), CommandQos(),
                &command_writer_, &command_reader_, center_writes},
       Endpoint{&cyclops_msg_dds__PlatoonEvent__desc, kEventTopic, EventQos(), EventQos(),
-               &event_writer_, &event_reader_, trucks_write}};
+               &event_writer_, &event_reader_, trucks_write},
+      Endpoint{&cyclops_msg_dds__TruckPose__desc, kPoseTopic, ViewerQos(), ViewerQos(),
+               &pose_writer_, &pose_reader_, trucks_write, options.read_viewer_topics},
+      Endpoint{&cyclops_msg_dds__CameraPreview__desc, kPreviewTopic, ViewerQos(), ViewerQos(),
+               &preview_writer_, &preview_reader_, trucks_write, options.read_viewer_topics}};
   for (Endpoint& e : endpoints) {
     const dds_entity_t topic =
         dds_create_topic(participant_, e.type, e.topic, e.qos.get(), nullptr);
@@ -191,6 +207,9 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
         return DdsError(std::string("writer on ") + e.topic, *e.writer);
       }
     }
+    if (!e.read) {
+      continue;
+    }
     *e.reader = dds_create_reader(participant_, topic, e.reader_qos.get(), nullptr);
     if (*e.reader < 0) {
       return DdsError(std::string("reader on ") + e.topic, *e.reader);
@@ -200,7 +219,11 @@ Status PlatoonNode::Open(const DdsOptions& options, const std::string& config) {
   if (waitset_ < 0) {
     return DdsError("waitset", waitset_);
   }
-  for (const dds_entity_t reader : {state_reader_, command_reader_, event_reader_}) {
+  for (const dds_entity_t reader :
+       {state_reader_, command_reader_, event_reader_, pose_reader_, preview_reader_}) {
+    if (reader <= 0) {
+      continue;  // a topic this node does not read
+    }
     const dds_entity_t condition = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (condition < 0) {
       return DdsError("read condition", condition);
@@ -246,6 +269,29 @@ Status PlatoonNode::Write(const WireCommand& command) {
 
 Status PlatoonNode::Write(const WireEvent& event) {
   return WriteSample(event_writer_, &event, event.stamp_ns, counters_.events_written);
+}
+
+Status PlatoonNode::Write(const WirePose& pose) {
+  return WriteSample(pose_writer_, &pose, pose.stamp_ns, counters_.poses_written);
+}
+
+Status PlatoonNode::WritePreview(std::uint32_t truck_id, std::int64_t stamp_ns,
+                                 std::span<const std::uint8_t> jpeg) {
+  if (jpeg.size() > kMaxPreviewBytes) {
+    ++counters_.write_errors;
+    return {StatusCode::kInvalidArgument, "dds: camera preview of " + std::to_string(jpeg.size()) +
+                                              " bytes: at most " +
+                                              std::to_string(kMaxPreviewBytes)};
+  }
+  cyclops_msg_dds__CameraPreview_ sample{};
+  sample.truck_id = truck_id;
+  sample.stamp_ns = stamp_ns;
+  sample.jpeg._length = static_cast<std::uint32_t>(jpeg.size());
+  sample.jpeg._maximum = sample.jpeg._length;
+  // Cyclone only reads the buffer while writing; it is never released through the sample.
+  sample.jpeg._buffer = const_cast<std::uint8_t*>(jpeg.data());
+  sample.jpeg._release = false;
+  return WriteSample(preview_writer_, &sample, stamp_ns, counters_.previews_written);
 }
 
 template <class T>
@@ -294,6 +340,49 @@ std::vector<Received<WireCommand>> PlatoonNode::TakeCommands() {
 
 std::vector<Received<WireEvent>> PlatoonNode::TakeEvents() {
   return Take<WireEvent>(event_reader_, counters_.events_taken);
+}
+
+std::vector<Received<WirePose>> PlatoonNode::TakePoses() {
+  if (pose_reader_ <= 0) {
+    return {};
+  }
+  return Take<WirePose>(pose_reader_, counters_.poses_taken);
+}
+
+std::vector<Received<CameraPreview>> PlatoonNode::TakePreviews() {
+  std::vector<Received<CameraPreview>> out;
+  if (preview_reader_ <= 0) {
+    return out;
+  }
+  // The sequence's bytes are the middleware's: copied out before the loan goes back.
+  std::array<void*, kTakeBatch> samples{};
+  std::array<dds_sample_info_t, kTakeBatch> infos{};
+  for (;;) {
+    samples.fill(nullptr);
+    const dds_return_t n =
+        dds_take(preview_reader_, samples.data(), infos.data(), kTakeBatch, kTakeBatch);
+    if (n <= 0) {
+      break;
+    }
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (!infos[k].valid_data) {
+        continue;
+      }
+      const auto* p = static_cast<const cyclops_msg_dds__CameraPreview_*>(samples[k]);
+      CameraPreview preview;
+      preview.truck_id = p->truck_id;
+      preview.stamp_ns = p->stamp_ns;
+      preview.jpeg.assign(p->jpeg._buffer, p->jpeg._buffer + p->jpeg._length);
+      out.push_back({std::move(preview), infos[k].source_timestamp});
+      ++counters_.previews_taken;
+    }
+    dds_return_loan(preview_reader_, samples.data(), n);
+    if (static_cast<std::uint32_t>(n) < kTakeBatch) {
+      break;
+    }
+  }
+  return out;
 }
 
 bool PlatoonNode::WaitForData(Duration timeout) {

@@ -4,11 +4,19 @@
 #include <cmath>
 #include <cstring>
 #include <initializer_list>
+#include <limits>
+#include <optional>
 
 namespace cyclops::comms::platoon {
 namespace {
 
 constexpr std::uint8_t kModeCount = 4;
+// What the wire carries for a value a truck does not know (platoon.idl).
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
+std::optional<double> Known(double wire) {
+  return std::isnan(wire) ? std::nullopt : std::optional(wire);
+}
 
 Status NotFinite(const char* what, const char* field) {
   return {StatusCode::kInvalidArgument, std::string(what) + ": " + field + " is not finite"};
@@ -51,7 +59,8 @@ WireState ToWire(const PlatoonState& state, std::int64_t stamp_ns) {
   w.reference_mps = state.reference_mps;
   w.gap_m = state.gap_m;
   w.gap_reference_m = state.gap_reference_m;
-  w.lateral_error_m = state.lateral_error_m;
+  w.lane_offset_m = state.lane_offset_m.value_or(kUnknown);
+  w.lane_keeping_error_m = state.lane_keeping_error_m.value_or(kUnknown);
   w.target_speed_mps = state.target_speed_mps;
   w.target_gap_m = state.target_gap_m;
   w.path_curvature_per_m = state.path_curvature_per_m;
@@ -69,12 +78,18 @@ Result<PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) {
       {"reference_mps", w.reference_mps},
       {"gap_m", w.gap_m},
       {"gap_reference_m", w.gap_reference_m},
-      {"lateral_error_m", w.lateral_error_m},
       {"target_speed_mps", w.target_speed_mps},
       {"target_gap_m", w.target_gap_m},
       {"path_curvature_per_m", w.path_curvature_per_m}};
   for (const auto& [field, value] : numbers) {
     if (!std::isfinite(value)) {
+      return NotFinite("truck state", field);
+    }
+  }
+  // These two may be unknown (NaN), never infinite.
+  for (const auto& [field, value] : {std::pair{"lane_offset_m", w.lane_offset_m},
+                                     std::pair{"lane_keeping_error_m", w.lane_keeping_error_m}}) {
+    if (std::isinf(value)) {
       return NotFinite("truck state", field);
     }
   }
@@ -89,7 +104,8 @@ Result<PlatoonState> FromWire(const WireState& w, TimePoint local_stamp) {
   s.reference_mps = w.reference_mps;
   s.gap_m = w.gap_m;
   s.gap_reference_m = w.gap_reference_m;
-  s.lateral_error_m = w.lateral_error_m;
+  s.lane_offset_m = Known(w.lane_offset_m);
+  s.lane_keeping_error_m = Known(w.lane_keeping_error_m);
   s.target_speed_mps = w.target_speed_mps;
   s.target_gap_m = w.target_gap_m;
   s.path_curvature_per_m = w.path_curvature_per_m;
@@ -142,13 +158,7 @@ WireEvent ModeChangeEvent(std::uint32_t truck_id, std::uint32_t sequence, std::i
   e.faults = now.faults;
   e.cause = now.cause;
   // From a mode to itself: the truck's first state, which says where it starts.
-  std::string text = from == now.mode
-                         ? TruckName(truck_id) + " in " + ToString(now.mode)
-                         : TruckName(truck_id) + " " + ToString(from) + " -> " + ToString(now.mode);
-  if (now.cause != kFaultNone) {
-    text += " (" + FaultNames(now.cause) + ")";
-  }
-  CopyString(e.text, text);
+  CopyString(e.text, ModeChangeText(TruckName(truck_id), from, now.mode, now.cause));
   return e;
 }
 

@@ -18,7 +18,7 @@ PlatoonState SomeState() {
   s.speed_mps = 0.81;
   s.reference_mps = 0.8;
   s.gap_m = 0.79;
-  s.lateral_error_m = -0.012;
+  s.lane_offset_m = -0.012;
   s.target_speed_mps = 0.8;
   s.target_gap_m = 0.8;
   s.path_curvature_per_m = 0.19;
@@ -42,7 +42,8 @@ TEST(PlatoonWire, StateRoundTripsEveryField) {
   EXPECT_EQ(back->speed_mps, s.speed_mps);
   EXPECT_EQ(back->reference_mps, s.reference_mps);
   EXPECT_EQ(back->gap_m, s.gap_m);
-  EXPECT_EQ(back->lateral_error_m, s.lateral_error_m);
+  EXPECT_EQ(back->lane_offset_m, s.lane_offset_m);
+  EXPECT_EQ(back->lane_keeping_error_m, std::nullopt);  // unknown crosses as unknown
   EXPECT_EQ(back->target_speed_mps, s.target_speed_mps);
   EXPECT_EQ(back->target_gap_m, s.target_gap_m);
   EXPECT_EQ(back->path_curvature_per_m, s.path_curvature_per_m);

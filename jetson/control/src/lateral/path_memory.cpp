@@ -71,6 +71,28 @@ bool PathMemory::known() const {
          0.0;
 }
 
+std::optional<double> PathMemory::OffsetHere() const {
+  const double c = std::cos(pose_.heading_rad);
+  const double s = std::sin(pose_.heading_rad);
+  for (std::size_t k = 1; k < points_.size(); ++k) {
+    const Point& a = points_[k - 1];
+    const Point& b = points_[k];
+    const double ahead_a = c * (a.x_m - pose_.x_m) + s * (a.y_m - pose_.y_m);
+    const double ahead_b = c * (b.x_m - pose_.x_m) + s * (b.y_m - pose_.y_m);
+    if (ahead_a > 0.0 || ahead_b < 0.0 || ahead_b - ahead_a < 1e-9) {
+      continue;
+    }
+    const double left_a = -s * (a.x_m - pose_.x_m) + c * (a.y_m - pose_.y_m);
+    const double left_b = -s * (b.x_m - pose_.x_m) + c * (b.y_m - pose_.y_m);
+    const double path_left = left_a + (left_b - left_a) * (-ahead_a) / (ahead_b - ahead_a);
+    // The path is `path_left` to the axle's left across the truck; across the path, the axle
+    // is that times the cosine of the angle between them.
+    const double path_heading = std::atan2(b.y_m - a.y_m, b.x_m - a.x_m);
+    return -path_left * std::cos(pose_.heading_rad - path_heading);
+  }
+  return std::nullopt;
+}
+
 double PathMemory::SteerFrom(const Pose& pose) const {
   if (points_.empty()) {
     return 0.0;

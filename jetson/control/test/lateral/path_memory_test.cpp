@@ -166,3 +166,46 @@ TEST(PathMemory, PointsFarBehindTheTruckAreForgotten) {
 
 }  // namespace
 }  // namespace cyclops::control
+
+namespace cyclops::control {
+namespace {
+
+// A truck driving `offset_m` to the left of the centre line, parallel to it, across the join of
+// a bend and a straight: once its preview point has passed where its axle is, the memory knows
+// the axle's offset to the millimetre, on the join too (where carrying the preview's view back
+// along the curvature it sees there is centimetres wrong).
+TEST(PathMemory, KnowsTheRearAxlesOffsetWhereItHasDrivenOverWhatItSaw) {
+  for (const bool arc_first : {true, false}) {
+    for (const double offset_m : {-0.04, 0.0, 0.025}) {
+      const Road road{arc_first};
+      PathMemory memory;
+      EXPECT_FALSE(memory.OffsetHere().has_value());
+      const double step = 0.05;
+      for (double s = -4.0; s < 2.0; s += step) {
+        double x, y, h;
+        road.At(s, x, y, h);
+        x -= offset_m * std::sin(h);
+        y += offset_m * std::cos(h);
+        const double px = x + kPreviewM * std::cos(h);
+        const double py = y + kPreviewM * std::sin(h);
+        const double e = road.Offset(px, py, s + kPreviewM);
+        double cx, cy, ch;
+        road.At(s + kPreviewM, cx, cy, ch);
+        memory.OnLane(kPreviewM, e, h - ch, road.Curvature(s + kPreviewM), s);
+        if (s > -4.0 + kPreviewM + 0.1) {
+          const std::optional<double> here = memory.OffsetHere();
+          ASSERT_TRUE(here.has_value()) << "at " << s;
+          EXPECT_NEAR(*here, offset_m, 0.002)
+              << (arc_first ? "bend, then straight" : "straight, then bend") << " at " << s;
+        }
+        const double k = road.Curvature(s + 0.5 * step);
+        // Parallel to the centre line: a shorter, tighter arc on the inside of a bend.
+        memory.Advance(step * (1.0 - k * offset_m),
+                       std::atan(kWheelbaseM * k / (1.0 - k * offset_m)));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cyclops::control

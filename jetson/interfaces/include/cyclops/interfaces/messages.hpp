@@ -6,6 +6,7 @@
 // (comms/platoon, DDS) carries PlatoonState and CenterCommand; the simulator feeds them through
 // its network model. No OpenCV, DDS or device types here: every layer may depend on this.
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,6 +23,16 @@ struct LaneEstimate {
   double curvature_per_m = 0.0;
   double confidence = 1.0;  // 0..1
   TimePoint stamp{};
+
+  // The truck's offset from the centre path at its rear axle (left positive), carried back
+  // from the preview point along the path: the path's offset there is e_L, its slope -tan θ and
+  // its curvature κ, so at the axle it is e_L - x_L·tan θ - κ·x_L²/2. This is what a person
+  // means by the truck's lateral error; the lane-keeping law's e omits the curvature's term and
+  // carries e_L back over its own L, so in a curve the two differ by centimetres.
+  double RearAxleOffsetM() const {
+    return preview_error_m - preview_m * std::tan(heading_error_rad) -
+           0.5 * curvature_per_m * preview_m * preview_m;
+  }
 };
 
 struct TrailerEstimate {
@@ -60,7 +71,12 @@ struct PlatoonState {
   double gap_m = 0.0;          // to the predecessor; 0 for the leader
   // The gap it keeps now: the target, widened while V2V is lost, rate-limited in changes.
   double gap_reference_m = 0.0;
-  double lateral_error_m = 0.0;
+  // The truck's estimated offset from its lane centre at the rear axle, left positive
+  // (LaneEstimate::RearAxleOffsetM): none while it has no fresh lane estimate.
+  std::optional<double> lane_offset_m;
+  // The lane-keeping law's error e = e_L - L·tan θ (paper eq. 10), which it steers on: a mix of
+  // the preview offset and the heading, not an offset. None while lane keeping does not steer.
+  std::optional<double> lane_keeping_error_m;
   // The centre's targets relayed down the platoon (LV -> FV1 -> FV2, as in the paper).
   double target_speed_mps = 0.0;
   double target_gap_m = 0.0;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace cyclops {
 
@@ -37,5 +38,9 @@ enum Fault : std::uint32_t {
   kFaultV2vLate = 1u << 13,         // the predecessor's V2V arrives, but late (LinkLatency)
 };
 std::string FaultNames(std::uint32_t faults);
+
+// How a truck's mode change reads in every log and viewer: "FV1 NORMAL -> SAFE_STOP
+// (platoon_stop)"; from a mode to itself (its first state), "FV1 in NORMAL".
+std::string ModeChangeText(std::string_view truck, Mode from, Mode to, std::uint32_t cause);
 
 }  // namespace cyclops

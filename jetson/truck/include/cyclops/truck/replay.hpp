@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <opencv2/core/mat.hpp>
+#include <span>
 #include <string>
 
 #include "cyclops/common/byte_stream.hpp"
@@ -38,8 +40,20 @@ struct ReplayReport {
 using ProgramFactory = std::function<Result<std::unique_ptr<TruckProgram>>(
     ByteStream& link, const Clock& clock, RecordSink* sink)>;
 
+// What a replay shows as it goes (`cyclops-sim replay --mcap`): each frame and scan as the
+// program took it, and the program after each of its control cycles.
+class ReplayObserver {
+ public:
+  virtual ~ReplayObserver() = default;
+  virtual void OnFrame(TimePoint stamp, const cv::Mat& frame, const TruckProgram& program) = 0;
+  virtual void OnScan(TimePoint stamp, double angle_min_rad, double angle_increment_rad,
+                      std::span<const float> ranges_m) = 0;
+  virtual void OnControlStep(TimePoint at, const TruckProgram& program) = 0;
+};
+
 // An error for a recording that cannot be read or replayed (corrupt, no start, a factory
 // failure); a divergence is a report with identical false.
-Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_program);
+Result<ReplayReport> Replay(RecordingReader& reader, const ProgramFactory& make_program,
+                            ReplayObserver* observer = nullptr);
 
 }  // namespace cyclops::truck

@@ -69,6 +69,9 @@ class TruckPerception {
   // trailer the lidar tracks cut the view.
   const perception::LaneDebug* lane_debug() const { return lane_ ? &lane_->debug() : nullptr; }
   const perception::TrailerTrack& trailer() const { return lidar_.target(); }
+  // The lane detector's picture of its last frame (perception/lane_overlay.hpp), `frame` being
+  // that frame; none with the original detector, which keeps no search to draw.
+  std::optional<cv::Mat> LaneOverlay(const cv::Mat& frame) const;
   // Scans the tracker refused as malformed (counted, never silently used).
   std::uint64_t scans_rejected() const { return lidar_.counters().scans_rejected; }
   const perception::CameraHealthStatus& health() const { return health_.status(); }

@@ -170,7 +170,7 @@ class TruckStack {
   control::SupervisorDecision decision_;
   std::vector<control::ModeTransition> transitions_;
   control::BrakingDecision braking_decision_;
-  double lateral_error_m_ = 0.0;
+  double lane_keeping_error_m_ = 0.0;
   double reference_mps_ = 0.0;
   double steer_rad_ = 0.0;
   double gap_reference_m_ = 0.0;

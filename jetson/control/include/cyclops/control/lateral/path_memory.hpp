@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include "cyclops/common/param_spec.hpp"
@@ -59,6 +60,12 @@ class PathMemory {
 
   // Whether any of the path lies ahead of the rear axle.
   bool known() const;
+  // The rear axle's offset from the remembered path (left positive), where the path has been
+  // seen alongside it: the preview point has since passed there. That is the truck's lateral
+  // error as it is, which no extrapolation from the preview point gives where the curvature
+  // changes (the entry and exit of a curve). None until the truck has driven past a stretch
+  // it saw.
+  std::optional<double> OffsetHere() const;
   // The steering that takes the rear axle along the remembered path from where it is now.
   double Steer() const;
   // The steering at each plan_step_m of wheel distance from now (plan_points of them), as the

@@ -23,6 +23,10 @@ struct DdsOptions {
   std::optional<SecurityFiles> security;
   // The writers this node opens (a secured member may open only what its permissions grant).
   MemberRole role = MemberRole::kAny;
+  // Whether this node reads the topics only a viewer needs (the trucks' poses and camera
+  // previews): the control centre does, a truck does not (they are not its inputs, and a
+  // camera preview is large).
+  bool read_viewer_topics = false;
 };
 
 // config/dds/loopback.xml, as built in.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cyclops/common/clock.hpp"
 #include "cyclops/common/status.hpp"
@@ -18,6 +19,16 @@ namespace cyclops::comms::platoon {
 using WireState = cyclops_msg_dds__TruckState_;
 using WireCommand = cyclops_msg_dds__PlatoonCommand_;
 using WireEvent = cyclops_msg_dds__PlatoonEvent_;
+using WirePose = cyclops_msg_dds__TruckPose_;
+
+// A camera preview as it is held once taken (the wire's sequence is the middleware's buffer).
+struct CameraPreview {
+  std::uint32_t truck_id = 0;
+  std::int64_t stamp_ns = 0;
+  std::vector<std::uint8_t> jpeg;
+};
+// The most a preview carries (platoon.idl's bound).
+inline constexpr std::size_t kMaxPreviewBytes = 262144;
 
 // `stamp_ns`: the sender's wall clock.
 WireState ToWire(const PlatoonState& state, std::int64_t stamp_ns);
