@@ -2,11 +2,14 @@
 // Foxglove's own tools use) against what the file should hold:
 //
 //   node tests/viewers/mcap_check.mjs FILE.mcap EXPECTED.json
+//   node tests/viewers/mcap_check.mjs --list FILE.mcap   (the file's own channels and counts)
 //
 // EXPECTED.json:
 //   {"channels": [{"topic": "/lv/state", "schema_name": "cyclops.TruckState",
 //                  "schema_encoding": "jsonschema", "message_encoding": "json", "messages": 300}],
 //    "start_ns": 0, "end_ns": 29900000000}
+// or a simulated run's summary.json, whose "viewer" object is that expectation (cyclops-sim run
+// --mcap writes it from what the run gave its viewer, counted apart from the file's writer).
 // start_ns and end_ns (the first and last log time) are optional; as numbers they must be exact
 // (at most 2^53 - 1), larger ones are written as decimal strings ("1718000000000000000").
 //
@@ -80,7 +83,8 @@ class FileReadable {
 }
 
 function usage() {
-  console.error("usage: node tests/viewers/mcap_check.mjs FILE.mcap EXPECTED.json");
+  console.error("usage: node tests/viewers/mcap_check.mjs FILE.mcap EXPECTED.json\n" +
+                "       node tests/viewers/mcap_check.mjs --list FILE.mcap");
   process.exit(2);
 }
 
@@ -105,6 +109,9 @@ async function readExpectation(path, failures) {
     expected = JSON.parse(await readFile(path, "utf8"));
   } catch (error) {
     failures.fatal(`cannot read the expectation ${path}: ${error.message}`);
+  }
+  if (expected?.viewer !== undefined && expected?.channels === undefined) {
+    expected = expected.viewer;  // a run's summary.json
   }
   if (!Array.isArray(expected?.channels)) {
     failures.fatal(`expectation ${path} has no "channels" array`);
@@ -181,13 +188,32 @@ function compareWithFoxglove(ours, theirs, path, problems) {
   }
 }
 
+// `--list FILE`: no expectation; the file's own channels and Statistics stand for it (so the
+// counts read must still equal the file's statistics), and each channel is printed as
+// "TOPIC SCHEMA MESSAGES".
+function expectationFromFile(reader) {
+  const byTopic = new Map();
+  for (const channel of reader.channelsById.values()) {
+    const schema = reader.schemasById.get(channel.schemaId);
+    byTopic.set(channel.topic, {
+      topic: channel.topic,
+      schema_name: schema ? schema.name : "",
+      schema_encoding: schema ? schema.encoding : "",
+      message_encoding: channel.messageEncoding,
+      messages: Number(reader.statistics?.channelMessageCounts.get(channel.id) ?? 0n),
+    });
+  }
+  return { byTopic, startNs: undefined, endNs: undefined };
+}
+
 async function main() {
-  const [filePath, expectedPath] = process.argv.slice(2);
-  if (!filePath || !expectedPath || process.argv.length > 4) {
+  const listing = process.argv[2] === "--list";
+  const [filePath, expectedPath] = listing ? [process.argv[3], undefined] : process.argv.slice(2);
+  if (!filePath || (!listing && !expectedPath) || process.argv.length > 4) {
     usage();
   }
   const failures = new Failures(filePath);
-  const expected = await readExpectation(expectedPath, failures);
+  let expected = listing ? undefined : await readExpectation(expectedPath, failures);
 
   const openStart = performance.now();
   let handle;
@@ -213,6 +239,12 @@ async function main() {
   const statistics = reader.statistics;
   if (!statistics) {
     failures.fatal("no Statistics record in the summary");
+  }
+  if (listing) {
+    expected = expectationFromFile(reader);
+    for (const c of expected.byTopic.values()) {
+      console.log(`${c.topic} ${c.schema_name} ${c.messages}`);
+    }
   }
 
   // Channels, both ways.

@@ -20,6 +20,7 @@
 #include "cyclops/sim/scenario.hpp"
 #include "live_platoon.hpp"
 #include "progress.hpp"
+#include "run_viewers.hpp"
 #include "served_platoon.hpp"
 #include "sweep_command.hpp"
 
@@ -119,6 +120,9 @@ struct RunArgs {
   bool live = false;
   cyclops::comms::platoon::DdsOptions dds;
   std::string credentials;  // with --live: each truck joins the secured platoon as itself
+  std::string mcap;         // the run for the viewers, as an MCAP file
+  std::string foxglove;     // with --live: HOST:PORT of a live Foxglove server
+  cyclops::sim::ViewerOptions viewer;
 };
 
 int RunCommand(const RunArgs& a) {
@@ -156,9 +160,33 @@ int RunCommand(const RunArgs& a) {
   if (!quiet) {
     options.progress = [&bar](double done, double total) { bar.Update(done, total); };
   }
+  std::unique_ptr<cyclops::apps::RunViewers> viewers;
+  if (!a.mcap.empty() || !a.foxglove.empty()) {
+    auto opened = cyclops::apps::RunViewers::Open(a.mcap, a.foxglove,
+                                                  {{"scenario", scenario->name},
+                                                   {"file", a.scenario},
+                                                   {"seed", std::to_string(scenario->seed)}});
+    if (!opened.ok()) {
+      std::fprintf(stderr, "cyclops-sim: %s\n", opened.status().message().c_str());
+      return 2;
+    }
+    viewers = std::move(opened).value();
+    options.viewer = viewers->sink();
+    options.viewer_options = a.viewer;
+    if (!a.foxglove.empty()) {
+      std::printf("Foxglove live on ws://%s\n", a.foxglove.c_str());
+      std::fflush(stdout);
+    }
+  }
   cyclops::Result<RunRecord> run = cyclops::sim::RunScenario(*scenario, options);
   if (!quiet) {
     bar.Finish();
+  }
+  if (viewers) {
+    if (const cyclops::Status closed = viewers->Close(); !closed.ok()) {
+      std::fprintf(stderr, "cyclops-sim: %s\n", closed.message().c_str());
+      return 1;
+    }
   }
   if (!run.ok()) {
     std::fprintf(stderr, "cyclops-sim: %s\n", run.status().message().c_str());
@@ -168,6 +196,9 @@ int RunCommand(const RunArgs& a) {
     return 1;
   }
   PrintReport(*run, out_dir);
+  if (viewers) {
+    std::printf("%s\n", viewers->Describe().c_str());
+  }
   if (!record_dir.empty()) {
     std::printf("recordings in %s (cyclops-sim replay %s/*.cyrec)\n", record_dir.c_str(),
                 record_dir.c_str());
@@ -233,10 +264,25 @@ int ServeCommand(const ServeArgs& a) {
 }
 
 // Exit codes: 0 every recording reproduced, 1 one diverged, 2 one could not be replayed.
-int ReplayCommand(const std::vector<std::string>& paths) {
+int ReplayCommand(const std::vector<std::string>& paths, const std::string& mcap,
+                  const cyclops::sim::ViewerOptions& viewer) {
+  if (!mcap.empty() && paths.size() != 1) {
+    std::fprintf(stderr, "cyclops-sim replay: --mcap takes one recording (a truck's own file)\n");
+    return 2;
+  }
+  std::unique_ptr<cyclops::apps::RunViewers> viewers;
+  if (!mcap.empty()) {
+    auto opened = cyclops::apps::RunViewers::Open(mcap, "", {{"recording", paths.front()}});
+    if (!opened.ok()) {
+      std::fprintf(stderr, "cyclops-sim: %s\n", opened.status().message().c_str());
+      return 2;
+    }
+    viewers = std::move(opened).value();
+  }
   int worst = 0;
   for (const std::string& path : paths) {
-    const cyclops::Result<cyclops::sim::SimReplay> r = cyclops::sim::ReplayRecording(path);
+    const cyclops::Result<cyclops::sim::SimReplay> r =
+        cyclops::sim::ReplayRecording(path, viewers ? viewers->sink() : nullptr, viewer);
     if (!r.ok()) {
       std::fprintf(stderr, "cyclops-sim: %s\n", r.status().message().c_str());
       worst = 2;
@@ -258,6 +304,13 @@ int ReplayCommand(const std::vector<std::string>& paths) {
                   static_cast<unsigned long long>(rep.outputs_compared), rep.divergence.c_str());
       worst = std::max(worst, 1);
     }
+  }
+  if (viewers) {
+    if (const cyclops::Status closed = viewers->Close(); !closed.ok()) {
+      std::fprintf(stderr, "cyclops-sim: %s\n", closed.message().c_str());
+      return 2;
+    }
+    std::printf("%s\n", viewers->Describe().c_str());
   }
   return worst;
 }
@@ -320,6 +373,19 @@ int Main(int argc, char** argv) {
                   "With --live: the platoon's credentials (scripts/platoon-credentials.sh): "
                   "DDS Security, each truck as itself")
       ->check(CLI::ExistingDirectory);
+  run->add_option("--mcap", run_args.mcap,
+                  "Write the run for Foxglove and other viewers as an MCAP file (docs/viewers.md)");
+  auto* foxglove = run->add_option(
+      "--foxglove", run_args.foxglove,
+      "With --live: serve the run to Foxglove (foxglove.websocket.v1) on HOST:PORT");
+  run->add_option("--viewer-camera-hz", run_args.viewer.camera_hz,
+                  "Camera frames a second for the viewers, per truck (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 30.0));
+  run->add_option("--viewer-scene-hz", run_args.viewer.scene_hz,
+                  "Poses and boxes a second for the viewers")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 100.0));
 
   ServeArgs serve_args;
   auto* serve = app.add_subcommand(
@@ -362,6 +428,15 @@ int Main(int argc, char** argv) {
   replay->add_option("recordings", recordings, "Recording files (.cyrec)")
       ->required()
       ->check(CLI::ExistingFile);
+  std::string replay_mcap;
+  cyclops::sim::ViewerOptions replay_viewer;
+  replay->add_option("--mcap", replay_mcap,
+                     "Write the replayed truck for Foxglove and other viewers as an MCAP file");
+  replay
+      ->add_option("--viewer-camera-hz", replay_viewer.camera_hz,
+                   "Camera frames a second for the viewers (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 30.0));
 
   std::string dir = DefaultScenarioDir();
   auto* list = app.add_subcommand("list", "List the shipped scenarios");
@@ -391,6 +466,10 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"parallel", "slurm"}));
 
   CLI11_PARSE(app, argc, argv);
+  if (run->parsed() && foxglove->count() > 0 && !run_args.live) {
+    std::fprintf(stderr, "cyclops-sim run: --foxglove serves a live run: add --live\n");
+    return 2;
+  }
   if (run->parsed()) {
     return RunCommand(run_args);
   }
@@ -398,7 +477,7 @@ int Main(int argc, char** argv) {
     return ServeCommand(serve_args);
   }
   if (replay->parsed()) {
-    return ReplayCommand(recordings);
+    return ReplayCommand(recordings, replay_mcap, replay_viewer);
   }
   if (sweep->parsed()) {
     if (only_option->count() > 0) {

@@ -68,6 +68,11 @@ LockstepRun::LockstepRun(const Scenario& scenario, Track track, const Road& road
       return;
     }
   }
+  if (options.viewer != nullptr && host_ == nullptr) {
+    viewer_ =
+        std::make_unique<RunViewer>(scenario, world_, *options.viewer, options.viewer_options);
+    inputs_.ShowTo(viewer_.get(), kStartS);
+  }
   record_.scenario = scenario.name;
   record_.seed = scenario.seed;
 }
@@ -137,6 +142,10 @@ RunRecord LockstepRun::Execute(const RunOptions& options) {
       break;
     }
   }
+  if (viewer_) {
+    viewer_->Finish();
+    record_.viewer = viewer_->written();
+  }
   metrics_.Finish(record_);
   inputs_.Finish(record_);
   for (auto& sink : sinks_) {
@@ -181,6 +190,12 @@ bool LockstepRun::Step(std::int64_t ms, const Periods& periods, const RunOptions
   StepPrograms(ms, t, periods.control_ms, options.live);
   world_.Step();
   inputs_.FeedScans(programs_);
+  if (viewer_) {
+    viewer_->OnWorld(t);
+  }
+  if (options.live != nullptr) {
+    options.live->OnWorld(t, world_);
+  }
   if (host_ != nullptr) {
     host_->OnWorld(world_, faults_.state().lidar_out);
   }
@@ -214,6 +229,9 @@ void LockstepRun::ApplyFaults(double t_s) {
 void LockstepRun::SendCenterCommand(double t_s) {
   const bool outside = center_.outside();
   const CenterCommand c = center_.Next(t_s, world_.clock().Now(), faults_.state().center_estop);
+  if (viewer_) {
+    viewer_->OnCommand(t_s, c);
+  }
   if (host_ != nullptr && !outside) {
     host_->OnCenter(c);
     return;
@@ -250,6 +268,9 @@ void LockstepRun::StepPrograms(std::int64_t ms, double t_s, std::int64_t control
                                LiveLink* live) {
   for (std::size_t i = 0; i < programs_.size(); ++i) {
     if (programs_[i] == nullptr) {
+      if (viewer_) {
+        viewer_->OnNoProgram(i);
+      }
       continue;
     }
     truck::TruckProgram& program = *programs_[i];
@@ -262,10 +283,29 @@ void LockstepRun::StepPrograms(std::int64_t ms, double t_s, std::int64_t control
       inputs_.FeedLane(i, t_s, program);
       program.ControlStep(period_s);
       network_.BroadcastState(i, program.stack().state(), t_s);
+      if (viewer_) {
+        ShowTruck(i, t_s, program);
+      }
       if (live != nullptr) {
         live->OnState(i, program.stack().state());
+        if (sensing_ && live->WantsLanePicture(i, t_s)) {
+          if (std::optional<cv::Mat> picture =
+                  program.perception()->LaneOverlay(inputs_.frame(i))) {
+            live->OnLanePicture(i, t_s, *picture);
+          }
+        }
       }
     }
+  }
+}
+
+void LockstepRun::ShowTruck(std::size_t i, double t_s, const truck::TruckProgram& program) {
+  viewer_->OnState(i, t_s, program.stack().state());
+  if (inputs_.has_cameras() && viewer_->WantsFrame(i, t_s)) {
+    const cv::Mat& frame = inputs_.frame(i);
+    const truck::TruckPerception* perception = program.perception();
+    viewer_->OnFrame(i, t_s, frame,
+                     perception != nullptr ? perception->LaneOverlay(frame) : std::nullopt);
   }
 }
 
@@ -275,14 +315,25 @@ std::optional<ProgramView> LockstepRun::View(std::size_t i) const {
     if (!s) {
       return std::nullopt;
     }
-    return ProgramView{s->mode, s->reference_mps, s->gap_reference_m, kNan, s->faults, s->cause};
+    return ProgramView{s->mode,
+                       s->reference_mps,
+                       s->gap_reference_m,
+                       kNan,
+                       s->faults,
+                       s->cause,
+                       s->lane_offset_m.value_or(kNan)};
   }
   if (programs_[i] == nullptr) {
     return std::nullopt;
   }
   const truck::TruckStack& stack = programs_[i]->stack();
-  return ProgramView{stack.mode(),      stack.state().reference_mps, stack.gap_reference_m(),
-                     stack.steer_rad(), stack.state().faults,        stack.decision().cause};
+  return ProgramView{stack.mode(),
+                     stack.state().reference_mps,
+                     stack.gap_reference_m(),
+                     stack.steer_rad(),
+                     stack.state().faults,
+                     stack.decision().cause,
+                     stack.state().lane_offset_m.value_or(kNan)};
 }
 
 std::vector<std::optional<ProgramView>> LockstepRun::Views() const {

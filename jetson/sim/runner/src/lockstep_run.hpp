@@ -21,6 +21,7 @@
 #include "ground_truth.hpp"
 #include "run_metrics.hpp"
 #include "run_recordings.hpp"
+#include "run_viewer.hpp"
 #include "truck_inputs.hpp"
 
 namespace cyclops::sim {
@@ -59,6 +60,8 @@ class LockstepRun {
   // The programs here: their link sessions polled, each control cycle at its own phase.
   void StepPrograms(std::int64_t ms, double t_s, std::int64_t control_ms, LiveLink* live);
 
+  // Truck `i`'s state and camera, to the viewer, after its control cycle.
+  void ShowTruck(std::size_t i, double t_s, const truck::TruckProgram& program);
   std::optional<ProgramView> View(std::size_t i) const;
   std::vector<std::optional<ProgramView>> Views() const;
 
@@ -76,6 +79,8 @@ class LockstepRun {
   TruckPrograms programs_;
   // With a recording: each truck's file, which its program writes through.
   RecordSinks sinks_;
+  // With a viewer (RunOptions::viewer): what it is shown.
+  std::unique_ptr<RunViewer> viewer_;
   RunRecord record_;
 };
 

@@ -1,14 +1,58 @@
 #include "cyclops/sim/replay_recording.hpp"
 
 #include <cstdlib>
+#include <optional>
 
+#include "cyclops/comms/viewer/platoon_channels.hpp"
 #include "cyclops/sim/runner.hpp"
 #include "cyclops/sim/scenario.hpp"
 #include "cyclops/truck/recording.hpp"
+#include "truck_viewer.hpp"
+#include "viewer_writer.hpp"
 
 namespace cyclops::sim {
+namespace {
 
-Result<SimReplay> ReplayRecording(const std::string& path) {
+// The replayed truck as a viewer sees it: one truck's channels, and the platoon's event channel
+// for its mode changes.
+class ReplayViewer final : public truck::ReplayObserver {
+ public:
+  ReplayViewer(comms::viewer::ViewerSink& sink, const ViewerOptions& options,
+               const std::string& truck, const Scenario& scenario, std::size_t index)
+      : writer_(sink, options.queue_limit, options.jpeg_quality),
+        events_(writer_.AddChannel(comms::viewer::PlatoonEventChannel("/events"))),
+        truck_(writer_, events_,
+               {truck, scenario.GeometryOf(index).lidar_forward_m, scenario.camera.render,
+                scenario.perception.mode == PerceptionMode::kSensors, options.camera_hz}) {}
+
+  void OnFrame(TimePoint stamp, const cv::Mat& frame, const truck::TruckProgram& program) override {
+    const double t_s = ToSeconds(stamp);
+    if (!truck_.WantsFrame(t_s)) {
+      return;
+    }
+    const truck::TruckPerception* perception = program.perception();
+    truck_.OnFrame(t_s, stamp.time_since_epoch().count(), frame,
+                   perception != nullptr ? perception->LaneOverlay(frame) : std::nullopt);
+  }
+  void OnScan(TimePoint stamp, double angle_min_rad, double angle_increment_rad,
+              std::span<const float> ranges_m) override {
+    truck_.OnScan(stamp.time_since_epoch().count(), angle_min_rad, angle_increment_rad, ranges_m);
+  }
+  void OnControlStep(TimePoint at, const truck::TruckProgram& program) override {
+    truck_.OnState(at.time_since_epoch().count(), program.stack().state());
+  }
+  void Finish() { writer_.Finish(); }
+
+ private:
+  ViewerWriter writer_;
+  comms::viewer::ChannelId events_;
+  TruckViewer truck_;
+};
+
+}  // namespace
+
+Result<SimReplay> ReplayRecording(const std::string& path, comms::viewer::ViewerSink* viewer,
+                                  const ViewerOptions& viewer_options) {
   Result<truck::RecordingReader> reader = truck::RecordingReader::Open(path);
   if (!reader.ok()) {
     return reader.status();
@@ -53,7 +97,14 @@ Result<SimReplay> ReplayRecording(const std::string& path) {
                                              truck::RecordSink* sink) {
     return truck::TruckProgram::Create(spec.stack, spec.perception, link, clock, sink);
   };
-  Result<truck::ReplayReport> report = truck::Replay(*reader, make);
+  std::optional<ReplayViewer> shown;
+  if (viewer != nullptr) {
+    shown.emplace(*viewer, viewer_options, out.truck, *scenario, index);
+  }
+  Result<truck::ReplayReport> report = truck::Replay(*reader, make, shown ? &*shown : nullptr);
+  if (shown) {
+    shown->Finish();
+  }
   if (!report.ok()) {
     return Status(report.status().code(), path + ": " + report.status().message());
   }

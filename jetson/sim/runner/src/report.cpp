@@ -41,7 +41,9 @@ Status WriteCsv(const RunRecord& record, const std::string& dir) {
   for (std::size_t i = 0; i < record.trucks.size(); ++i) {
     std::string text =
         "t_s,x_m,y_m,heading_rad,trailer_heading_rad,speed_mps,speed_ref_mps,gap_m,gap_ref_m,"
-        "lateral_error_m,trailer_lateral_error_m,steer_cmd_rad,steer_rad,mode,faults,in_curve\n";
+        "lateral_error_m,trailer_lateral_error_m,lane_offset_est_m,steer_cmd_rad,steer_rad,mode,"
+        "faults,"
+        "in_curve\n";
     for (const Sample& s : record.samples[i]) {
       std::string line;
       Field(line, s.t_s, 3);
@@ -55,6 +57,7 @@ Status WriteCsv(const RunRecord& record, const std::string& dir) {
       Field(line, s.gap_ref_m, 5);
       Field(line, s.lateral_error_m, 5);
       Field(line, s.trailer_lateral_error_m, 5);
+      Field(line, s.lane_offset_estimate_m, 5);
       Field(line, s.steer_cmd_rad, 5);
       Field(line, s.steer_rad, 5);
       line += ',';
@@ -126,7 +129,7 @@ std::string SummaryJson(const RunRecord& record) {
                       {"x_m", o.x_m},
                       {"y_m", o.y_m}});
   }
-  const json summary = {
+  json summary = {
       {"scenario", record.scenario},
       {"seed", record.seed},
       {"sim_time_s", record.sim_time_s},
@@ -139,6 +142,20 @@ std::string SummaryJson(const RunRecord& record) {
       {"onsets", onsets},
       {"trucks", trucks},
   };
+  if (record.viewer) {
+    // What the run gave its viewer (an MCAP file's expected contents: tests/viewers).
+    json channels = json::array();
+    for (const ViewerChannelCount& c : record.viewer->channels) {
+      channels.push_back({{"topic", c.topic},
+                          {"schema_name", c.schema_name},
+                          {"schema_encoding", c.schema_encoding},
+                          {"message_encoding", c.message_encoding},
+                          {"messages", c.messages}});
+    }
+    summary["viewer"] = {{"channels", channels},
+                         {"start_ns", record.viewer->start_ns},
+                         {"end_ns", record.viewer->end_ns}};
+  }
   return summary.dump(2) + "\n";
 }
 

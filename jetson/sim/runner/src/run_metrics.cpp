@@ -159,6 +159,7 @@ void RunMetrics::AddSamples(double t_s, const World& world, const GroundTruth& t
     s.gap_ref_m = i > 0 && view && view->gap_reference_m > 0.0 ? view->gap_reference_m : kNan;
     s.lateral_error_m = truth.LateralError(tr.state().rear_axle);
     s.trailer_lateral_error_m = truth.LateralError(tr.body().TrailerAxle(tr.state()));
+    s.lane_offset_estimate_m = view ? view->lane_offset_m : kNan;
     s.steer_cmd_rad = view ? view->steer_rad : 0.0;
     s.steer_rad = static_cast<double>(tr.plant().steering_rad());
     s.mode = view ? view->mode : Mode::kSafeStop;

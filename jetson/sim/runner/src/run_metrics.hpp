@@ -29,6 +29,8 @@ struct ProgramView {
   double steer_rad = std::numeric_limits<double>::quiet_NaN();  // unknown: not on the network
   std::uint32_t faults = 0;
   std::uint32_t cause = 0;
+  // Its own estimate of its offset at the rear axle (PlatoonState::lane_offset_m); NaN: none.
+  double lane_offset_m = std::numeric_limits<double>::quiet_NaN();
 };
 using ProgramViews = std::span<const std::optional<ProgramView>>;
 

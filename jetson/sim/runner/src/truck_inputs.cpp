@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "cyclops/sim/sim_truck.hpp"
+#include "run_viewer.hpp"
 
 namespace cyclops::sim {
 
@@ -66,11 +67,18 @@ void TruckInputs::FeedPerceivedScan(std::size_t i, LidarScan& scan, truck::Truck
   const std::uint64_t rejected = program.perception()->scans_rejected();
   // Stamped when the revolution completed: its start and one period, not the step it is read
   // in, which would jitter the tracker's time steps by up to a control cycle.
-  const double completed_s = scan.start_time_s + 1.0 / world_.truck(i).spec().lidar.rate_hz;
+  const double completed_s = CompletedS(i, scan);
+  if (viewer_ != nullptr) {
+    viewer_->OnScan(i, completed_s - world_start_s_, scan);
+  }
   const std::optional<TrailerEstimate> trailer = program.OnScan(
       0.0, scan.angle_step_rad, scan.ranges_m,
       TimePoint(std::chrono::duration_cast<Duration>(std::chrono::duration<double>(completed_s))));
   metrics_.OnScan(i, program.perception()->scans_rejected() - rejected, trailer, truth_);
+}
+
+double TruckInputs::CompletedS(std::size_t i, const LidarScan& scan) const {
+  return scan.start_time_s + 1.0 / world_.truck(i).spec().lidar.rate_hz;
 }
 
 void TruckInputs::FeedScans(const TruckPrograms& programs) {
@@ -88,6 +96,11 @@ void TruckInputs::FeedScans(const TruckPrograms& programs) {
     }
     if (taken.empty() || faults_.lidar_out[i] || program == nullptr) {
       continue;
+    }
+    if (viewer_ != nullptr) {
+      for (const LidarScan& scan : taken) {
+        viewer_->OnScan(i, CompletedS(i, scan) - world_start_s_, scan);
+      }
     }
     LidarReport report;
     report.stamp = world_.clock().Now();

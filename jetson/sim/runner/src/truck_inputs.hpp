@@ -26,6 +26,8 @@ namespace cyclops::sim {
 
 using TruckPrograms = std::vector<std::unique_ptr<truck::TruckProgram>>;
 
+class RunViewer;
+
 class TruckInputs {
  public:
   // Everything given must outlive the inputs. `sensing`: the programs perceive.
@@ -46,12 +48,22 @@ class TruckInputs {
   // Every truck's completed lidar revolutions since the last step.
   void FeedScans(const TruckPrograms& programs);
 
+  // Every scan as its truck received it goes to `viewer` too, stamped in scenario time (the
+  // world's clock less `world_start_s`).
+  void ShowTo(RunViewer* viewer, double world_start_s) {
+    viewer_ = viewer;
+    world_start_s_ = world_start_s;
+  }
+  bool has_cameras() const { return cameras_.has_value(); }
+
   // The frames counted and the snapshots, into `record`.
   void Finish(RunRecord& record);
 
  private:
   void FeedPerceivedLane(std::size_t i, double t_s, truck::TruckProgram& program);
   void FeedPerceivedScan(std::size_t i, LidarScan& scan, truck::TruckProgram& program);
+  // When truck `i`'s revolution completed, on the world's clock.
+  double CompletedS(std::size_t i, const LidarScan& scan) const;
 
   const Scenario& scenario_;
   World& world_;
@@ -64,6 +76,8 @@ class TruckInputs {
   std::vector<cv::Mat> frames_;
   std::uint64_t camera_frames_ = 0;
   std::vector<CameraSnapshot> snapshots_;
+  RunViewer* viewer_ = nullptr;
+  double world_start_s_ = 0.0;
 };
 
 }  // namespace cyclops::sim

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "cyclops/common/status.hpp"
+#include "cyclops/comms/viewer/viewer_sink.hpp"
+#include "cyclops/sim/viewer_options.hpp"
 #include "cyclops/truck/replay.hpp"
 
 namespace cyclops::sim {
@@ -17,6 +19,10 @@ struct SimReplay {
   truck::ReplayReport report;
 };
 
-Result<SimReplay> ReplayRecording(const std::string& path);
+// With `viewer`: the replayed truck's channels for the viewers (docs/viewers.md: its state and
+// events, lidar scans, camera frames and lane pictures), stamped with the recording's times.
+Result<SimReplay> ReplayRecording(const std::string& path,
+                                  comms::viewer::ViewerSink* viewer = nullptr,
+                                  const ViewerOptions& viewer_options = {});
 
 }  // namespace cyclops::sim

@@ -25,8 +25,10 @@ struct Sample {
   double gap_ref_m = 0.0;                // the stack's gap reference; NaN for the leader
   double lateral_error_m = 0.0;          // rear axle from the lane centre, left positive
   double trailer_lateral_error_m = 0.0;  // trailer axle from the lane centre
-  double steer_cmd_rad = 0.0;            // the stack's command
-  double steer_rad = 0.0;                // the servo's angle
+  // The truck's own estimate of lateral_error_m (PlatoonState::lane_offset_m); NaN: none.
+  double lane_offset_estimate_m = 0.0;
+  double steer_cmd_rad = 0.0;  // the stack's command
+  double steer_rad = 0.0;      // the servo's angle
   Mode mode = Mode::kNormal;
   std::uint32_t faults = 0;
   bool in_curve = false;
@@ -97,6 +99,21 @@ struct CameraSnapshot {
   std::vector<std::uint8_t> pixels;
 };
 
+// What a run gave its viewer (RunOptions::viewer) on one channel.
+struct ViewerChannelCount {
+  std::string topic;
+  std::string schema_name;
+  std::string schema_encoding;
+  std::string message_encoding;
+  std::uint64_t messages = 0;
+};
+
+struct ViewerRecord {
+  std::vector<ViewerChannelCount> channels;
+  std::int64_t start_ns = 0;  // the first and last log time
+  std::int64_t end_ns = 0;
+};
+
 struct RunRecord {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -121,6 +138,7 @@ struct RunRecord {
   std::uint64_t camera_frames = 0;
   std::uint64_t v2v_sent = 0;
   std::uint64_t v2v_lost = 0;
+  std::optional<ViewerRecord> viewer;  // with a viewer
 
   double real_time_factor() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
 };

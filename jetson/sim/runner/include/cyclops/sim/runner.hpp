@@ -22,10 +22,12 @@
 #include <vector>
 
 #include "cyclops/common/byte_stream.hpp"
+#include "cyclops/comms/viewer/viewer_sink.hpp"
 #include "cyclops/sim/camera_renderer.hpp"
 #include "cyclops/sim/run_record.hpp"
 #include "cyclops/sim/scenario.hpp"
 #include "cyclops/sim/track.hpp"
+#include "cyclops/sim/viewer_options.hpp"
 #include "cyclops/truck/truck_perception.hpp"
 #include "cyclops/truck/truck_stack.hpp"
 
@@ -47,6 +49,12 @@ class LiveLink {
   virtual void OnState(std::size_t truck, const PlatoonState& state) = 0;
   // The newest command since the last call, if any.
   virtual std::optional<CenterCommand> TakeCommand() = 0;
+  // After every step: where the trucks are (for the centre's map; a truck knows only its lane).
+  virtual void OnWorld(double /*t_s*/, const World& /*world*/) {}
+  // Whether truck `truck`'s lane detector's picture is wanted now (perception on rendered
+  // frames only), and the picture.
+  virtual bool WantsLanePicture(std::size_t /*truck*/, double /*t_s*/) const { return false; }
+  virtual void OnLanePicture(std::size_t /*truck*/, double /*t_s*/, const cv::Mat& /*picture*/) {}
 };
 
 // A run whose trucks' programs are processes of their own (`cyclops-sim serve`: ARCHITECTURE.md
@@ -83,6 +91,10 @@ struct RunOptions {
   LiveLink* live = nullptr;
   // The trucks run elsewhere (see TruckHost); exclusive with `live` and `record_dir`.
   TruckHost* host = nullptr;
+  // The run for the field's viewers (an MCAP file, a live Foxglove server: docs/viewers.md),
+  // with the rates of viewer_options. A lock-step run's trucks only.
+  comms::viewer::ViewerSink* viewer = nullptr;
+  ViewerOptions viewer_options;
 };
 
 // The program a scenario's truck runs: its stack's configuration and, when the scenario's

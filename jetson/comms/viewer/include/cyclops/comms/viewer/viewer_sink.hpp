@@ -13,11 +13,11 @@
 namespace cyclops::comms::viewer {
 
 struct ChannelSpec {
-  std::string topic;                     // e.g. "/lv/state"
+  std::string topic;  // e.g. "/lv/state"
   std::string message_encoding = "json";
-  std::string schema_name;               // e.g. "foxglove.FrameTransform"
+  std::string schema_name;  // e.g. "foxglove.FrameTransform"
   std::string schema_encoding = "jsonschema";
-  std::string schema;                    // the schema's text
+  std::string schema;  // the schema's text
   // A viewer that joins late gets the channel's last message at once (the track's lines,
   // written once): the live server resends it to each new subscriber.
   bool latched = false;

@@ -1,0 +1,79 @@
+#include "truck_viewer.hpp"
+
+#include <cctype>
+
+#include "cyclops/comms/viewer/foxglove_messages.hpp"
+#include "cyclops/comms/viewer/platoon_channels.hpp"
+
+namespace cyclops::sim {
+
+namespace viewer = comms::viewer;
+
+std::string LowerCase(const std::string& name) {
+  std::string out;
+  for (const char c : name) {
+    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return out;
+}
+
+TruckViewer::TruckViewer(ViewerWriter& writer, viewer::ChannelId events, TruckViewerSetup setup)
+    : writer_(writer), events_(events), setup_(std::move(setup)), frame_(LowerCase(setup_.name)) {
+  state_ = writer_.AddChannel(viewer::TruckStateChannel(viewer::TruckTopic(setup_.name, "state")));
+  lidar_ = writer_.AddChannel(viewer::LaserScanChannel(viewer::TruckTopic(setup_.name, "lidar")));
+  if (setup_.camera && setup_.camera_hz > 0.0) {
+    camera_ = writer_.AddChannel(
+        viewer::CompressedImageChannel(viewer::TruckTopic(setup_.name, "camera")));
+    if (setup_.lane_picture) {
+      lane_picture_ = writer_.AddChannel(
+          viewer::CompressedImageChannel(viewer::TruckTopic(setup_.name, "camera/lane")));
+    }
+  }
+}
+
+void TruckViewer::OnState(std::int64_t log_time_ns, const PlatoonState& state) {
+  const std::optional<Mode> previous = mode_;
+  mode_ = state.mode;
+  writer_.Message(state_, log_time_ns, viewer::EncodeTruckState(state, setup_.name, log_time_ns));
+  if (previous && *previous == state.mode) {
+    return;
+  }
+  viewer::PlatoonEventRecord e;
+  e.truck = setup_.name;
+  e.truck_id = state.truck_id;
+  e.mode = state.mode;
+  e.previous_mode = previous.value_or(state.mode);
+  e.faults = state.faults;
+  e.cause = state.cause;
+  e.text = ModeChangeText(setup_.name, e.previous_mode, e.mode, e.cause);
+  writer_.Message(events_, log_time_ns, viewer::EncodePlatoonEvent(e, log_time_ns));
+}
+
+void TruckViewer::OnScan(std::int64_t log_time_ns, double angle_min_rad, double angle_step_rad,
+                         std::span<const float> ranges_m) {
+  writer_.Message(lidar_, log_time_ns,
+                  viewer::EncodeLaserScan(log_time_ns, frame_, {setup_.lidar_forward_m, 0.0, 0.0},
+                                          angle_min_rad, angle_step_rad, ranges_m));
+}
+
+bool TruckViewer::WantsFrame(double t_s) const {
+  return camera_ != 0 && t_s >= next_frame_s_;
+}
+
+void TruckViewer::OnFrame(double t_s, std::int64_t log_time_ns, const cv::Mat& frame,
+                          std::optional<cv::Mat> lane_picture) {
+  // On a grid of the rate's periods, so that frames taken at the control cycles' instants
+  // average the rate asked for; a frame long overdue restarts the grid.
+  const double period_s = 1.0 / setup_.camera_hz;
+  next_frame_s_ += period_s;
+  if (next_frame_s_ <= t_s) {
+    next_frame_s_ = t_s + period_s;
+  }
+  // A copy: the renderer draws the next frame into the same pixels.
+  writer_.Image(camera_, log_time_ns, frame.clone(), frame_ + "/camera");
+  if (lane_picture && lane_picture_ != 0) {
+    writer_.Image(lane_picture_, log_time_ns, std::move(*lane_picture), frame_ + "/camera");
+  }
+}
+
+}  // namespace cyclops::sim
