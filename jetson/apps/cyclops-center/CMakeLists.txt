@@ -11,9 +11,11 @@ configure_file(dashboard_html.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/dash
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html")
 
-add_library(cyclops_center STATIC center_service.cpp http_api.cpp)
+add_library(cyclops_center STATIC center_service.cpp center_viewer.cpp http_api.cpp
+  foxglove_services.cpp)
 target_include_directories(cyclops_center PUBLIC . PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(cyclops_center PUBLIC cyclops_platoon nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+target_link_libraries(cyclops_center PUBLIC cyclops_platoon cyclops_viewer_channels
+  cyclops_foxglove_ws cyclops_sim_track_scene nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 cyclops_set_warnings(cyclops_center)
 
 add_executable(cyclops-center main.cpp)

@@ -15,6 +15,11 @@ Duration SecondsToDuration(double s) {
   return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
 }
 
+// Unknown (NaN on the wire) is null, not a number that looks measured.
+nlohmann::json Optional(double wire) {
+  return std::isnan(wire) ? nlohmann::json(nullptr) : nlohmann::json(wire);
+}
+
 const char* ModeName(std::uint8_t mode) {
   const auto m = ModeFromWire(mode);
   return m.ok() ? ToString(*m) : "UNKNOWN";
@@ -84,13 +89,21 @@ std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns
     c.emergency_stop = estop_;
     c.clear_emergency_stop = clear_until_ && now < *clear_until_;
     (void)node_.Write(comms::platoon::ToWire(c, config_.issuer, wall_ns));
+    if (viewer_ != nullptr) {
+      viewer_->OnCommand(c, wall_ns);
+    }
   }
   for (const auto& r : node_.TakeStates()) {
     if (credentials_ && !comms::platoon::Authentic(*credentials_, r.data)) {
       ++unauthenticated_;
       continue;
     }
-    peers_.Update(r.data, r.source_ns, wall_ns, now);
+    if (peers_.Update(r.data, r.source_ns, wall_ns, now) && viewer_ != nullptr) {
+      // Only a state the stack itself would take (a known mode, finite numbers) is shown.
+      if (const auto state = comms::platoon::FromWire(r.data, now); state.ok()) {
+        viewer_->OnState(*state, r.source_ns);
+      }
+    }
   }
   for (const auto& r : node_.TakeEvents()) {
     const auto& e = r.data;
@@ -110,8 +123,50 @@ std::vector<std::string> CenterService::Tick(TimePoint now, std::int64_t wall_ns
     if (events_.size() > kEventsKept) {
       events_.pop_front();
     }
+    if (viewer_ != nullptr) {
+      viewer_->OnEvent(e);
+    }
+  }
+  if (viewer_ != nullptr) {
+    ShowViewerTopics(now, wall_ns);
   }
   return texts;
+}
+
+void CenterService::ShowTo(CenterViewer* viewer, double status_hz) {
+  const std::lock_guard lock(mutex_);
+  viewer_ = viewer;
+  status_hz_ = status_hz;
+  next_status_.reset();
+}
+
+void CenterService::ShowViewerTopics(TimePoint now, std::int64_t wall_ns) {
+  const auto poses = node_.TakePoses();
+  for (const auto& r : poses) {
+    viewer_->OnPose(r.data);
+  }
+  if (!poses.empty()) {
+    viewer_->WriteScene(wall_ns);
+  }
+  for (const auto& r : node_.TakePreviews()) {
+    viewer_->OnPreview(r.data);
+  }
+  if (next_status_ && now < *next_status_) {
+    return;
+  }
+  next_status_ = now + SecondsToDuration(1.0 / status_hz_);
+  comms::viewer::CenterStatusRecord status;
+  status.target_speed_mps = speed_mps_;
+  status.target_gap_m = gap_m_;
+  status.emergency_stop = estop_;
+  status.authenticated = credentials_ != nullptr;
+  status.unauthenticated_states = unauthenticated_;
+  for (const auto& p : peers_.View(now, SecondsToDuration(config_.stale_after_s))) {
+    status.trucks.push_back({TruckName(p.truck_id), p.truck_id, p.age_s, p.stale,
+                             static_cast<double>(p.record.latency_ns) * 1e-6, p.record.samples,
+                             p.record.missing});
+  }
+  viewer_->OnStatus(status, wall_ns);
 }
 
 nlohmann::json CenterService::Snapshot(TimePoint now) const {
@@ -128,7 +183,8 @@ nlohmann::json CenterService::Snapshot(TimePoint now) const {
                       {"reference_mps", s.reference_mps},
                       {"gap_m", s.gap_m},
                       {"gap_reference_m", s.gap_reference_m},
-                      {"lateral_error_m", s.lateral_error_m},
+                      {"lane_offset_m", Optional(s.lane_offset_m)},
+                      {"lane_keeping_error_m", Optional(s.lane_keeping_error_m)},
                       {"target_speed_mps", s.target_speed_mps},
                       {"target_gap_m", s.target_gap_m},
                       {"stop_platoon", s.stop_platoon},

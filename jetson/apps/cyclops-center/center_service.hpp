@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "center_viewer.hpp"
 #include "cyclops/comms/platoon/credentials.hpp"
 #include "cyclops/comms/platoon/dds_node.hpp"
 #include "cyclops/comms/platoon/peer_table.hpp"
@@ -58,6 +59,10 @@ class CenterService {
   // Targets, e-stop, trucks (with their age and whether stale) and the last events.
   nlohmann::json Snapshot(TimePoint now) const;
 
+  // From now on, everything it hears and sends also goes to `viewer` (its live Foxglove
+  // server), with its view of the platoon at status_hz.
+  void ShowTo(CenterViewer* viewer, double status_hz = 5.0);
+
  private:
   static constexpr std::size_t kEventsKept = 100;
 
@@ -76,6 +81,11 @@ class CenterService {
   comms::platoon::PeerTable peers_;
   std::deque<nlohmann::json> events_;
   std::uint64_t events_total_ = 0;
+  CenterViewer* viewer_ = nullptr;
+  double status_hz_ = 5.0;
+  std::optional<TimePoint> next_status_;
+
+  void ShowViewerTopics(TimePoint now, std::int64_t wall_ns);
 };
 
 }  // namespace cyclops::apps

@@ -12,7 +12,13 @@ void Reply(httplib::Response& res, int status, const nlohmann::json& body) {
 
 }  // namespace
 
-void AddRoutes(httplib::Server& server, CenterService& center, const Clock& clock) {
+void AddRoutes(httplib::Server& server, CenterService& center, const Clock& clock,
+               const std::string& foxglove_url) {
+  server.Get("/api/viewer", [foxglove_url](const httplib::Request&, httplib::Response& res) {
+    Reply(res, 200,
+          {{"foxglove_url",
+            foxglove_url.empty() ? nlohmann::json(nullptr) : nlohmann::json(foxglove_url)}});
+  });
   server.Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(kDashboardHtml, "text/html; charset=utf-8");
   });

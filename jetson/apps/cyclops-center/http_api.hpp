@@ -6,6 +6,8 @@
 //   POST /api/targets      {"speed_mps": x, "gap_m": y}  (either may be left out)
 //   POST /api/estop        the platoon's emergency stop
 //   POST /api/clear        clears it
+//   GET  /api/viewer       {"foxglove_url": "ws://HOST:PORT"}: where the live Foxglove server
+//                          is (the dashboard's data), or null without one
 // Errors answer 400 with {"error": reason}.
 
 #include <httplib.h>
@@ -15,6 +17,7 @@
 
 namespace cyclops::apps {
 
-void AddRoutes(httplib::Server& server, CenterService& center, const Clock& clock);
+void AddRoutes(httplib::Server& server, CenterService& center, const Clock& clock,
+               const std::string& foxglove_url = "");
 
 }  // namespace cyclops::apps

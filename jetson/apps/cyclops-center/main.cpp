@@ -1,6 +1,7 @@
 // cyclops-center: the platoon's control centre. `serve` joins the platoon network, republishes
-// the targets and the e-stop, and serves the dashboard and its JSON API on localhost; `set`,
-// `estop`, `clear` and `status` talk to a running centre over that API.
+// the targets and the e-stop, serves the dashboard and its JSON API on localhost, and serves
+// what it hears to Foxglove (foxglove.websocket.v1, docs/viewers.md); `set`, `estop`, `clear`
+// and `status` talk to a running centre over the JSON API.
 #include <httplib.h>
 
 #include <CLI/CLI.hpp>
@@ -12,7 +13,11 @@
 #include <thread>
 
 #include "center_service.hpp"
+#include "center_viewer.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
+#include "cyclops/comms/viewer/foxglove_server.hpp"
+#include "cyclops/sim/track_scene.hpp"
+#include "foxglove_services.hpp"
 #include "http_api.hpp"
 
 namespace {
@@ -29,7 +34,15 @@ struct ServeOptions {
   std::string credentials;
   double duration_s = 0.0;
   cyclops::apps::CenterConfig center;
+  // The live Foxglove server: HOST:PORT, or "off".
+  std::string foxglove = "127.0.0.1:8765";
+  bool foxglove_commands = false;
+  std::string track;
 };
+
+bool Loopback(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
 
 bool SplitHostPort(const std::string& address, std::string& host, int& port) {
   const auto colon = address.rfind(':');
@@ -75,9 +88,49 @@ int Serve(const ServeOptions& o) {
     std::fprintf(stderr, "cyclops-center: --listen %s: HOST:PORT\n", o.listen.c_str());
     return 2;
   }
+  std::optional<cyclops::comms::viewer::SceneEntity> track;
+  if (!o.track.empty()) {
+    auto loaded = cyclops::sim::Track::Load(o.track);
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "cyclops-center: --track: %s\n", loaded.status().message().c_str());
+      return 2;
+    }
+    track = cyclops::sim::TrackScene(*loaded);
+  }
+  std::unique_ptr<cyclops::comms::viewer::FoxgloveServer> foxglove;
+  std::unique_ptr<cyclops::apps::CenterViewer> viewer;
+  std::string foxglove_url;
+  if (o.foxglove != "off") {
+    cyclops::comms::viewer::FoxgloveServerOptions fo;
+    int fport = 0;
+    if (!SplitHostPort(o.foxglove, fo.host, fport)) {
+      std::fprintf(stderr, "cyclops-center: --foxglove %s: HOST:PORT or off\n", o.foxglove.c_str());
+      return 2;
+    }
+    fo.port = static_cast<std::uint16_t>(fport);
+    fo.name = "cyclops-center";
+    auto started = cyclops::comms::viewer::FoxgloveServer::Start(fo);
+    if (!started.ok()) {
+      std::fprintf(stderr, "cyclops-center: foxglove: %s\n", started.status().message().c_str());
+      return 3;
+    }
+    foxglove = std::move(started).value();
+    viewer = std::make_unique<cyclops::apps::CenterViewer>(*foxglove, track);
+    center.ShowTo(viewer.get());
+    foxglove_url = "ws://" + fo.host + ":" + std::to_string(foxglove->port());
+    // The platoon's commands from a viewer only where whoever reaches the server may command
+    // the platoon anyway: on this machine, as the HTTP API (or when the operator says so).
+    if (Loopback(fo.host) || o.foxglove_commands) {
+      cyclops::apps::AddCenterServices(*foxglove, center);
+    }
+    std::printf("cyclops-center: Foxglove on %s%s\n", foxglove_url.c_str(),
+                Loopback(fo.host) || o.foxglove_commands
+                    ? " (targets and e-stop as services)"
+                    : " (view only: --foxglove-commands offers the targets and e-stop)");
+  }
   const cyclops::SteadyClock clock;
   httplib::Server server;
-  cyclops::apps::AddRoutes(server, center, clock);
+  cyclops::apps::AddRoutes(server, center, clock, foxglove_url);
   if (!server.bind_to_port(host, port)) {
     std::fprintf(stderr, "cyclops-center: cannot listen on %s\n", o.listen.c_str());
     return 3;
@@ -102,6 +155,10 @@ int Serve(const ServeOptions& o) {
   }
   server.stop();
   http.join();
+  center.ShowTo(nullptr);
+  if (foxglove) {
+    foxglove->Stop();
+  }
   return 0;
 }
 
@@ -135,14 +192,18 @@ int Request(const std::string& url, const std::string& method, const std::string
   std::printf("targets: %.2f m/s, gap %.2f m%s\n", reply["targets"]["speed_mps"].get<double>(),
               reply["targets"]["gap_m"].get<double>(),
               reply["emergency_stop"].get<bool>() ? ", EMERGENCY STOP" : "");
-  std::printf("%-5s %-15s %9s %8s %9s %8s  %s\n", "truck", "mode", "speed_mps", "gap_m", "lat_cm",
-              "age_ms", "faults");
+  std::printf("%-5s %-15s %9s %8s %14s %8s  %s\n", "truck", "mode", "speed_mps", "gap_m",
+              "lane_offset_cm", "age_ms", "faults");
   for (const auto& t : reply["trucks"]) {
-    std::printf("%-5s %-15s %9.2f %8.2f %9.1f %8.0f  %s%s\n", t["name"].get<std::string>().c_str(),
+    // The offset from the lane centre at the rear axle; "-" while the truck has no lane.
+    char offset[32] = "-";
+    if (t["lane_offset_m"].is_number()) {
+      std::snprintf(offset, sizeof offset, "%.1f", 100.0 * t["lane_offset_m"].get<double>());
+    }
+    std::printf("%-5s %-15s %9.2f %8.2f %14s %8.0f  %s%s\n", t["name"].get<std::string>().c_str(),
                 t["mode"].get<std::string>().c_str(), t["speed_mps"].get<double>(),
-                t["gap_m"].get<double>(), 100.0 * t["lateral_error_m"].get<double>(),
-                1000.0 * t["age_s"].get<double>(), t["faults"].get<std::string>().c_str(),
-                t["stale"].get<bool>() ? " (stale)" : "");
+                t["gap_m"].get<double>(), offset, 1000.0 * t["age_s"].get<double>(),
+                t["faults"].get<std::string>().c_str(), t["stale"].get<bool>() ? " (stale)" : "");
   }
   return 0;
 }
@@ -176,6 +237,16 @@ int Main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 100.0));
   s->add_option("--duration", serve.duration_s, "Stop after this many seconds (0: on a signal)")
       ->check(CLI::NonNegativeNumber);
+  s->add_option("--foxglove", serve.foxglove,
+                "HOST:PORT of the live Foxglove server (foxglove.websocket.v1; the dashboard "
+                "reads it too), or off")
+      ->capture_default_str();
+  s->add_flag("--foxglove-commands", serve.foxglove_commands,
+              "Offer the targets and the e-stop as Foxglove services on a non-loopback address "
+              "(anyone who reaches it may then command the platoon)");
+  s->add_option("--track", serve.track,
+                "The track's file (config/tracks/*.yaml): its lines on the map and in Foxglove")
+      ->check(CLI::ExistingFile);
 
   std::string url = "http://127.0.0.1:8470";
   double speed = -1.0;
