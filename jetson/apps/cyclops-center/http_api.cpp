@@ -1,9 +1,17 @@
 #include "http_api.hpp"
 
+#include <string_view>
+
 #include "dashboard_html.hpp"
+#include "uplot_css.hpp"
+#include "uplot_js.hpp"
 
 namespace cyclops::apps {
 namespace {
+
+void Serve(httplib::Response& res, std::string_view body, const char* content_type) {
+  res.set_content(body.data(), body.size(), content_type);
+}
 
 void Reply(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
@@ -14,7 +22,13 @@ void Reply(httplib::Response& res, int status, const nlohmann::json& body) {
 
 void AddRoutes(httplib::Server& server, CenterService& center, const Clock& clock) {
   server.Get("/", [](const httplib::Request&, httplib::Response& res) {
-    res.set_content(kDashboardHtml, "text/html; charset=utf-8");
+    Serve(res, kDashboardHtml, "text/html; charset=utf-8");
+  });
+  server.Get("/uplot.js", [](const httplib::Request&, httplib::Response& res) {
+    Serve(res, kUplotJs, "text/javascript; charset=utf-8");
+  });
+  server.Get("/uplot.css", [](const httplib::Request&, httplib::Response& res) {
+    Serve(res, kUplotCss, "text/css; charset=utf-8");
   });
   server.Get("/api/status", [&](const httplib::Request&, httplib::Response& res) {
     Reply(res, 200, center.Snapshot(clock.Now()));

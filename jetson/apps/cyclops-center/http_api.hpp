@@ -2,6 +2,7 @@
 
 // cyclops-center's HTTP face, for the dashboard and the command line:
 //   GET  /                 the dashboard
+//   GET  /uplot.js, /uplot.css  the plotting library the dashboard loads (uPlot, built in)
 //   GET  /api/status       CenterService::Snapshot as JSON
 //   POST /api/targets      {"speed_mps": x, "gap_m": y}  (either may be left out)
 //   POST /api/estop        the platoon's emergency stop
