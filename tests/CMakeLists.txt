@@ -183,8 +183,23 @@ if(CYCLOPS_SYSTEM_TESTS)
   # The dashboard in headless Chromium, driving and e-stopping a live simulated platoon.
   add_test(NAME dashboard_browser
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/dashboard_browser.sh" "$<TARGET_FILE:cyclops-center>"
-            "$<TARGET_FILE:cyclops-sim>" "${PROJECT_SOURCE_DIR}" 204)
+            "$<TARGET_FILE:cyclops-sim>" "${PROJECT_SOURCE_DIR}" 204
+            "${CMAKE_CURRENT_BINARY_DIR}/dashboard.png")
   set_tests_properties(dashboard_browser PROPERTIES LABELS "browser;distributed" TIMEOUT 120)
+
+  # The same page against tests/browser/fake_centre.mjs (Node, the npm packages), so that it is
+  # tested without the platoon; the whole page is saved as dashboard_fake.png (an artefact).
+  find_program(CYCLOPS_NODE node)
+  foreach(_package @foxglove/ws-protocol @foxglove/schemas ws uplot)
+    if(NOT CYCLOPS_NODE OR NOT EXISTS "${PROJECT_SOURCE_DIR}/node_modules/${_package}/package.json")
+      message(FATAL_ERROR "node and node_modules/${_package} are needed by dashboard_browser_fake: "
+        "run scripts/setup.sh (it installs Node and runs npm ci)")
+    endif()
+  endforeach()
+  add_test(NAME dashboard_browser_fake
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/apps/dashboard_browser_fake.sh" "${PROJECT_SOURCE_DIR}"
+            "${CMAKE_CURRENT_BINARY_DIR}/dashboard_fake.png")
+  set_tests_properties(dashboard_browser_fake PROPERTIES LABELS "browser" TIMEOUT 120)
 
   # The distributed simulation's delay injector (scripts/distributed-sim.sh --delay): NFQUEUE,
   # since this kernel has no netem.
@@ -249,8 +264,8 @@ if(CYCLOPS_SYSTEM_TESTS)
 
   # The tests that run programs against each other in real time (ptys, DDS, a browser, QEMU)
   # take turns, so that `ctest -j` runs them beside the unit tests but never beside each other.
-  set_tests_properties(truck_program center_platoon dashboard_browser fil_link_test fil_selftest
-    PROPERTIES RESOURCE_LOCK real_time_processes)
+  set_tests_properties(truck_program center_platoon dashboard_browser dashboard_browser_fake
+    fil_link_test fil_selftest PROPERTIES RESOURCE_LOCK real_time_processes)
 
   # The shipped simulation scenarios, run in lock step.
   cyclops_add_gtest(shipped_scenarios_test

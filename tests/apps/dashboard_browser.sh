@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
-# The dashboard end to end in headless Chromium (Debian's chromium and chromedriver): a
-# simulated three-truck platoon running live on the platoon network (`cyclops-sim run --live`,
-# DDS over loopback) and cyclops-center serving the dashboard; the page shows the trucks, its
-# values update, a speed set on the page drives them and a click on E-STOP stops them all
-# (tests/browser/dashboard_test.py).
+# The dashboard end to end in headless Chromium (Debian's chromium, chromedriver and
+# python3-selenium): a simulated three-truck platoon running live on the platoon network
+# (`cyclops-sim run --live`, DDS over loopback) and cyclops-center serving the dashboard and its
+# Foxglove server; the page shows the trucks, its values update, the map's trucks move, a speed
+# set on the page drives them and a click on E-STOP stops them all
+# (tests/browser/dashboard_test.py). With <screenshot.png>, the whole page is saved there.
 #   usage: dashboard_browser.sh <cyclops-center> <cyclops-sim> <source dir> <dds domain>
+#                               [screenshot.png]
 set -uo pipefail
 center=$1
 sim=$2
 src=$3
 domain=$4
+shot=${5:-}
 url="http://127.0.0.1:$((18000 + domain))"
 source "$(dirname "${BASH_SOURCE[0]}")/process_test.sh"
 logs=(center sim browser)
-command -v chromium >/dev/null && command -v chromedriver >/dev/null ||
-  fail "chromium and chromedriver are needed (scripts/setup.sh installs them)"
+source "$(dirname "${BASH_SOURCE[0]}")/browser_tools.sh"
 
 cat >"$work/live.yaml" <<YAML
 name: live-platoon
@@ -29,7 +31,7 @@ pids+=($!)
 "$sim" run "$work/live.yaml" --live --dds-domain "$domain" --quiet >"$work/sim.log" 2>&1 &
 pids+=($!)
 
-python3 "$src/tests/browser/dashboard_test.py" "$url" \
-  "$work/browser.log" LV FV1 FV2 || fail "the dashboard test failed"
+"$browser_python" "$src/tests/browser/dashboard_test.py" "$url" LV FV1 FV2 \
+  --log "$work/browser.log" ${shot:+--screenshot "$shot"} || fail "the dashboard test failed"
 "$center" status --url "$url" | grep -q "EMERGENCY STOP" || fail "the centre did not take the e-stop"
 echo "PASS: dashboard in Chromium: three simulated trucks shown, updating, driven and e-stopped from the page"
