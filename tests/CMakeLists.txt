@@ -201,6 +201,17 @@ if(CYCLOPS_SYSTEM_TESTS)
             "${CMAKE_CURRENT_BINARY_DIR}/dashboard_fake.png")
   set_tests_properties(dashboard_browser_fake PROPERTIES LABELS "browser" TIMEOUT 120)
 
+  # A simulated run and a truck's replay as MCAP files, read by @mcap/core; and the centre's
+  # live Foxglove server as @foxglove/ws-protocol's client sees it, a platoon driving.
+  add_test(NAME sim_mcap
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/viewers/sim_mcap.sh" "$<TARGET_FILE:cyclops-sim>"
+            "${PROJECT_SOURCE_DIR}" ${CYCLOPS_REPLAY_SECONDS})
+  set_tests_properties(sim_mcap PROPERTIES LABELS "unit;scenario" TIMEOUT 300)
+  add_test(NAME center_foxglove
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/viewers/center_foxglove.sh" "$<TARGET_FILE:cyclops-center>"
+            "$<TARGET_FILE:cyclops-sim>" "${CYCLOPS_NODE}" "${PROJECT_SOURCE_DIR}" 206)
+  set_tests_properties(center_foxglove PROPERTIES LABELS "unit;distributed" TIMEOUT 120)
+
   # The distributed simulation's delay injector (scripts/distributed-sim.sh --delay): NFQUEUE,
   # since this kernel has no netem.
   find_package(PkgConfig REQUIRED)
@@ -265,6 +276,7 @@ if(CYCLOPS_SYSTEM_TESTS)
   # The tests that run programs against each other in real time (ptys, DDS, a browser, QEMU)
   # take turns, so that `ctest -j` runs them beside the unit tests but never beside each other.
   set_tests_properties(truck_program center_platoon dashboard_browser dashboard_browser_fake
+    center_foxglove
     fil_link_test fil_selftest PROPERTIES RESOURCE_LOCK real_time_processes)
 
   # The shipped simulation scenarios, run in lock step.

@@ -24,6 +24,9 @@ for topic in /track /trucks /tf /events /center/command /lv/state /fv1/lidar /fv
   /fv2/camera/lane; do
   grep -q "\"topic\": \"$topic\"" "$work/out/summary.json" || fail "no $topic in the run's file"
 done
+# The shipped Foxglove layout shows this file: every topic and field it names is in it.
+node "$src/tests/viewers/layout_check.mjs" "$src/config/foxglove/cyclops.json" "$work/run.mcap" ||
+  fail "config/foxglove/cyclops.json names what the run's file does not hold"
 
 "$sim" replay "$work/rec/FV1.cyrec" --mcap "$work/fv1.mcap" >"$work/replay.log" 2>&1 ||
   fail "the replay failed"

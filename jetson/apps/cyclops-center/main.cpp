@@ -62,6 +62,7 @@ int Serve(const ServeOptions& o) {
   cyclops::comms::platoon::DdsOptions dds;
   dds.domain_id = o.domain_id;
   dds.config = o.dds_config;
+  dds.read_viewer_topics = true;  // the trucks' poses and camera previews, for its viewers
   std::shared_ptr<const cyclops::comms::platoon::PlatoonCredentials> credentials;
   if (!o.credentials.empty()) {
     auto loaded = cyclops::comms::platoon::PlatoonCredentials::Load(o.credentials, "center");

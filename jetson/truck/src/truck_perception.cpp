@@ -56,6 +56,14 @@ std::optional<cv::Mat> TruckPerception::LaneOverlay(const cv::Mat& frame) const 
   return perception::DrawLaneOverlay(*lane_, frame);
 }
 
+std::optional<perception::LaneOverlayInput> TruckPerception::CaptureLaneOverlay(
+    const cv::Mat& frame) const {
+  if (!lane_) {
+    return std::nullopt;
+  }
+  return perception::CaptureLaneOverlay(*lane_, frame);
+}
+
 cv::Mat TruckPerception::PixelsRead() const {
   const cv::Mat& lane = lane_ ? lane_->view().footprint() : baseline_->view().footprint();
   cv::Mat read = health_.PixelsRead(lane.size());

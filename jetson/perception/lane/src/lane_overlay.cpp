@@ -32,10 +32,29 @@ std::vector<cv::Point> Trace(const BirdsEyeView& bev, const LanePolynomial& fit,
 
 }  // namespace
 
+LaneOverlayInput CaptureLaneOverlay(const LaneDetector& detector, const cv::Mat& frame) {
+  LaneOverlayInput in;
+  in.frame = frame.clone();
+  in.debug = detector.debug();
+  // The detector draws its next frame's images into the same pixels.
+  in.debug.view = detector.debug().view.clone();
+  in.debug.binary = detector.debug().binary.clone();
+  in.detection = detector.last();
+  return in;
+}
+
 cv::Mat DrawLaneOverlay(const LaneDetector& detector, const cv::Mat& frame) {
-  const BirdsEyeView& bev = detector.view();
-  const LaneDebug& dbg = detector.debug();
-  const LaneDetection& d = detector.last();
+  LaneOverlayInput in;
+  in.frame = frame;  // drawn at once: no copies needed
+  in.debug = detector.debug();
+  in.detection = detector.last();
+  return DrawLaneOverlay(detector.view(), in);
+}
+
+cv::Mat DrawLaneOverlay(const BirdsEyeView& bev, const LaneOverlayInput& input) {
+  const cv::Mat& frame = input.frame;
+  const LaneDebug& dbg = input.debug;
+  const LaneDetection& d = input.detection;
   const BirdsEyeCalibration& cal = bev.calibration();
 
   cv::Mat camera;
@@ -126,9 +145,13 @@ cv::Mat DrawLaneOverlay(const LaneDetector& detector, const cv::Mat& frame) {
   const double scale = static_cast<double>(camera.rows) / top.rows;
   cv::Mat top_scaled;
   cv::resize(top, top_scaled, {}, scale, scale, cv::INTER_NEAREST);
-  cv::Mat out(camera.rows, camera.cols + top_scaled.cols, CV_8UC3, cv::Scalar::all(0));
+  cv::Mat out(camera.rows, camera.cols + top_scaled.cols, CV_8UC3);
   camera.copyTo(out(cv::Rect(0, 0, camera.cols, camera.rows)));
   top_scaled.copyTo(out(cv::Rect(camera.cols, 0, top_scaled.cols, top_scaled.rows)));
+  if (top_scaled.rows < out.rows) {  // rounding: the rest of the view's column black
+    out(cv::Rect(camera.cols, top_scaled.rows, top_scaled.cols, out.rows - top_scaled.rows))
+        .setTo(cv::Scalar::all(0));
+  }
   const std::string text = std::string(ToString(d.state)) +
                            (d.valid ? "" : " (" + d.reject_reason + ")") + "  eL " +
                            std::to_string(d.preview_error_m * 100.0).substr(0, 5) + " cm  conf " +

@@ -304,8 +304,7 @@ void LockstepRun::ShowTruck(std::size_t i, double t_s, const truck::TruckProgram
   if (inputs_.has_cameras() && viewer_->WantsFrame(i, t_s)) {
     const cv::Mat& frame = inputs_.frame(i);
     const truck::TruckPerception* perception = program.perception();
-    viewer_->OnFrame(i, t_s, frame,
-                     perception != nullptr ? perception->LaneOverlay(frame) : std::nullopt);
+    viewer_->OnFrame(i, t_s, frame, perception);
   }
 }
 

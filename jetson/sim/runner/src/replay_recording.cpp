@@ -23,7 +23,8 @@ class ReplayViewer final : public truck::ReplayObserver {
         events_(writer_.AddChannel(comms::viewer::PlatoonEventChannel("/events"))),
         truck_(writer_, events_,
                {truck, scenario.GeometryOf(index).lidar_forward_m, scenario.camera.render,
-                scenario.perception.mode == PerceptionMode::kSensors, options.camera_hz}) {}
+                scenario.perception.mode == PerceptionMode::kSensors, options.camera_hz,
+                options.lane_picture_scale}) {}
 
   void OnFrame(TimePoint stamp, const cv::Mat& frame, const truck::TruckProgram& program) override {
     const double t_s = ToSeconds(stamp);
@@ -32,7 +33,8 @@ class ReplayViewer final : public truck::ReplayObserver {
     }
     const truck::TruckPerception* perception = program.perception();
     truck_.OnFrame(t_s, stamp.time_since_epoch().count(), frame,
-                   perception != nullptr ? perception->LaneOverlay(frame) : std::nullopt);
+                   perception != nullptr ? perception->CaptureLaneOverlay(frame) : std::nullopt,
+                   perception != nullptr ? perception->lane_view() : nullptr);
   }
   void OnScan(TimePoint stamp, double angle_min_rad, double angle_increment_rad,
               std::span<const float> ranges_m) override {

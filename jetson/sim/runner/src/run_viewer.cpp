@@ -37,6 +37,7 @@ RunViewer::RunViewer(const Scenario& scenario, const World& world, viewer::Viewe
     setup.camera = scenario.camera.render;
     setup.lane_picture = scenario.perception.mode == PerceptionMode::kSensors;
     setup.camera_hz = options.camera_hz;
+    setup.lane_picture_scale = options.lane_picture_scale;
     trucks_.emplace_back(writer_, events_, setup);
   }
   WriteTrack();
@@ -63,8 +64,11 @@ void RunViewer::OnScan(std::size_t truck, double completed_s, const LidarScan& s
 }
 
 void RunViewer::OnFrame(std::size_t truck, double t_s, const cv::Mat& frame,
-                        std::optional<cv::Mat> lane_picture) {
-  trucks_[truck].OnFrame(t_s, Ns(t_s), frame, std::move(lane_picture));
+                        const truck::TruckPerception* perception) {
+  trucks_[truck].OnFrame(
+      t_s, Ns(t_s), frame,
+      perception != nullptr ? perception->CaptureLaneOverlay(frame) : std::nullopt,
+      perception != nullptr ? perception->lane_view() : nullptr);
 }
 
 void RunViewer::OnWorld(double t_s) {
@@ -73,23 +77,28 @@ void RunViewer::OnWorld(double t_s) {
   }
   next_scene_s_ = t_s + 1.0 / options_.scene_hz - 1e-9;
   const std::int64_t ns = Ns(t_s);
+  // Copied here, encoded on the writer's worker.
   std::vector<viewer::SceneEntity> entities;
+  const auto body = [](const Box2& b) {
+    return viewer::BodyBox{b.centre.x_m, b.centre.y_m, b.heading_rad, b.length_m, b.width_m};
+  };
   for (std::size_t i = 0; i < world_.size(); ++i) {
     const SimTruck& t = world_.truck(i);
     const std::string& name = scenario_.trucks[i].name;
     const std::string frame = LowerCase(name);
     const TractorTrailerState& s = t.state();
-    writer_.Message(
-        tf_, ns,
-        viewer::EncodeFrameTransform(ns, "world", frame,
-                                     {s.rear_axle.x_m, s.rear_axle.y_m, s.tractor_heading_rad}));
     const Vec2 axle = t.body().TrailerAxle(s);
-    writer_.Message(tf_, ns,
-                    viewer::EncodeFrameTransform(ns, "world", frame + "/trailer",
-                                                 {axle.x_m, axle.y_m, s.trailer_heading_rad}));
-    const auto body = [](const Box2& b) {
-      return viewer::BodyBox{b.centre.x_m, b.centre.y_m, b.heading_rad, b.length_m, b.width_m};
-    };
+    writer_.Deferred(
+        tf_, ns,
+        [ns, frame,
+         pose = viewer::PlanarPose{s.rear_axle.x_m, s.rear_axle.y_m, s.tractor_heading_rad}] {
+          return viewer::EncodeFrameTransform(ns, "world", frame, pose);
+        });
+    writer_.Deferred(tf_, ns,
+                     [ns, child = frame + "/trailer",
+                      pose = viewer::PlanarPose{axle.x_m, axle.y_m, s.trailer_heading_rad}] {
+                       return viewer::EncodeFrameTransform(ns, "world", child, pose);
+                     });
     entities.push_back(viewer::TruckEntity(name, trucks_[i].mode(), body(t.body().TractorBox(s)),
                                            body(t.body().TrailerBox(s)),
                                            t.spec().geometry.trailer_height_m));
@@ -108,7 +117,9 @@ void RunViewer::OnWorld(double t_s) {
     }
     entities.push_back(std::move(e));
   }
-  writer_.Message(scene_, ns, viewer::EncodeSceneUpdate(ns, entities));
+  writer_.Deferred(scene_, ns, [ns, entities = std::move(entities)] {
+    return viewer::EncodeSceneUpdate(ns, entities);
+  });
 }
 
 }  // namespace cyclops::sim

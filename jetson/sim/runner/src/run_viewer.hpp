@@ -16,6 +16,7 @@
 #include "cyclops/sim/scenario.hpp"
 #include "cyclops/sim/viewer_options.hpp"
 #include "cyclops/sim/world.hpp"
+#include "cyclops/truck/truck_perception.hpp"
 #include "truck_viewer.hpp"
 #include "viewer_writer.hpp"
 
@@ -33,8 +34,9 @@ class RunViewer {
   // A revolution as the truck received it (after any fault), stamped when it completed.
   void OnScan(std::size_t truck, double completed_s, const LidarScan& scan);
   bool WantsFrame(std::size_t truck, double t_s) const { return trucks_[truck].WantsFrame(t_s); }
+  // A frame, and its lane picture drawn from what `perception` (if any) saw of it.
   void OnFrame(std::size_t truck, double t_s, const cv::Mat& frame,
-               std::optional<cv::Mat> lane_picture);
+               const truck::TruckPerception* perception);
   // After every world step: the poses and boxes, at scene_hz.
   void OnWorld(double t_s);
   // Returns once everything is written.

@@ -5,12 +5,15 @@
 // picture. The lock-step run and the replay of a truck's recording show a truck alike.
 
 #include <cstdint>
+#include <memory>
 #include <opencv2/core/mat.hpp>
 #include <optional>
 #include <span>
 #include <string>
 
 #include "cyclops/interfaces/messages.hpp"
+#include "cyclops/perception/birds_eye.hpp"
+#include "cyclops/perception/lane_overlay.hpp"
 #include "viewer_writer.hpp"
 
 namespace cyclops::sim {
@@ -21,6 +24,7 @@ struct TruckViewerSetup {
   bool camera = false;
   bool lane_picture = false;
   double camera_hz = 0.0;
+  double lane_picture_scale = 1.0;
 };
 
 class TruckViewer {
@@ -31,10 +35,13 @@ class TruckViewer {
   void OnState(std::int64_t log_time_ns, const PlatoonState& state);
   void OnScan(std::int64_t log_time_ns, double angle_min_rad, double angle_step_rad,
               std::span<const float> ranges_m);
-  // Whether a frame at `t_s` is due (camera_hz), and the frame with the detector's picture.
+  // Whether a frame at `t_s` is due (camera_hz), and the frame with what the detector's
+  // picture of it is drawn from (drawn on the writer's worker, with `view`, which this copies
+  // once: a truck's view never changes).
   bool WantsFrame(double t_s) const;
   void OnFrame(double t_s, std::int64_t log_time_ns, const cv::Mat& frame,
-               std::optional<cv::Mat> lane_picture);
+               std::optional<perception::LaneOverlayInput> lane_picture,
+               const perception::BirdsEyeView* view);
   // The mode its last state gave; none before its first (or for a crashed program).
   const std::optional<Mode>& mode() const { return mode_; }
   void Forget() { mode_.reset(); }
@@ -50,6 +57,7 @@ class TruckViewer {
   comms::viewer::ChannelId lane_picture_ = 0;
   std::optional<Mode> mode_;
   double next_frame_s_ = 0.0;
+  std::shared_ptr<const perception::BirdsEyeView> view_;
 };
 
 // "LV" -> "lv": a truck's frame and topic prefix.

@@ -31,12 +31,40 @@ comms::viewer::ChannelId ViewerWriter::AddChannel(const comms::viewer::ChannelSp
 
 void ViewerWriter::Message(comms::viewer::ChannelId channel, std::int64_t log_time_ns,
                            std::string bytes) {
-  Enqueue({channel, log_time_ns, std::move(bytes), {}, {}});
+  Job job;
+  job.channel = channel;
+  job.log_time_ns = log_time_ns;
+  job.bytes = std::move(bytes);
+  Enqueue(std::move(job));
+}
+
+void ViewerWriter::Deferred(comms::viewer::ChannelId channel, std::int64_t log_time_ns,
+                            std::function<std::string()> encode) {
+  Job job;
+  job.channel = channel;
+  job.log_time_ns = log_time_ns;
+  job.encode = std::move(encode);
+  Enqueue(std::move(job));
 }
 
 void ViewerWriter::Image(comms::viewer::ChannelId channel, std::int64_t log_time_ns, cv::Mat image,
                          std::string frame_id) {
-  Enqueue({channel, log_time_ns, {}, std::move(image), std::move(frame_id)});
+  Job job;
+  job.channel = channel;
+  job.log_time_ns = log_time_ns;
+  job.image = std::move(image);
+  job.frame_id = std::move(frame_id);
+  Enqueue(std::move(job));
+}
+
+void ViewerWriter::Picture(comms::viewer::ChannelId channel, std::int64_t log_time_ns,
+                           std::function<cv::Mat()> draw, std::string frame_id) {
+  Job job;
+  job.channel = channel;
+  job.log_time_ns = log_time_ns;
+  job.draw = std::move(draw);
+  job.frame_id = std::move(frame_id);
+  Enqueue(std::move(job));
 }
 
 void ViewerWriter::Enqueue(Job job) {
@@ -46,12 +74,19 @@ void ViewerWriter::Enqueue(Job job) {
   changed_.notify_all();
 }
 
-std::string ViewerWriter::Encoded(const Job& job) const {
-  if (job.image.empty()) {
+std::optional<std::string> ViewerWriter::Encoded(const Job& job) const {
+  if (job.encode) {
+    return job.encode();
+  }
+  if (!job.draw && job.image.empty()) {
     return job.bytes;
   }
+  const cv::Mat image = job.draw ? job.draw() : job.image;
   std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", job.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality_});
+  if (image.empty() ||
+      !cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality_})) {
+    return std::nullopt;  // nothing to show: no message rather than an empty one
+  }
   return comms::viewer::EncodeCompressedImage(job.log_time_ns, job.frame_id, "jpeg", jpeg);
 }
 
@@ -66,8 +101,16 @@ void ViewerWriter::Work() {
     jobs_.pop_front();
     changed_.notify_all();
     lock.unlock();
-    const std::string bytes = Encoded(job);
-    {
+    Write(std::move(job));  // and freed, outside the queue's lock
+    lock.lock();
+  }
+}
+
+void ViewerWriter::Write(Job job) {
+  {
+    const std::optional<std::string> encoded = Encoded(job);
+    if (encoded) {
+      const std::string& bytes = *encoded;
       const std::lock_guard sink_lock(sink_mutex_);
       sink_.Write(job.channel, job.log_time_ns, job.log_time_ns,
                   std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
@@ -77,7 +120,6 @@ void ViewerWriter::Work() {
       start_ns_ = std::min(start_ns_.value_or(job.log_time_ns), job.log_time_ns);
       end_ns_ = std::max(end_ns_, job.log_time_ns);
     }
-    lock.lock();
   }
 }
 

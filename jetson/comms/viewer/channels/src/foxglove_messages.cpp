@@ -242,11 +242,15 @@ std::string EncodeLaserScan(std::int64_t stamp_ns, std::string_view frame_id,
 
 std::string EncodeCompressedImage(std::int64_t stamp_ns, std::string_view frame_id,
                                   std::string_view format, std::span<const std::uint8_t> data) {
-  return json{{"timestamp", JsonTime(stamp_ns)},
-              {"frame_id", frame_id},
-              {"data", Base64(data)},
-              {"format", format}}
-      .dump();
+  // The image's base64 is most of the message and needs no escaping: appended as it is,
+  // rather than scanned character by character by the JSON writer.
+  std::string out =
+      json{{"timestamp", JsonTime(stamp_ns)}, {"frame_id", frame_id}, {"format", format}}.dump();
+  out.pop_back();  // the closing brace
+  out += R"(,"data":")";
+  out += Base64(data);
+  out += "\"}";
+  return out;
 }
 
 }  // namespace cyclops::comms::viewer

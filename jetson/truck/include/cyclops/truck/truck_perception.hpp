@@ -16,6 +16,7 @@
 #include "cyclops/perception/birds_eye.hpp"
 #include "cyclops/perception/camera_health.hpp"
 #include "cyclops/perception/lane_detector.hpp"
+#include "cyclops/perception/lane_overlay.hpp"
 #include "cyclops/perception/lidar_tracker.hpp"
 #include "cyclops/perception/swept_path.hpp"
 
@@ -70,8 +71,11 @@ class TruckPerception {
   const perception::LaneDebug* lane_debug() const { return lane_ ? &lane_->debug() : nullptr; }
   const perception::TrailerTrack& trailer() const { return lidar_.target(); }
   // The lane detector's picture of its last frame (perception/lane_overlay.hpp), `frame` being
-  // that frame; none with the original detector, which keeps no search to draw.
+  // that frame; none with the original detector, which keeps no search to draw. Or what it is
+  // drawn from, copied out, and the view to draw it with, for drawing elsewhere.
   std::optional<cv::Mat> LaneOverlay(const cv::Mat& frame) const;
+  std::optional<perception::LaneOverlayInput> CaptureLaneOverlay(const cv::Mat& frame) const;
+  const perception::BirdsEyeView* lane_view() const { return lane_ ? &lane_->view() : nullptr; }
   // Scans the tracker refused as malformed (counted, never silently used).
   std::uint64_t scans_rejected() const { return lidar_.counters().scans_rejected; }
   const perception::CameraHealthStatus& health() const { return health_.status(); }
