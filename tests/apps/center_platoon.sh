@@ -30,7 +30,7 @@ case "$out" in *speed_mps*) ;; *) fail "unexpected refusal: $out" ;; esac
 # targets and e-stop go nowhere, and it sees no truck.
 rogue_url="http://127.0.0.1:$((18000 + domain + 1))"
 "$center" serve --dds-domain "$domain" --listen "127.0.0.1:$((18000 + domain + 1))" \
-  --speed 1.2 >"$work/rogue.log" 2>&1 &
+  --foxglove "127.0.0.1:$((19000 + domain + 1))" --speed 1.2 >"$work/rogue.log" 2>&1 &
 pids+=($!)
 wait_for 5 "the stranger's centre did not come up" "$center" status --url "$rogue_url"
 "$center" estop --url "$rogue_url" >/dev/null || fail "the stranger's estop request"

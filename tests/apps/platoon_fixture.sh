@@ -56,7 +56,7 @@ start_platoon() {
   local secure=()
   [ -n "${credentials:-}" ] && secure=(--credentials "$credentials")
   "$center" serve --dds-domain "$domain" --listen "127.0.0.1:$((18000 + domain))" --speed 0 \
-    --gap 1.0 "${secure[@]}" >"$work/center.log" 2>&1 &
+    --gap 1.0 --foxglove "127.0.0.1:$((19000 + domain))" "${secure[@]}" >"$work/center.log" 2>&1 &
   center_pid=$!
   pids+=($center_pid)
   "$truck" --config "$work/lv.yaml" --port "$work/opencr0" --camera "images:$work/frames" \
