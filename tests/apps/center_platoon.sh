@@ -2,7 +2,8 @@
 # The control centre and a truck as processes on the platoon network (Cyclone DDS over
 # loopback): cyclops-center serves; cyclops-truck drives a leader on the virtual OpenCR's pty
 # with an emulated RPLidar and rendered frames. The centre sees the leader, its targets move
-# it, its e-stop stops it (the mode change reaches the centre as an event), a target out of
+# it, its lane picture reaches the centre's Foxglove server, its e-stop stops it (the mode change
+# reaches the centre as an event), a target out of
 # range is refused, and a leader whose centre goes away says so (center_lost) and stops. The
 # platoon runs with DDS Security (scripts/platoon-credentials.sh): a stranger's centre on the
 # same network and domain can neither see, move nor stop the leader; the genuine centre can.
@@ -20,6 +21,13 @@ start_platoon
 "$center" set --speed 0.5 --url "$url" >/dev/null || fail "set --speed 0.5"
 wait_for 10 "the leader did not drive at the centre's target" leader_speed_beyond above 0.2
 [ "$(leader "t['target_speed_mps']")" = 0.5 ] || fail "the leader does not relay the target speed"
+
+# The leader's lane picture reaches the centre's Foxglove server (rt/cyclops/camera_preview,
+# which the leader's permissions let it write and the centre's let it read).
+node "$src/tests/viewers/foxglove_live_check.mjs" "ws://127.0.0.1:$((19000 + domain))" \
+  --timeout 15 --schema /lv/camera/lane=foxglove.CompressedImage --schema /lv/state=cyclops.TruckState \
+  --min-messages 1 >"$work/preview.log" 2>&1 ||
+  fail "the leader's lane picture did not reach the centre's viewers: $(tail -n 3 "$work/preview.log")"
 
 # A target out of range: refused, with the reason, and nothing changes.
 out=$("$center" set --speed 9 --url "$url" 2>&1)

@@ -1,11 +1,13 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(cyclops-truck main.cpp truck_config.cpp rplidar_source.cpp truck_devices.cpp
-  replay_command.cpp event_log.cpp)
+  replay_command.cpp event_log.cpp camera_preview.cpp)
 target_link_libraries(cyclops-truck PRIVATE cyclops_truck_program cyclops_truck_params
   cyclops_truck_perception
   cyclops_truck_stack cyclops_rplidar cyclops_platoon
-  cyclops_camera cyclops_serial cyclops_common CLI11::CLI11 spdlog::spdlog)
+  cyclops_camera cyclops_serial cyclops_common CLI11::CLI11 spdlog::spdlog opencv_imgproc
+  opencv_imgcodecs)
 cyclops_set_warnings(cyclops-truck)
 
 # docs/params.md from the modules' spec tables, and the test that it is up to date.

@@ -17,6 +17,7 @@
 #include <thread>
 #include <variant>
 
+#include "camera_preview.hpp"
 #include "cyclops/common/clock.hpp"
 #include "cyclops/comms/opencr_link.hpp"
 #include "cyclops/comms/platoon/dds_transport.hpp"
@@ -63,6 +64,7 @@ struct Options {
   int dds_domain = -1;
   std::string dds_config;
   std::string credentials;
+  double preview_hz = 2.0;
 };
 
 // The command line's overrides of the configuration file; a refusal says which key is missing.
@@ -209,6 +211,11 @@ class ControlLoop {
       log_.Warn("recording", {{"error", devices_.recording->status().message()}});
     }
     devices_.platoon->Publish(stack_.state());
+    if (preview_) {
+      if (auto jpeg = preview_->Take(); jpeg && devices_.dds != nullptr) {
+        (void)devices_.dds->PublishPreview(*jpeg);  // best effort, as its topic
+      }
+    }
     if (!status_at_ || now >= *status_at_) {
       // The state it boots in, then now and then: a mode that never changes says why too.
       status_at_ = now + std::chrono::duration_cast<Duration>(
@@ -216,6 +223,24 @@ class ControlLoop {
       LogStatus();
     }
     LogTransitions();
+  }
+
+  // The centre's picture of the lane, a few times a second, on the platoon network.
+  void OfferPreview(const cv::Mat& image) {
+    const cyclops::truck::TruckPerception* perception = program_.perception();
+    if (devices_.dds == nullptr || o_.preview_hz <= 0.0 || perception == nullptr ||
+        perception->lane_view() == nullptr) {
+      return;
+    }
+    const TimePoint now = clock_.Now();
+    if (!preview_) {
+      preview_.emplace(apps::CameraPreviewOptions{o_.preview_hz}, *perception->lane_view());
+    }
+    if (preview_->Due(now)) {
+      if (auto input = perception->CaptureLaneOverlay(image)) {
+        preview_->Offer(now, std::move(*input));
+      }
+    }
   }
 
   // The camera's frame, if a new one came, and the lidar's completed revolutions.
@@ -228,8 +253,9 @@ class ControlLoop {
       }
     } else if (frame->has_value()) {
       camera_error_.clear();
-      (void)program_.OnFrame(cyclops::perception::MatView((*frame)->image), (*frame)->stamp,
-                             stack_.measured_speed_mps());
+      const cv::Mat image = cyclops::perception::MatView((*frame)->image);
+      (void)program_.OnFrame(image, (*frame)->stamp, stack_.measured_speed_mps());
+      OfferPreview(image);
     }
     for (const cyclops::LidarRevolution& scan : devices_.lidar->Take()) {
       (void)program_.OnScan(scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m,
@@ -297,6 +323,7 @@ class ControlLoop {
   std::optional<cyclops::drivers::RplidarState> lidar_state_;
   std::optional<TimePoint> status_at_;
   bool recording_failed_ = false;
+  std::optional<apps::CameraPreview> preview_;
 };
 
 // Every way out of a drive closes the recording and says what it holds.
@@ -374,6 +401,11 @@ int Main(int argc, char** argv) {
   app.add_option("--status-period", o.status_period_s, "Seconds between status lines")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--camera-preview-hz", o.preview_hz,
+                 "Lane pictures a second for the control centre's viewers, on the platoon "
+                 "network (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--record", o.record,
                  "Record every input and output in FILE (replay it with --replay)");
   app.add_option("--replay", o.replay,

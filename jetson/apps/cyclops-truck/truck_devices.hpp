@@ -32,7 +32,7 @@ struct TruckDevices {
   const RplidarSource* rplidar = nullptr;  // the lidar, when it is an RPLidar
   std::unique_ptr<comms::platoon::PlatoonNode> dds_node;
   std::unique_ptr<cyclops::PlatoonTransport> platoon;
-  const comms::platoon::DdsPlatoonTransport* dds = nullptr;  // the platoon, on DDS
+  comms::platoon::DdsPlatoonTransport* dds = nullptr;  // the platoon, on DDS
 };
 
 struct StartFailure {

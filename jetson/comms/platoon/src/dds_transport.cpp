@@ -56,6 +56,10 @@ void DdsPlatoonTransport::Publish(const PlatoonState& state) {
   }
 }
 
+Status DdsPlatoonTransport::PublishPreview(std::span<const std::uint8_t> jpeg) {
+  return node_.WritePreview(truck_id_, wall_(), jpeg);
+}
+
 std::vector<PlatoonMessage> DdsPlatoonTransport::Receive() {
   std::vector<PlatoonMessage> out;
   const TimePoint now = clock_.Now();

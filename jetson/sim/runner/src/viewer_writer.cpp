@@ -97,16 +97,18 @@ void ViewerWriter::Work() {
     if (jobs_.empty()) {
       return;  // stopping, and everything written
     }
-    Job job = std::move(jobs_.front());
-    jobs_.pop_front();
-    changed_.notify_all();
-    lock.unlock();
-    Write(std::move(job));  // and freed, outside the queue's lock
+    {
+      const Job job = std::move(jobs_.front());
+      jobs_.pop_front();
+      changed_.notify_all();
+      lock.unlock();
+      Write(job);
+    }  // freed outside the queue's lock
     lock.lock();
   }
 }
 
-void ViewerWriter::Write(Job job) {
+void ViewerWriter::Write(const Job& job) {
   {
     const std::optional<std::string> encoded = Encoded(job);
     if (encoded) {

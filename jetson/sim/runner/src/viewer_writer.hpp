@@ -59,7 +59,7 @@ class ViewerWriter {
 
   void Enqueue(Job job);
   void Work();
-  void Write(Job job);
+  void Write(const Job& job);
   std::optional<std::string> Encoded(const Job& job) const;
 
   comms::viewer::ViewerSink& sink_;

@@ -54,11 +54,12 @@ class RecordingSink final : public comms::viewer::ViewerSink {
   std::vector<Message> messages;
 };
 
-Scenario Short(const std::string& extra) {
+Scenario Short(const std::string& extra, double duration_s = 4.0) {
   const std::string text = R"(
 name: viewer
 seed: 3
-duration_s: 4
+duration_s: )" + std::to_string(duration_s) +
+                           R"(
 track: k_track_oval.yaml
 start_s_m: 7.0
 trucks: [{name: LV, id: 0}, {name: FV1, id: 1}, {name: FV2, id: 2}]
@@ -122,12 +123,13 @@ TEST(RunViewer, TheSameSeedShowsTheSameMessagesInTheSameOrder) {
   const std::string camera = "camera: {render: true}\nperception: {mode: sensors}\n";
   ViewerOptions options;
   options.camera_hz = 5.0;
-  const RecordingSink a = Shown(Short(camera), options);
-  const RecordingSink b = Shown(Short(camera), options);
+  // Short: rendering and perceiving are slow in a debug build, and slower under emulation.
+  const RecordingSink a = Shown(Short(camera, 2.0), options);
+  const RecordingSink b = Shown(Short(camera, 2.0), options);
   ASSERT_EQ(a.messages.size(), b.messages.size());
   EXPECT_TRUE(a.messages == b.messages);
-  EXPECT_NEAR(static_cast<double>(a.Count("/fv2/camera")), 4 * 5, 1);
-  EXPECT_NEAR(static_cast<double>(a.Count("/fv2/camera/lane")), 4 * 5, 1);
+  EXPECT_NEAR(static_cast<double>(a.Count("/fv2/camera")), 2 * 5, 1);
+  EXPECT_NEAR(static_cast<double>(a.Count("/fv2/camera/lane")), 2 * 5, 1);
   const nlohmann::json image = a.On("/lv/camera/lane").back();
   EXPECT_EQ(image["format"], "jpeg");
   EXPECT_EQ(image["data"].get<std::string>().substr(0, 4), "/9j/");  // a JPEG's FF D8 FF

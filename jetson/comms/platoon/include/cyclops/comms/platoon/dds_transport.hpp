@@ -52,6 +52,8 @@ class DdsPlatoonTransport final : public PlatoonTransport {
 
   void Publish(const PlatoonState& state) override;
   std::vector<PlatoonMessage> Receive() override;
+  // The lane detector's picture for the control centre (JPEG, rt/cyclops/camera_preview).
+  Status PublishPreview(std::span<const std::uint8_t> jpeg);
 
   const TransportCounters& counters() const { return counters_; }
   const PeerTable& peers() const { return peers_; }
