@@ -1,23 +1,11 @@
 #include "center_viewer.hpp"
 
-#include <cctype>
-
 namespace cyclops::apps {
 
 namespace viewer = comms::viewer;
 using comms::platoon::TruckName;
 
-namespace {
-
-std::string Lower(const std::string& name) {
-  std::string out;
-  for (const char c : name) {
-    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  return out;
-}
-
-}  // namespace
+using viewer::TruckFrame;
 
 CenterViewer::CenterViewer(viewer::ViewerSink& sink,
                            const std::optional<viewer::SceneEntity>& track)
@@ -76,7 +64,7 @@ void CenterViewer::OnEvent(const comms::platoon::WireEvent& e) {
 
 void CenterViewer::OnPose(const comms::platoon::WirePose& p) {
   TruckOf(p.truck_id).pose = p;
-  const std::string frame = Lower(TruckName(p.truck_id));
+  const std::string frame = TruckFrame(TruckName(p.truck_id));
   Write(tf_, p.stamp_ns,
         viewer::EncodeFrameTransform(p.stamp_ns, "world", frame,
                                      {p.rear_axle_x_m, p.rear_axle_y_m, p.tractor_heading_rad}));
@@ -103,10 +91,10 @@ void CenterViewer::WriteScene(std::int64_t stamp_ns) {
 
 void CenterViewer::OnPreview(const comms::platoon::CameraPreview& preview) {
   const Truck& t = TruckOf(preview.truck_id);
-  Write(
-      t.lane_picture, preview.stamp_ns,
-      viewer::EncodeCompressedImage(
-          preview.stamp_ns, Lower(TruckName(preview.truck_id)) + "/camera", "jpeg", preview.jpeg));
+  Write(t.lane_picture, preview.stamp_ns,
+        viewer::EncodeCompressedImage(preview.stamp_ns,
+                                      TruckFrame(TruckName(preview.truck_id)) + "/camera", "jpeg",
+                                      preview.jpeg));
 }
 
 void CenterViewer::OnCommand(const CenterCommand& command, std::int64_t stamp_ns) {

@@ -85,7 +85,7 @@ void RunViewer::OnWorld(double t_s) {
   for (std::size_t i = 0; i < world_.size(); ++i) {
     const SimTruck& t = world_.truck(i);
     const std::string& name = scenario_.trucks[i].name;
-    const std::string frame = LowerCase(name);
+    const std::string frame = viewer::TruckFrame(name);
     const TractorTrailerState& s = t.state();
     const Vec2 axle = t.body().TrailerAxle(s);
     writer_.Deferred(

@@ -1,6 +1,5 @@
 #include "truck_viewer.hpp"
 
-#include <cctype>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -11,16 +10,11 @@ namespace cyclops::sim {
 
 namespace viewer = comms::viewer;
 
-std::string LowerCase(const std::string& name) {
-  std::string out;
-  for (const char c : name) {
-    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  return out;
-}
-
 TruckViewer::TruckViewer(ViewerWriter& writer, viewer::ChannelId events, TruckViewerSetup setup)
-    : writer_(writer), events_(events), setup_(std::move(setup)), frame_(LowerCase(setup_.name)) {
+    : writer_(writer),
+      events_(events),
+      setup_(std::move(setup)),
+      frame_(viewer::TruckFrame(setup_.name)) {
   state_ = writer_.AddChannel(viewer::TruckStateChannel(viewer::TruckTopic(setup_.name, "state")));
   lidar_ = writer_.AddChannel(viewer::LaserScanChannel(viewer::TruckTopic(setup_.name, "lidar")));
   if (setup_.camera && setup_.camera_hz > 0.0) {

@@ -60,7 +60,4 @@ class TruckViewer {
   std::shared_ptr<const perception::BirdsEyeView> view_;
 };
 
-// "LV" -> "lv": a truck's frame and topic prefix.
-std::string LowerCase(const std::string& name);
-
 }  // namespace cyclops::sim

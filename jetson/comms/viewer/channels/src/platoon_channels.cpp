@@ -129,14 +129,16 @@ const std::string& CenterStatusSchema() {
 
 }  // namespace
 
-std::string TruckTopic(std::string_view truck_name, std::string_view leaf) {
-  std::string topic = "/";
+std::string TruckFrame(std::string_view truck_name) {
+  std::string frame;
   for (const char c : truck_name) {
-    topic += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    frame += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   }
-  topic += '/';
-  topic += leaf;
-  return topic;
+  return frame;
+}
+
+std::string TruckTopic(std::string_view truck_name, std::string_view leaf) {
+  return "/" + TruckFrame(truck_name) + "/" + std::string(leaf);
 }
 
 ChannelSpec TruckStateChannel(std::string topic) {

@@ -18,7 +18,9 @@
 
 namespace cyclops::comms::viewer {
 
-// The topic prefix of a truck: its name in lower case ("/lv", "/fv1").
+// A truck's frame: its name in lower case ("lv", "fv1"), also its topics' prefix
+// (TruckTopic("FV1", "state") is "/fv1/state").
+std::string TruckFrame(std::string_view truck_name);
 std::string TruckTopic(std::string_view truck_name, std::string_view leaf);
 
 ChannelSpec TruckStateChannel(std::string topic);
