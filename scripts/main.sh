@@ -19,8 +19,10 @@ cmake --build --preset release --target cyclops-sim cyclops-opencr-host cyclops-
 bin=build/release
 scenario=${SCENARIO:-config/scenarios/paper_scenario1.yaml}
 out=${OUT:-out/$(basename "$scenario" .yaml | tr _ -)}
-printf '\n== cyclops-sim run %s --out %s\n' "$scenario" "$out"
-"$bin/jetson/apps/cyclops-sim/cyclops-sim" run "$scenario" --out "$out"
+# The run as an MCAP file too, to open in Foxglove with config/foxglove/cyclops.json
+# (docs/viewers.md).
+printf '\n== cyclops-sim run %s --out %s --mcap %s/run.mcap\n' "$scenario" "$out" "$out"
+"$bin/jetson/apps/cyclops-sim/cyclops-sim" run "$scenario" --out "$out" --mcap "$out/run.mcap"
 
 link="${TMPDIR:-/tmp}/cyclops-opencr-$$"
 # Debian's libserialport cannot open a pty by itself; the test shim makes it (tests/support).
